@@ -1,0 +1,8 @@
+//! # hoi-sim — the simulated world
+//!
+//! A deterministic rapier3d world stepped at 1 kHz: a torque-controlled 7-DOF Panda
+//! with a parallel gripper, a table, a bottle with particle liquid, cups, scripted
+//! humans, a pinhole camera and ground-truth HOI labels. It implements `hoi-robot`'s
+//! `Robot` trait, so the same skills drive it and a real arm.
+//!
+//! Nothing here knows about behavior trees.

@@ -1,0 +1,1 @@
+//! Cross-crate integration tests: one binary, themed modules, fixtures under `tests/data/`.

@@ -1,0 +1,13 @@
+//! # hoi_bt — the application behind the `hoi-bt` binary
+//!
+//! Wires the crates together: the engine's registry with the robot and perception
+//! nodes, the run loop over the simulated world, one module per CLI command
+//! (`commands/`), and the terminal inspector. A user's own binary with extra nodes is
+//! `hoi_bt::App::new().plugin(my_nodes).run()`.
+//!
+//! Exit status of every command: 0 success, 1 the run or test failed, 2 invalid input.
+
+pub mod app;
+pub mod commands;
+
+pub use app::App;
