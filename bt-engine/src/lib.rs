@@ -1,11 +1,56 @@
-//! bt-engine (skeleton; the core lands with issue 2).
-pub mod registry {
-    //! Node registry.
-    /// The node registry.
-    #[derive(Default)]
-    pub struct Registry {}
-    /// Registration error.
-    #[derive(Debug, thiserror::Error)]
-    #[error("registration error")]
-    pub struct RegistryError;
+//! # bt-engine — a behavior-tree runtime
+//!
+//! Parses BehaviorTree.CPP v4 trees into a [`TreeDef`] that keeps source spans, validates
+//! them against a [`Registry`] of node types (every problem at once, `file:line:column`),
+//! builds a [`Tree`] and ticks it with BehaviorTree.CPP 4.10's semantics in both tick modes.
+//! Nodes read a typed, SubTree-scoped [`Blackboard`] through declared ports, reach the world
+//! through typed [`Resources`], and see time only through an injected [`Clock`]. Every status
+//! change and write is an [`Event`] (a lossless JSON-lines trace); hooks give breakpoints
+//! and fault injection; [`Tree::replace`] hot-reloads a running tree.
+//!
+//! The engine knows nothing of robots, physics or neural networks.
+
+pub mod actions;
+pub mod blackboard;
+mod build;
+mod builtins;
+pub mod clock;
+pub mod conditions;
+pub mod controls;
+pub mod decorators;
+pub mod def;
+pub mod diagnostic;
+pub mod event;
+pub mod format;
+pub mod hooks;
+pub mod node;
+pub mod port;
+pub mod registry;
+mod reload;
+pub mod resources;
+pub mod status;
+pub mod tree;
+pub mod tree_test;
+pub mod value;
+
+pub use blackboard::{Blackboard, BlackboardError, Entry, ScopeId};
+pub use build::validate;
+pub use clock::{Clock, SimClock, Speed};
+pub use def::{NodeDef, SourceMap, Span, TreeDef, TreeSet};
+pub use diagnostic::{Diagnostic, Diagnostics};
+pub use event::{Event, EventSink, NodeInfo, TraceWriter, TreeSnapshot};
+pub use node::{Condition, Control, Decorator, NodeError, NodeResult, StatefulAction, SyncAction};
+pub use port::{PortDirection, PortSpec, PortType, PortValue};
+pub use registry::{NodeManifest, NodePlugin, Registry, RegistryError};
+pub use resources::Resources;
+pub use status::Status;
+pub use tree::{Ctx, TickError, TickMode, Tree, TreeBuilder};
+pub use value::Value;
+
+/// The names most node authors need.
+pub mod prelude {
+    pub use crate::{
+        Condition, Control, Ctx, Decorator, NodeError, NodeManifest, NodePlugin, NodeResult,
+        PortSpec, Registry, RegistryError, StatefulAction, Status, SyncAction, Value,
+    };
 }

@@ -9,5 +9,6 @@
 
 pub mod app;
 pub mod commands;
+pub mod diagnostics;
 
 pub use app::App;

@@ -1,5 +1,10 @@
 //! One module per `hoi-bt` subcommand; each has an `Args` (clap) and a `run`.
 
+pub mod bench;
+pub mod run;
+pub mod test;
+pub mod validate;
+
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -17,12 +22,25 @@ pub struct Cli {
 
 /// Every subcommand of `hoi-bt`.
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// Run a tree (headless for now).
+    Run(run::Args),
+    /// Check tree files against the node registry; exit 2 on any problem.
+    Validate(validate::Args),
+    /// Run tree tests; ends with `N passed, M failed`.
+    Test(test::Args),
+    /// Measure speed; prints one JSON line.
+    Bench(bench::Args),
+}
 
 impl Command {
     /// Runs the subcommand. `Err` means invalid input (exit 2).
     pub fn run(self, app: &App) -> miette::Result<ExitCode> {
-        let _ = app;
-        match self {}
+        match self {
+            Command::Run(a) => run::run(a, app),
+            Command::Validate(a) => validate::run(a, app),
+            Command::Test(a) => test::run(a, app),
+            Command::Bench(a) => bench::run(a, app),
+        }
     }
 }

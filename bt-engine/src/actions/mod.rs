@@ -1,0 +1,7 @@
+//! Built-in leaves that act (BehaviorTree.CPP's `actions/`), and the `TestAction` testing aid.
+
+mod always;
+mod test_action;
+
+pub use always::{AlwaysFailure, AlwaysSuccess};
+pub use test_action::{TestAction, TestCounters};

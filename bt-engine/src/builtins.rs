@@ -1,0 +1,104 @@
+//! Registration of the built-in nodes.
+
+use crate::actions::{AlwaysFailure, AlwaysSuccess, TestAction};
+use crate::conditions::TestCondition;
+use crate::controls::{Fallback, ReactiveFallback, ReactiveSequence, Sequence};
+use crate::decorators::{Inverter, Repeat};
+use crate::port::PortSpec;
+use crate::registry::{NodeConfig, NodeManifest, Registry, RegistryError};
+use crate::status::Status;
+use crate::value::Value;
+
+fn literal_id(cfg: &NodeConfig) -> Result<String, String> {
+    cfg.literal("id")
+        .map(str::to_string)
+        .ok_or_else(|| "`id` must be a literal name, not a blackboard entry".to_string())
+}
+
+/// Registers the engine's built-in nodes.
+pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
+    r.register(
+        NodeManifest::control("Sequence", |_| Ok(Sequence::new()))
+            .describe("Ticks children in order until one fails; remembers the running child"),
+    )?;
+    r.register(
+        NodeManifest::control("AsyncSequence", |_| Ok(Sequence::asynchronous())).describe(
+            "A Sequence that yields RUNNING after each child that completed synchronously",
+        ),
+    )?;
+    r.register(
+        NodeManifest::control("Fallback", |_| Ok(Fallback::new()))
+            .describe("Ticks children in order until one succeeds; remembers the running child"),
+    )?;
+    r.register(
+        NodeManifest::control("AsyncFallback", |_| Ok(Fallback::asynchronous())).describe(
+            "A Fallback that yields RUNNING after each child that failed synchronously",
+        ),
+    )?;
+    r.register(
+        NodeManifest::control("ReactiveSequence", |_| Ok(ReactiveSequence::default()))
+            .describe("Re-ticks all children from the first every tick; fails as soon as one fails"),
+    )?;
+    r.register(
+        NodeManifest::control("ReactiveFallback", |_| Ok(ReactiveFallback::default())).describe(
+            "Re-ticks all children from the first every tick; succeeds as soon as one succeeds",
+        ),
+    )?;
+    r.register(
+        NodeManifest::decorator("Inverter", |_| Ok(Inverter))
+            .describe("Turns SUCCESS into FAILURE and FAILURE into SUCCESS"),
+    )?;
+    r.register(
+        NodeManifest::decorator("Repeat", |_| Ok(Repeat::default()))
+            .describe("Repeats a succeeding child num_cycles times")
+            .port(
+                PortSpec::input::<i64>("num_cycles")
+                    .required()
+                    .description("Repeat a successful child up to N times; -1 repeats forever"),
+            ),
+    )?;
+    r.register(
+        NodeManifest::sync_action("AlwaysSuccess", |_| Ok(AlwaysSuccess)).describe("Returns SUCCESS"),
+    )?;
+    r.register(
+        NodeManifest::sync_action("AlwaysFailure", |_| Ok(AlwaysFailure)).describe("Returns FAILURE"),
+    )?;
+    r.register(
+        NodeManifest::stateful_action("TestAction", |cfg| Ok(TestAction::new(literal_id(cfg)?)))
+            .describe(
+                "Testing aid: RUNNING for `running` ticks, then `result`; counts \
+                 <id>_ticks, <id>_starts and <id>_halts",
+            )
+            .port(
+                PortSpec::input::<String>("id")
+                    .required()
+                    .description("Name under which the counters are kept"),
+            )
+            .port(
+                PortSpec::input::<i64>("running")
+                    .default("0")
+                    .description("Ticks that return RUNNING, the starting tick included; -1 forever"),
+            )
+            .port(
+                PortSpec::input::<Status>("result")
+                    .default("SUCCESS")
+                    .description("SUCCESS or FAILURE, returned when done (read at completion)"),
+            ),
+    )?;
+    r.register(
+        NodeManifest::condition("TestCondition", |cfg| {
+            Ok(TestCondition::new(literal_id(cfg)?))
+        })
+        .describe("Testing aid: SUCCESS iff `value` reads as true; counts <id>_ticks")
+        .port(
+            PortSpec::input::<String>("id")
+                .required()
+                .description("Name under which the tick counter is kept"),
+        )
+        .port(
+            PortSpec::input::<Value>("value")
+                .description("The value to test (true, a non-zero number, or `true`/`1`)"),
+        ),
+    )?;
+    Ok(())
+}

@@ -1,0 +1,8 @@
+//! Decorators: one child, whose result they transform (BehaviorTree.CPP's `decorators/`).
+//! `SubTree` is built into the engine (it owns a blackboard scope).
+
+mod inverter;
+mod repeat;
+
+pub use inverter::Inverter;
+pub use repeat::Repeat;

@@ -1,0 +1,393 @@
+//! BehaviorTree.CPP v4 XML: `<root BTCPP_format="4">`, `<BehaviorTree ID>`, `<include>`,
+//! `<TreeNodesModel>`, compact (`<Sequence>`) and explicit (`<Action ID="X">`) node elements.
+
+use roxmltree::{Document, Node, ParsingOptions};
+
+use crate::def::{
+    Attribute, BehaviorTreeDef, FileId, IncludeDef, ModelDef, NodeDef, NodeKind, PortModelDef,
+    SourceMap, Span, TreeDef,
+};
+use crate::diagnostic::Diagnostic;
+use crate::port::PortDirection;
+
+/// BehaviorTree.CPP's nesting limit (`kMaxNestingDepth`).
+pub const MAX_DEPTH: usize = 256;
+
+struct Ctx<'s> {
+    file: FileId,
+    sources: &'s SourceMap,
+    diags: Vec<Diagnostic>,
+}
+
+impl Ctx<'_> {
+    fn span(&self, range: std::ops::Range<usize>) -> Span {
+        self.sources.span(self.file, range.start, range.end)
+    }
+
+    fn elem_span(&self, n: Node) -> Span {
+        // The start tag's name: `<Name` — what the user reads as "the node".
+        let start = n.range().start;
+        let name_len = n.tag_name().name().len() + 1;
+        self.span(start..start + name_len)
+    }
+
+    fn error(&mut self, span: Span, message: impl Into<String>, label: impl Into<String>) {
+        self.diags.push(Diagnostic::at(span, message, label));
+    }
+}
+
+/// Parses one XML document into a [`TreeDef`]. `sources` must already hold `text` as `file`.
+pub fn parse(text: &str, file: FileId, sources: &SourceMap) -> Result<TreeDef, Vec<Diagnostic>> {
+    let opts = ParsingOptions {
+        allow_dtd: false,
+        ..ParsingOptions::default()
+    };
+    let doc = match Document::parse_with_options(text, opts) {
+        Ok(d) => d,
+        Err(e) => {
+            let pos = e.pos();
+            let f = sources.get(file);
+            let offset = f.map(|f| f.offset_of(pos.row, pos.col)).unwrap_or(0);
+            let span = sources.span(file, offset, offset + 1);
+            return Err(vec![
+                Diagnostic::at(span, format!("malformed XML: {e}"), "here")
+                    .with_help("check the element above for an unclosed tag or a stray character"),
+            ]);
+        }
+    };
+    let mut cx = Ctx {
+        file,
+        sources,
+        diags: Vec::new(),
+    };
+    let root = doc.root_element();
+    let mut def = TreeDef {
+        file,
+        ..TreeDef::default()
+    };
+    if root.tag_name().name() != "root" {
+        let span = cx.elem_span(root);
+        cx.diags.push(
+            Diagnostic::at(
+                span,
+                format!(
+                    "the XML must have a root element called <root>, found <{}>",
+                    root.tag_name().name()
+                ),
+                "expected <root>",
+            )
+            .with_help("wrap the trees in <root BTCPP_format=\"4\"> … </root>"),
+        );
+        return Err(cx.diags);
+    }
+    for a in root.attributes() {
+        match a.name() {
+            "BTCPP_format" => def.format = Some(a.value().to_string()),
+            "main_tree_to_execute" => def.main_tree = Some(a.value().to_string()),
+            _ => {}
+        }
+    }
+    if let Some(fmt) = &def.format {
+        if fmt != "4" {
+            let a = root.attributes().find(|a| a.name() == "BTCPP_format");
+            let span = a.map(|a| cx.span(a.range_value())).unwrap_or(cx.elem_span(root));
+            cx.diags.push(
+                Diagnostic::at(
+                    span,
+                    format!("BTCPP_format=\"{fmt}\" is not supported; this loader reads format 4"),
+                    "unsupported format",
+                )
+                .with_help("convert the file with BehaviorTree.CPP's migration guide (3.x → 4.x)"),
+            );
+        }
+    }
+    let tree_elems: Vec<_> = root
+        .children()
+        .filter(|c| c.is_element() && c.tag_name().name() == "BehaviorTree")
+        .collect();
+    let mut models_seen = 0;
+    for child in root.children().filter(Node::is_element) {
+        match child.tag_name().name() {
+            "include" => parse_include(&mut cx, child, &mut def),
+            "BehaviorTree" => {
+                if let Some(t) = parse_tree(&mut cx, child, tree_elems.len(), def.trees.len()) {
+                    def.trees.push(t);
+                }
+            }
+            "TreeNodesModel" => {
+                models_seen += 1;
+                if models_seen > 1 {
+                    let span = cx.elem_span(child);
+                    cx.error(span, "only one <TreeNodesModel> is allowed per file", "second model");
+                }
+                parse_models(&mut cx, child, &mut def.models);
+            }
+            other => {
+                let span = cx.elem_span(child);
+                let d = Diagnostic::at(
+                    span,
+                    format!("unexpected element <{other}> in <root>"),
+                    "not allowed here",
+                )
+                .suggest(other, ["BehaviorTree", "include", "TreeNodesModel"]);
+                cx.diags.push(d);
+            }
+        }
+    }
+    if cx.diags.is_empty() {
+        Ok(def)
+    } else {
+        Err(cx.diags)
+    }
+}
+
+fn parse_include(cx: &mut Ctx, n: Node, def: &mut TreeDef) {
+    let span = cx.elem_span(n);
+    if n.attribute("ros_pkg").is_some() {
+        cx.diags.push(
+            Diagnostic::at(span, "`ros_pkg` includes need a ROS build", "ros_pkg here")
+                .with_help("use a `path` relative to this file instead"),
+        );
+        return;
+    }
+    match n.attribute("path") {
+        Some(p) => def.includes.push(IncludeDef {
+            path: p.to_string(),
+            span,
+        }),
+        None => cx.error(span, "<include> needs a `path` attribute", "no path"),
+    }
+}
+
+fn parse_tree(cx: &mut Ctx, n: Node, count: usize, index: usize) -> Option<BehaviorTreeDef> {
+    let span = cx.elem_span(n);
+    let id = match n.attribute("ID") {
+        Some(id) => id.to_string(),
+        None if count == 1 => format!("BehaviorTree_{index}"),
+        None => {
+            cx.error(
+                span,
+                "<BehaviorTree> needs an `ID` when the file has more than one tree",
+                "no ID",
+            );
+            return None;
+        }
+    };
+    let kids: Vec<_> = n.children().filter(Node::is_element).collect();
+    if kids.len() != 1 {
+        cx.diags.push(
+            Diagnostic::at(
+                span,
+                format!(
+                    "<BehaviorTree ID=\"{id}\"> must have exactly one child, found {}",
+                    kids.len()
+                ),
+                "here",
+            )
+            .with_help("wrap several nodes in a <Sequence> or another control node"),
+        );
+        return None;
+    }
+    let root = parse_node(cx, kids[0], 1)?;
+    Some(BehaviorTreeDef { id, root, span })
+}
+
+const EXPLICIT: [&str; 4] = ["Action", "Condition", "Control", "Decorator"];
+
+fn parse_node(cx: &mut Ctx, n: Node, depth: usize) -> Option<NodeDef> {
+    let span = cx.elem_span(n);
+    if depth > MAX_DEPTH {
+        cx.error(
+            span,
+            format!("trees may nest at most {MAX_DEPTH} levels deep"),
+            "too deep",
+        );
+        return None;
+    }
+    let tag = n.tag_name().name();
+    let explicit = EXPLICIT.contains(&tag);
+    let type_name = if explicit {
+        match n.attribute("ID") {
+            Some(id) => id.to_string(),
+            None => {
+                cx.error(
+                    span,
+                    format!("<{tag}> needs an `ID` attribute naming the node type"),
+                    "no ID",
+                );
+                return None;
+            }
+        }
+    } else {
+        tag.to_string()
+    };
+    let mut node = NodeDef {
+        type_name,
+        name: None,
+        attributes: Vec::new(),
+        children: Vec::new(),
+        span,
+    };
+    for a in n.attributes() {
+        let name = a.name();
+        if name == "name" {
+            node.name = Some(a.value().to_string());
+            continue;
+        }
+        if name == "ID" {
+            if explicit {
+                continue;
+            }
+            if tag != "SubTree" {
+                let s = cx.span(a.range_qname());
+                cx.diags.push(
+                    Diagnostic::at(
+                        s,
+                        format!("`ID` is not allowed on the compact element <{tag}>"),
+                        "remove this attribute",
+                    )
+                    .with_help(format!("write <{tag} …/> or <Action ID=\"{tag}\" …/>")),
+                );
+                continue;
+            }
+        }
+        node.attributes.push(Attribute {
+            name: name.to_string(),
+            value: a.value().to_string(),
+            span: cx.span(a.range_qname()),
+            value_span: cx.span(a.range_value()),
+        });
+    }
+    for c in n.children().filter(Node::is_element) {
+        if let Some(child) = parse_node(cx, c, depth + 1) {
+            node.children.push(child);
+        }
+    }
+    Some(node)
+}
+
+fn parse_models(cx: &mut Ctx, n: Node, out: &mut Vec<ModelDef>) {
+    for m in n.children().filter(Node::is_element) {
+        let span = cx.elem_span(m);
+        let tag = m.tag_name().name();
+        let Some(kind) = NodeKind::from_element(tag) else {
+            let d = Diagnostic::at(
+                span,
+                format!("unexpected element <{tag}> in <TreeNodesModel>"),
+                "not a model entry",
+            )
+            .suggest(tag, ["Action", "Condition", "Control", "Decorator", "SubTree"]);
+            cx.diags.push(d);
+            continue;
+        };
+        let Some(id) = m.attribute("ID") else {
+            cx.error(span, format!("<{tag}> in <TreeNodesModel> needs an `ID`"), "no ID");
+            continue;
+        };
+        let mut ports = Vec::new();
+        for p in m.children().filter(Node::is_element) {
+            let pspan = cx.elem_span(p);
+            let direction = match p.tag_name().name() {
+                "input_port" => PortDirection::Input,
+                "output_port" => PortDirection::Output,
+                "inout_port" => PortDirection::InOut,
+                "MetadataFields" => continue,
+                other => {
+                    let d = Diagnostic::at(
+                        pspan,
+                        format!("unexpected element <{other}> in a model entry"),
+                        "not a port",
+                    )
+                    .suggest(other, ["input_port", "output_port", "inout_port"]);
+                    cx.diags.push(d);
+                    continue;
+                }
+            };
+            let Some(name) = p.attribute("name") else {
+                cx.error(pspan, "a port needs a `name`", "no name");
+                continue;
+            };
+            let text: String = p.children().filter_map(|c| c.text()).collect();
+            let text = text.trim();
+            ports.push(PortModelDef {
+                name: name.to_string(),
+                direction,
+                type_name: p.attribute("type").map(str::to_string),
+                default: p.attribute("default").map(str::to_string),
+                description: p
+                    .attribute("description")
+                    .map(str::to_string)
+                    .or_else(|| (!text.is_empty()).then(|| text.to_string())),
+                span: pspan,
+            });
+        }
+        out.push(ModelDef {
+            kind,
+            id: id.to_string(),
+            ports,
+            span,
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_str(text: &str) -> Result<TreeDef, Vec<Diagnostic>> {
+        let mut sm = SourceMap::new();
+        let f = sm.add_text("t.xml", None, text);
+        parse(text, f, &sm)
+    }
+
+    #[test]
+    fn parses_compact_and_explicit_nodes() {
+        let t = parse_str(
+            r#"<root BTCPP_format="4" main_tree_to_execute="Main">
+                 <BehaviorTree ID="Main">
+                   <Sequence name="serve">
+                     <Action ID="AlwaysSuccess"/>
+                     <SubTree ID="Sub" _autoremap="true"/>
+                   </Sequence>
+                 </BehaviorTree>
+               </root>"#,
+        )
+        .unwrap();
+        assert_eq!(t.main_tree.as_deref(), Some("Main"));
+        let root = &t.trees[0].root;
+        assert_eq!(root.type_name, "Sequence");
+        assert_eq!(root.name.as_deref(), Some("serve"));
+        assert_eq!(root.children[0].type_name, "AlwaysSuccess");
+        assert_eq!(root.children[1].attr("ID").unwrap().value, "Sub");
+        assert_eq!((root.span.line, root.span.col), (3, 20));
+    }
+
+    #[test]
+    fn rejects_wrong_root_and_malformed_xml_with_positions() {
+        let e = parse_str("<tree/>").unwrap_err();
+        assert!(e[0].message.contains("<root>"));
+        let e = parse_str("<root>\n  <BehaviorTree>\n</root>").unwrap_err();
+        assert!(e[0].message.starts_with("malformed XML"));
+        assert_eq!(e[0].span.unwrap().line, 3);
+    }
+
+    #[test]
+    fn single_tree_without_id_is_named() {
+        let t = parse_str("<root><BehaviorTree><AlwaysSuccess/></BehaviorTree></root>").unwrap();
+        assert_eq!(t.trees[0].id, "BehaviorTree_0");
+    }
+
+    #[test]
+    fn reads_models() {
+        let t = parse_str(
+            r#"<root><TreeNodesModel>
+                 <SubTree ID="Sub"><input_port name="in" default="42">the input</input_port></SubTree>
+               </TreeNodesModel></root>"#,
+        )
+        .unwrap();
+        let m = &t.models[0];
+        assert_eq!((m.kind, m.id.as_str()), (NodeKind::SubTree, "Sub"));
+        assert_eq!(m.ports[0].default.as_deref(), Some("42"));
+        assert_eq!(m.ports[0].description.as_deref(), Some("the input"));
+    }
+}
