@@ -6,3 +6,15 @@
 //! (Hoffman 2019) that the pouring experiment reports.
 //!
 //! Pure functions over plain data: no I/O beyond reading the result formats.
+
+pub mod error;
+pub mod fluency;
+pub mod results;
+pub mod top_k;
+pub mod triplet_map;
+
+pub use error::InputError;
+pub use fluency::{ActivityLog, FluencyMetrics, fluency};
+pub use results::{BBox, FrameResult, ResultSet, iou};
+pub use top_k::{DEFAULT_KS, TopKMetrics, TopKOptions, person_wise_top_k};
+pub use triplet_map::{ClassAp, MapOptions, MapReport, TripletClass, triplet_map, voc07_ap};
