@@ -18,3 +18,6 @@ pub use fluency::{ActivityLog, FluencyMetrics, fluency};
 pub use results::{BBox, FrameResult, ResultSet, iou};
 pub use top_k::{DEFAULT_KS, TopKMetrics, TopKOptions, person_wise_top_k};
 pub use triplet_map::{ClassAp, MapOptions, MapReport, TripletClass, triplet_map, voc07_ap};
+
+#[cfg(test)]
+mod test_frames;

@@ -284,3 +284,195 @@ fn frame_top_k(humans: &[HumanRanking], k: usize, threshold: f64) -> TopKMetrics
         f1: f1s.value(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_frames::*;
+
+    fn evaluate(frames: Vec<Frame>, ks: &[usize]) -> Vec<TopKMetrics> {
+        let options = TopKOptions {
+            ks: ks.to_vec(),
+            ..TopKOptions::default()
+        };
+        let set = ResultSet::new(frames.into_iter().map(Frame::build).collect()).unwrap();
+        person_wise_top_k(&set, &options)
+    }
+
+    fn assert_metrics(actual: TopKMetrics, expected: [f64; 4]) {
+        let got = [actual.recall, actual.precision, actual.accuracy, actual.f1];
+        for (name, (g, e)) in ["recall", "precision", "accuracy", "f1"]
+            .iter()
+            .zip(got.iter().zip(expected))
+        {
+            let same = (g.is_nan() && e.is_nan()) || (g - e).abs() < 1e-12;
+            assert!(same, "{name}: got {g}, expected {e} ({actual:?})");
+        }
+    }
+
+    #[test]
+    fn one_human_at_several_k() {
+        // hold is true; ranked hold .9 (hit), lift .6 (false alarm), next_to .2 (not predicted).
+        let m = evaluate(
+            vec![Frame::oracle_person_cup(&[1], [0.2, 0.9, 0.6])],
+            &[1, 2, 3, 20],
+        );
+        assert_metrics(m[0], [1.0, 1.0, 1.0, 1.0]);
+        assert_metrics(m[1], [1.0, 0.5, 0.5, 2.0 / 3.0]);
+        assert_metrics(m[2], [1.0, 0.5, 0.5, 2.0 / 3.0]);
+        // k beyond the human's 3 entries takes them all.
+        assert_metrics(m[3], [1.0, 0.5, 0.5, 2.0 / 3.0]);
+    }
+
+    #[test]
+    fn positives_outside_the_top_k_still_count() {
+        // next_to and hold are both true; top-1 is next_to: 1 hit of 2 positives.
+        let m = evaluate(
+            vec![Frame::oracle_person_cup(&[0, 1], [0.9, 0.8, 0.1])],
+            &[1, 2],
+        );
+        assert_metrics(m[0], [0.5, 1.0, 0.5, 2.0 / 3.0]);
+        assert_metrics(m[1], [1.0, 1.0, 1.0, 1.0]);
+    }
+
+    #[test]
+    fn ranking_uses_confidences_but_prediction_the_raw_probability() {
+        // One human, two cups. Cup A (true hold) is detected at confidence 0.5, so its hold
+        // scores 0.8 · 0.5 = 0.4 and ranks below cup B's false lift at 0.45 · 1; top-1 is that
+        // lift, which is not predicted (0.45 < 0.5): 0 hits, 0 predicted. Precision: nobody
+        // predicted and the top-1 holds no positive → undefined.
+        let frame = Frame::default()
+            .gt_box(PERSON, slot(0))
+            .gt_box(CUP, slot(1))
+            .gt_box(CUP, slot(2))
+            .gt_pair([0, 1], &[1])
+            .gt_pair([0, 2], &[])
+            .det_box(PERSON, slot(0), 1.0)
+            .det_box(CUP, slot(1), 0.5)
+            .det_box(CUP, slot(2), 1.0)
+            .det_pair([0, 1], [0.0, 0.8, 0.0])
+            .det_pair([0, 2], [0.0, 0.0, 0.45]);
+        let m = evaluate(vec![frame], &[1, 2]);
+        assert_metrics(m[0], [0.0, f64::NAN, 0.0, 0.0]);
+        // Top-2 reaches the hold: predicted (0.8 ≥ 0.5) and true.
+        assert_metrics(m[1], [1.0, 1.0, 1.0, 1.0]);
+    }
+
+    #[test]
+    fn precision_is_zero_when_positives_in_the_top_k_are_all_missed() {
+        // The true hold ranks first at 0.4: not predicted, but a positive in the top-1.
+        let m = evaluate(vec![Frame::oracle_person_cup(&[1], [0.1, 0.4, 0.0])], &[1]);
+        assert_metrics(m[0], [0.0, 0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn a_ground_truth_pair_is_matched_once() {
+        // Two person boxes on the same person, both paired with the cup. The better-overlapping
+        // second detection is processed later but the GT pair is taken by the first one, so the
+        // second's (correct) hold counts as a false alarm.
+        let frame = Frame::default()
+            .gt_box(PERSON, slot(0))
+            .gt_box(CUP, slot(1))
+            .gt_pair([0, 1], &[1])
+            .det_box(PERSON, [0.0, 0.0, 10.0, 9.0], 1.0)
+            .det_box(PERSON, slot(0), 1.0)
+            .det_box(CUP, slot(1), 1.0)
+            .det_pair([0, 2], [0.0, 0.9, 0.0])
+            .det_pair([1, 2], [0.0, 0.8, 0.0]);
+        let m = evaluate(vec![frame], &[1]);
+        // Human 0: hit (R 1, P 1, A 1, F1 1). Human 1: no positives, one false alarm (P 0, A 0,
+        // F1 0). Frame means: R 1 (human 1 has no positives), P 0.5, A 0.5, F1 0.5.
+        assert_metrics(m[0], [1.0, 0.5, 0.5, 0.5]);
+    }
+
+    #[test]
+    fn best_overlap_wins_among_candidate_ground_truth_pairs() {
+        // Two GT persons overlapping the detected person box; it matches the one with the larger
+        // min(IoU_s, IoU_o), whose labels say lift rather than hold.
+        let frame = Frame::default()
+            .gt_box(PERSON, [0.0, 0.0, 10.0, 7.0]) // IoU 0.7 with the detection
+            .gt_box(PERSON, [0.0, 0.0, 10.0, 9.0]) // IoU 0.9
+            .gt_box(CUP, slot(1))
+            .gt_pair([0, 2], &[1])
+            .gt_pair([1, 2], &[2])
+            .det_box(PERSON, slot(0), 1.0)
+            .det_box(CUP, slot(1), 1.0)
+            .det_pair([0, 1], [0.0, 0.6, 0.9]);
+        let m = evaluate(vec![frame], &[1]);
+        assert_metrics(m[0], [1.0, 1.0, 1.0, 1.0]);
+    }
+
+    #[test]
+    fn frames_without_detected_pairs_contribute_zeros_per_ground_truth_human() {
+        let perfect = Frame::oracle_person_cup(&[1], [0.0, 0.9, 0.0]);
+        // Two GT humans (three GT pairs), nothing detected.
+        let missed = Frame::default()
+            .gt_box(PERSON, slot(0))
+            .gt_box(PERSON, slot(1))
+            .gt_box(CUP, slot(2))
+            .gt_box(CUP, slot(3))
+            .gt_pair([0, 2], &[1])
+            .gt_pair([0, 3], &[0])
+            .gt_pair([1, 3], &[])
+            .det_box(CUP, slot(2), 1.0);
+        let m = evaluate(vec![perfect, missed], &[5]);
+        // recall (1 + 0 + 0) / 3; precision only from the first frame; accuracy, F1 like recall.
+        assert_metrics(m[0], [1.0 / 3.0, 1.0, 1.0 / 3.0, 1.0 / 3.0]);
+    }
+
+    #[test]
+    fn frames_where_nothing_is_defined_are_left_out_of_the_mean() {
+        // The second frame's only human has no positives and predicts nothing: all NaN.
+        let perfect = Frame::oracle_person_cup(&[1], [0.0, 0.9, 0.0]);
+        let nothing = Frame::oracle_person_cup(&[], [0.1, 0.2, 0.3]);
+        let m = evaluate(vec![perfect, nothing], &[3]);
+        assert_metrics(m[0], [1.0, 1.0, 1.0, 1.0]);
+        // Alone it leaves every metric undefined.
+        let m = evaluate(vec![Frame::oracle_person_cup(&[], [0.1, 0.2, 0.3])], &[3]);
+        assert_metrics(m[0], [f64::NAN; 4]);
+    }
+
+    #[test]
+    fn humans_are_evaluated_separately_and_averaged_per_frame() {
+        // Human A hits hold; human B misses its true next_to (predicts lift instead).
+        let frame = Frame::default()
+            .gt_box(PERSON, slot(0))
+            .gt_box(CUP, slot(1))
+            .gt_box(PERSON, slot(2))
+            .gt_box(CUP, slot(3))
+            .gt_pair([0, 1], &[1])
+            .gt_pair([2, 3], &[0])
+            .det_box(PERSON, slot(0), 1.0)
+            .det_box(CUP, slot(1), 1.0)
+            .det_box(PERSON, slot(2), 1.0)
+            .det_box(CUP, slot(3), 1.0)
+            .det_pair([0, 1], [0.0, 0.9, 0.0])
+            .det_pair([2, 3], [0.3, 0.0, 0.7]);
+        let m = evaluate(vec![frame], &[1]);
+        // A: R 1, P 1, A 1, F1 1. B: R 0, P 0, A 0, F1 0.
+        assert_metrics(m[0], [0.5, 0.5, 0.5, 0.5]);
+    }
+
+    #[test]
+    fn pairs_gone_at_the_anticipated_frame_are_dropped() {
+        // The human's pair with cup 2 no longer exists; its confident false lift is not counted.
+        let frame = Frame::default()
+            .gt_box(PERSON, slot(0))
+            .gt_box(CUP, slot(1))
+            .gt_box(CUP, slot(2))
+            .gt_pair([0, 1], &[1])
+            .gt_pair([0, 2], &[])
+            .exist_mask(&[true, false])
+            .det_box(PERSON, slot(0), 1.0)
+            .det_box(CUP, slot(1), 1.0)
+            .det_box(CUP, slot(2), 1.0)
+            .det_pair([0, 1], [0.0, 0.6, 0.0])
+            .det_pair([0, 2], [0.0, 0.0, 0.99]);
+        let m = evaluate(vec![frame], &[1]);
+        assert_metrics(m[0], [1.0, 1.0, 1.0, 1.0]);
+        // A human whose only pair is gone is left out: nothing defined in that frame.
+        let gone = Frame::oracle_person_cup(&[1], [0.0, 0.0, 0.99]).exist_mask(&[false]);
+        let m = evaluate(vec![gone], &[1]);
+        assert_metrics(m[0], [f64::NAN; 4]);
+    }
+}

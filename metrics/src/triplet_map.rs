@@ -315,3 +315,307 @@ fn mean(values: impl Iterator<Item = f64>) -> f64 {
         sum / count as f64
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    use crate::test_frames::*;
+
+    fn evaluate(frames: Vec<Frame>) -> MapReport {
+        evaluate_with(frames, &MapOptions::default())
+    }
+
+    fn evaluate_with(frames: Vec<Frame>, options: &MapOptions) -> MapReport {
+        let set = ResultSet::new(frames.into_iter().map(Frame::build).collect()).unwrap();
+        triplet_map(&set, options)
+    }
+
+    fn class_ap(report: &MapReport, subject: u32, predicate: usize, object: u32) -> f64 {
+        let class = TripletClass {
+            subject,
+            predicate,
+            object,
+        };
+        report
+            .classes
+            .iter()
+            .find(|c| c.class == class)
+            .map(|c| c.ap)
+            .unwrap_or_else(|| panic!("no class {class:?} in {report:?}"))
+    }
+
+    fn assert_near(actual: f64, expected: f64) {
+        assert!(
+            (actual - expected).abs() < 1e-12,
+            "got {actual}, expected {expected}"
+        );
+    }
+
+    #[test]
+    fn eleven_point_ap_cases_of_the_notes() {
+        // Recall .5,.5,1, precision 1,.5,2/3: six points at 1, five at 2/3.
+        assert_near(
+            voc07_ap(&[true, false, true], 2),
+            (6.0 + 5.0 * 2.0 / 3.0) / 11.0,
+        );
+        assert_near(voc07_ap(&[true, false, true], 2), 0.848_484_848_484_848_5);
+        // Recall reaches exactly 0.3 = 3/10, which is below the 0.30000000000000004 point.
+        assert_near(voc07_ap(&[true, true, true, false], 10), 3.0 / 11.0);
+        // Precision .5 up to recall 1/3 (points 0, .1, .2, .3), then .4 up to 2/3 (.4, .5, .6).
+        assert_near(
+            voc07_ap(&[false, true, false, false, true], 3),
+            (4.0 * 0.5 + 3.0 * 0.4) / 11.0,
+        );
+        assert_near(
+            voc07_ap(&[false, true, false, false, true], 3),
+            0.290_909_090_909_090_9,
+        );
+        assert_eq!(voc07_ap(&[false, false], 1), 0.0);
+        assert_eq!(voc07_ap(&[], 4), 0.0);
+        // A recall of exactly 0.5 does reach the 0.5 point (5 × 0.1 rounds to 0.5).
+        assert_near(voc07_ap(&[true], 2), 6.0 / 11.0);
+    }
+
+    #[test]
+    fn perfect_oracle_gives_one() {
+        let report = evaluate(vec![
+            Frame::oracle_person_cup(&[1], [0.1, 0.9, 0.2]),
+            Frame::oracle_person_cup(&[0, 1], [0.8, 0.7, 0.1]),
+        ]);
+        // Classes: hold(cup) with 2 GT and next_to(cup) with 1; lift(cup) has no GT.
+        assert_eq!(report.classes.len(), 2);
+        assert_eq!(
+            report.classes[0].class.predicate, 1,
+            "first appearance order"
+        );
+        assert_eq!(report.classes[0].gt_count, 2);
+        // hold: candidates .9 (TP), .7 (TP) → AP 1. next_to: .8 (TP), .1 (FP, first frame) → 1.
+        assert_near(class_ap(&report, PERSON, 1, CUP), 1.0);
+        assert_near(class_ap(&report, PERSON, 0, CUP), 1.0);
+        assert_near(report.map_full, 1.0);
+        assert_near(report.map_rare, 1.0);
+        assert!(report.map_non_rare.is_nan(), "no class has 25 instances");
+    }
+
+    #[test]
+    fn false_positive_ranked_first_lowers_ap() {
+        // hold(cup): frame 1 predicts hold 0.9 without GT hold (FP), frame 2 holds at 0.6 (TP).
+        let report = evaluate(vec![
+            Frame::oracle_person_cup(&[0], [0.95, 0.9, 0.0]),
+            Frame::oracle_person_cup(&[1], [0.0, 0.6, 0.0]),
+        ]);
+        // tp [0, 1] with 1 GT: precision 1/2 at recall 1 for all 11 points.
+        assert_near(class_ap(&report, PERSON, 1, CUP), 0.5);
+    }
+
+    #[test]
+    fn frames_without_positive_gt_are_skipped() {
+        // The second frame's GT pair has no positive label, so its confident hold prediction
+        // would be a false positive — but the frame is not evaluated at all.
+        let report = evaluate(vec![
+            Frame::oracle_person_cup(&[1], [0.0, 0.5, 0.0]),
+            Frame::oracle_person_cup(&[], [0.0, 0.99, 0.0]),
+        ]);
+        assert_near(class_ap(&report, PERSON, 1, CUP), 1.0);
+        // Counter-check: with a positive (of another class) in that frame, the FP counts.
+        let report = evaluate(vec![
+            Frame::oracle_person_cup(&[1], [0.0, 0.5, 0.0]),
+            Frame::oracle_person_cup(&[0], [0.0, 0.99, 0.0]),
+        ]);
+        assert_near(class_ap(&report, PERSON, 1, CUP), 0.5);
+    }
+
+    #[test]
+    fn frames_without_detections_only_add_ground_truth() {
+        let undetected = Frame::default()
+            .gt_box(PERSON, slot(0))
+            .gt_box(CUP, slot(1))
+            .gt_pair([0, 1], &[1]);
+        let report = evaluate(vec![
+            Frame::oracle_person_cup(&[1], [0.0, 0.7, 0.0]),
+            undetected,
+        ]);
+        // tp [1] with 2 GT: recall 0.5, precision 1 → 6/11.
+        assert_near(class_ap(&report, PERSON, 1, CUP), 6.0 / 11.0);
+    }
+
+    #[test]
+    fn duplicate_hits_on_one_ground_truth_all_count() {
+        // Two GT hold(cup) pairs: one detected twice (two person boxes on the same person),
+        // the other once at a lower score. No duplicate suppression: tp [1, 1, 1] → AP 1, where a
+        // textbook AP (second hit a false positive: [1, 0, 1]) would give 28/33.
+        let frame = Frame::default()
+            .gt_box(PERSON, slot(0))
+            .gt_box(CUP, slot(1))
+            .gt_box(PERSON, slot(2))
+            .gt_box(CUP, slot(3))
+            .gt_pair([0, 1], &[1])
+            .gt_pair([2, 3], &[1])
+            .det_box(PERSON, slot(0), 1.0)
+            .det_box(PERSON, [0.0, 0.0, 10.0, 9.0], 1.0) // IoU 0.9 with the same person
+            .det_box(CUP, slot(1), 1.0)
+            .det_box(PERSON, slot(2), 1.0)
+            .det_box(CUP, slot(3), 1.0)
+            .det_pair([0, 2], [0.0, 0.9, 0.0])
+            .det_pair([1, 2], [0.0, 0.8, 0.0])
+            .det_pair([3, 4], [0.0, 0.7, 0.0]);
+        let report = evaluate(vec![frame]);
+        assert_near(class_ap(&report, PERSON, 1, CUP), 1.0);
+        assert_near(report.map_full, 1.0);
+    }
+
+    #[test]
+    fn classes_absent_from_the_ground_truth_are_ignored() {
+        // hold(bottle) has no GT anywhere: its 0.99 candidate is dropped, not a false positive
+        // of any class, and the class is not in the report. lift(cup) has no GT either.
+        let frame = Frame::oracle_person_cup(&[1], [0.0, 0.6, 0.9])
+            .gt_box(BOTTLE, slot(2))
+            .det_box(BOTTLE, slot(2), 1.0)
+            .det_pair([0, 2], [0.0, 0.99, 0.0]);
+        let report = evaluate(vec![frame]);
+        assert_eq!(report.classes.len(), 1);
+        assert_near(class_ap(&report, PERSON, 1, CUP), 1.0);
+    }
+
+    #[test]
+    fn a_candidate_needs_both_boxes_label_and_predicate() {
+        // GT hold(cup). Detections: the cup box shifted to IoU exactly 0.5 (still a match), and a
+        // wrong-label copy of the person (label 1) with the same box (never a match).
+        let frame = Frame::default()
+            .gt_box(PERSON, slot(0))
+            .gt_box(CUP, slot(1))
+            .gt_pair([0, 1], &[1])
+            .det_box(PERSON, slot(0), 1.0)
+            .det_box(CUP, [20.0, 0.0, 30.0, 5.0], 1.0) // 50 / 100
+            .det_box(1, slot(0), 1.0)
+            .det_pair([0, 1], [0.0, 0.5, 0.0])
+            .det_pair([2, 1], [0.0, 0.9, 0.0]);
+        let report = evaluate(vec![frame]);
+        // Class (1, hold, cup) has no GT: ignored. The IoU-0.5 pair is a TP.
+        assert_near(class_ap(&report, PERSON, 1, CUP), 1.0);
+        // Just below 0.5 it is not.
+        let frame = Frame::default()
+            .gt_box(PERSON, slot(0))
+            .gt_box(CUP, slot(1))
+            .gt_pair([0, 1], &[1])
+            .det_box(PERSON, slot(0), 1.0)
+            .det_box(CUP, [20.0, 0.0, 30.0, 4.999], 1.0)
+            .det_pair([0, 1], [0.0, 0.5, 0.0]);
+        assert_eq!(class_ap(&evaluate(vec![frame]), PERSON, 1, CUP), 0.0);
+    }
+
+    #[test]
+    fn score_multiplies_the_detection_confidences() {
+        // Two frames, each with one GT hold(cup). Frame 1's TP has p 0.9 but confidences 0.5·0.5
+        // (score 0.225); frame 2 has an FP hold on a far-away cup at 0.3 · 1 · 1 and its TP at
+        // 0.2. Ranking 0.3 (FP), 0.225 (TP), 0.2 (TP): precisions 0, 1/2, 2/3 at recalls 0, .5, 1,
+        // so every one of the 11 points takes 2/3.
+        let f1 = Frame::default()
+            .gt_box(PERSON, slot(0))
+            .gt_box(CUP, slot(1))
+            .gt_pair([0, 1], &[1])
+            .det_box(PERSON, slot(0), 0.5)
+            .det_box(CUP, slot(1), 0.5)
+            .det_pair([0, 1], [0.0, 0.9, 0.0]);
+        let f2 = Frame::oracle_person_cup(&[1], [0.0, 0.2, 0.0])
+            .det_box(CUP, slot(5), 1.0)
+            .det_pair([0, 2], [0.0, 0.3, 0.0]);
+        let report = evaluate(vec![f1, f2]);
+        assert_near(class_ap(&report, PERSON, 1, CUP), 2.0 / 3.0);
+    }
+
+    #[test]
+    fn in_frame_ties_rank_higher_pair_then_higher_predicate_first() {
+        let frame = Frame::oracle_person_cup(&[1], [0.5, 0.5, 0.5])
+            .det_box(CUP, slot(5), 1.0)
+            .det_pair([0, 2], [0.5, 0.5, 0.5])
+            .build();
+        let order: Vec<(usize, usize)> = ranked_candidates(&frame)
+            .iter()
+            .map(|c| (c.pair, c.predicate))
+            .collect();
+        assert_eq!(order, [(1, 2), (1, 1), (1, 0), (0, 2), (0, 1), (0, 0)]);
+    }
+
+    /// One GT hold(cup) at slot 0/1, detected with hold probability 0.05, plus `decoys`
+    /// person–cup pairs on far-away cups with every probability 0.5 (3 candidates each).
+    fn crowded_frame(decoys: usize) -> Frame {
+        let mut frame = Frame::oracle_person_cup(&[1], [0.0, 0.05, 0.0]);
+        for d in 0..decoys {
+            frame = frame
+                .det_box(CUP, slot(10 + d), 1.0)
+                .det_pair([0, 2 + d], [0.5, 0.5, 0.5]);
+        }
+        frame
+    }
+
+    #[test]
+    fn only_the_top_100_candidates_of_a_frame_count() {
+        // 33 decoys: 99 candidates at 0.5, so the TP at 0.05 is the 100th of 102 (its pair's two
+        // 0.0 candidates come last): kept. hold(cup) ranks 33 FPs then the TP: AP = (1/34) · 11/11.
+        let report = evaluate(vec![crowded_frame(33)]);
+        assert_near(class_ap(&report, PERSON, 1, CUP), 1.0 / 34.0);
+        // 34 decoys: 102 candidates at 0.5 come first, the TP is cut, hold(cup) has only FPs.
+        let report = evaluate(vec![crowded_frame(34)]);
+        assert_eq!(class_ap(&report, PERSON, 1, CUP), 0.0);
+        // With a larger cut it is back (34 of the decoys' hold candidates precede it).
+        let options = MapOptions {
+            candidates_per_frame: 200,
+            ..MapOptions::default()
+        };
+        let report = evaluate_with(vec![crowded_frame(34)], &options);
+        assert_near(class_ap(&report, PERSON, 1, CUP), 1.0 / 35.0);
+    }
+
+    #[test]
+    fn rare_is_decided_by_counts_in_the_evaluated_set() {
+        let hold = || Frame::oracle_person_cup(&[1], [0.0, 0.9, 0.0]);
+        let next_to = || Frame::oracle_person_cup(&[0], [0.8, 0.1, 0.0]);
+        // 25 hold(cup) instances → Non-Rare; next_to(cup) with 24 → Rare.
+        let mut frames: Vec<Frame> = (0..25).map(|_| hold()).collect();
+        frames.extend((0..24).map(|_| next_to()));
+        let report = evaluate(frames);
+        let rare: Vec<(usize, bool)> = report
+            .classes
+            .iter()
+            .map(|c| (c.class.predicate, c.rare))
+            .collect();
+        assert_eq!(rare, [(1, false), (0, true)]);
+        // hold: 25 TPs at 0.9 then 24 FPs at 0.1 → 1. next_to: 24 FPs of the hold frames at 0.0
+        // rank after its 24 TPs at 0.8 → 1.
+        assert_near(report.map_non_rare, 1.0);
+        assert_near(report.map_rare, 1.0);
+        // One hold frame fewer: hold(cup) becomes Rare too.
+        let mut frames: Vec<Frame> = (0..24).map(|_| hold()).collect();
+        frames.extend((0..24).map(|_| next_to()));
+        let report = evaluate(frames);
+        assert!(report.classes.iter().all(|c| c.rare));
+        assert!(report.map_non_rare.is_nan());
+    }
+
+    #[test]
+    fn pairs_gone_at_the_anticipated_frame_have_no_ground_truth() {
+        // Two GT pairs, both hold(cup); the second no longer exists. Its detected pair cannot
+        // match any counted triplet, so it is a false positive of hold(cup).
+        let frame = Frame::default()
+            .gt_box(PERSON, slot(0))
+            .gt_box(CUP, slot(1))
+            .gt_box(CUP, slot(2))
+            .gt_pair([0, 1], &[1])
+            .gt_pair([0, 2], &[1])
+            .exist_mask(&[true, false])
+            .det_box(PERSON, slot(0), 1.0)
+            .det_box(CUP, slot(1), 1.0)
+            .det_box(CUP, slot(2), 1.0)
+            .det_pair([0, 1], [0.0, 0.6, 0.0])
+            .det_pair([0, 2], [0.0, 0.9, 0.0]);
+        let report = evaluate(vec![frame]);
+        assert_eq!(report.classes[0].gt_count, 1);
+        assert_near(class_ap(&report, PERSON, 1, CUP), 0.5);
+        // A frame whose only positive pair is gone is skipped like one without positives.
+        let gone = Frame::oracle_person_cup(&[1], [0.0, 0.9, 0.0]).exist_mask(&[false]);
+        let report = evaluate(vec![gone, Frame::oracle_person_cup(&[1], [0.0, 0.2, 0.0])]);
+        assert_near(class_ap(&report, PERSON, 1, CUP), 1.0);
+    }
+}
