@@ -4,6 +4,8 @@
 //! anticipation; 220 frames each) and `check_metrics.py` computed `*.expected.json` from them
 //! with its own implementation of ST-Gaze's definitions. Every number must agree to 1e-9.
 
+#![allow(clippy::unwrap_used)] // helpers outside #[test] fns; clippy.toml allows it in those only
+
 use std::path::PathBuf;
 
 use hoi_metrics::{DEFAULT_KS, MapOptions, ResultSet, TopKOptions, person_wise_top_k, triplet_map};
