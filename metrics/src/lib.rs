@@ -7,6 +7,8 @@
 //!
 //! Pure functions over plain data: no I/O beyond reading the result formats.
 
+#![warn(missing_docs)]
+
 pub mod error;
 pub mod fluency;
 pub mod results;
