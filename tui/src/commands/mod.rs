@@ -1,6 +1,8 @@
 //! One module per `hoi-bt` subcommand; each has an `Args` (clap) and a `run`.
 
 pub mod bench;
+pub mod eval;
+pub mod fluency;
 pub mod run;
 pub mod test;
 pub mod validate;
@@ -10,6 +12,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::app::App;
+
 
 /// `hoi-bt`: author, run, inspect and test behavior trees that read human intention.
 #[derive(Debug, Parser)]
@@ -31,6 +34,10 @@ pub enum Command {
     Test(test::Args),
     /// Measure speed; prints one JSON line.
     Bench(bench::Args),
+    /// Evaluate HOI predictions: triplet mAP (Full / Rare / Non-Rare) and person-wise top-k.
+    Eval(eval::Args),
+    /// Fluency metrics of an activity log: H-IDLE, R-IDLE, C-ACT and F-DEL.
+    Fluency(fluency::Args),
 }
 
 impl Command {
@@ -41,6 +48,8 @@ impl Command {
             Command::Validate(a) => validate::run(a, app),
             Command::Test(a) => test::run(a, app),
             Command::Bench(a) => bench::run(a, app),
+            Command::Eval(args) => eval::run(args),
+            Command::Fluency(args) => fluency::run(args),
         }
     }
 }
