@@ -6,3 +6,5 @@
 //! learned from one demonstration.
 //!
 //! Control maths is nalgebra `f64`; simulators and drivers convert at their boundary.
+
+pub mod dmp;
