@@ -6,7 +6,8 @@
 use std::path::PathBuf;
 
 use hoi_robot::dmp::{
-    CartesianDmp, CartesianSample, Demonstration, DmpParams, Integrator, pose_from_xyz_wxyz, rotation_angle_between,
+    CartesianDmp, CartesianSample, Demonstration, DmpParams, Integrator, pose_from_xyz_wxyz,
+    rotation_angle_between,
 };
 use nalgebra::Isometry3;
 use serde::Deserialize;
@@ -14,12 +15,14 @@ use serde::Deserialize;
 const DT: f64 = 0.001;
 
 fn data_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/dmp").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/dmp")
+        .join(name)
 }
 
 fn read_csv(name: &str) -> Demonstration {
-    let text = std::fs::read_to_string(data_path(name)).unwrap();
-    Demonstration::from_csv(&text).unwrap()
+    let text = std::fs::read_to_string(data_path(name)).expect("reference CSV readable");
+    Demonstration::from_csv(&text).expect("reference CSV parses")
 }
 
 #[derive(Deserialize)]
@@ -40,20 +43,29 @@ struct Reference {
 }
 
 fn reference(demo: &str) -> Reference {
-    let text = std::fs::read_to_string(data_path(&format!("{demo}.mp.json"))).unwrap();
-    serde_json::from_str(&text).unwrap()
+    let text = std::fs::read_to_string(data_path(&format!("{demo}.mp.json")))
+        .expect("reference JSON readable");
+    serde_json::from_str(&text).expect("reference JSON parses")
 }
 
 fn fit(demo: &str, integrator: Integrator) -> CartesianDmp {
-    CartesianDmp::fit(&read_csv(&format!("{demo}.csv")), DmpParams { integrator, ..DmpParams::default() }).unwrap()
+    CartesianDmp::fit(
+        &read_csv(&format!("{demo}.csv")),
+        DmpParams {
+            integrator,
+            ..DmpParams::default()
+        },
+    )
+    .expect("demo fits")
 }
 
 fn pose(values: [f64; 7]) -> Isometry3<f64> {
-    pose_from_xyz_wxyz(values).unwrap()
+    pose_from_xyz_wxyz(values).expect("reference pose valid")
 }
 
 fn run_case(dmp: &CartesianDmp, case: &Case) -> Vec<CartesianSample> {
-    dmp.rollout(&pose(case.start), &pose(case.goal), case.duration, DT).unwrap()
+    dmp.rollout(&pose(case.start), &pose(case.goal), case.duration, DT)
+        .expect("rollout runs")
 }
 
 const DEMOS: [&str; 3] = ["reach", "flat_bump", "pour_tilt"];
@@ -68,14 +80,21 @@ fn distance_to_reference(ours: &[CartesianSample], theirs: &Demonstration) -> (f
     for (i, sample) in ours.iter().enumerate() {
         assert!((theirs.times()[i] - sample.time).abs() < 1e-9);
         position = position.max((sample.position - theirs.positions()[i]).norm());
-        angle = angle.max(rotation_angle_between(&sample.orientation, &theirs.orientations()[i]));
+        angle = angle.max(rotation_angle_between(
+            &sample.orientation,
+            &theirs.orientations()[i],
+        ));
     }
     (position, angle)
 }
 
 /// Position RMSE (m), orientation RMSE (rad) and final orientation error (rad) of
 /// samples against demo samples taken every `stride` samples.
-fn errors_against_demo(samples: &[CartesianSample], demo: &Demonstration, stride: usize) -> (f64, f64, f64) {
+fn errors_against_demo(
+    samples: &[CartesianSample],
+    demo: &Demonstration,
+    stride: usize,
+) -> (f64, f64, f64) {
     assert_eq!(samples.len(), (demo.len() - 1) * stride + 1);
     let n = demo.len() as f64;
     let mut position_sq = 0.0;
@@ -85,7 +104,10 @@ fn errors_against_demo(samples: &[CartesianSample], demo: &Demonstration, stride
         position_sq += (sample.position - demo.positions()[i]).norm_squared();
         angle_sq += rotation_angle_between(&sample.orientation, &demo.orientations()[i]).powi(2);
     }
-    let last = rotation_angle_between(&samples[samples.len() - 1].orientation, &demo.orientations()[demo.len() - 1]);
+    let last = rotation_angle_between(
+        &samples[samples.len() - 1].orientation,
+        &demo.orientations()[demo.len() - 1],
+    );
     ((position_sq / n).sqrt(), (angle_sq / n).sqrt(), last)
 }
 
@@ -97,8 +119,16 @@ fn weights_equal_movement_primitives() {
         assert_eq!(reference.dt, DT);
         let dmp = fit(demo, Integrator::Rk4);
         for (name, ours, theirs) in [
-            ("position", dmp.weights_position(), &reference.weights_position),
-            ("orientation", dmp.weights_orientation(), &reference.weights_orientation),
+            (
+                "position",
+                dmp.weights_position(),
+                &reference.weights_position,
+            ),
+            (
+                "orientation",
+                dmp.weights_orientation(),
+                &reference.weights_orientation,
+            ),
         ] {
             let scale = theirs.iter().flatten().fold(0.0_f64, |m, w| m.max(w.abs()));
             let mut worst_relative_to_scale: f64 = 0.0;
@@ -158,7 +188,8 @@ fn rollouts_stay_close_to_movement_primitives() {
         for (case_name, case) in &reference.cases {
             let theirs = read_csv(&case.rollout);
             let (position, angle) = distance_to_reference(&run_case(&ours, case), &theirs);
-            let (same_position, same_angle) = distance_to_reference(&run_case(&quirk_for_quirk, case), &theirs);
+            let (same_position, same_angle) =
+                distance_to_reference(&run_case(&quirk_for_quirk, case), &theirs);
             eprintln!(
                 "{demo}.{case_name}: RK4 vs movement_primitives max {:.4} mm, {:.4}°; \
                  with its integrators max {:.2e} mm, {:.2e}°",
@@ -188,7 +219,9 @@ fn a_shifted_goal_is_reached() {
         let angle_error = rotation_angle_between(&end.orientation, &goal.rotation);
         eprintln!(
             "{demo} goal shifted by {:.1} mm: endpoint error {:.4} mm, {:.4}°",
-            (goal.translation.vector - fit(demo, Integrator::Rk4).goal_pose().translation.vector).norm() * 1e3,
+            (goal.translation.vector - fit(demo, Integrator::Rk4).goal_pose().translation.vector)
+                .norm()
+                * 1e3,
             position_error * 1e3,
             angle_error.to_degrees()
         );
@@ -204,7 +237,14 @@ fn twice_the_duration_follows_the_time_scaled_demo() {
     for demo_name in ["reach", "pour_tilt"] {
         let demo = read_csv(&format!("{demo_name}.csv"));
         let dmp = fit(demo_name, Integrator::Rk4);
-        let samples = dmp.rollout(&dmp.start_pose(), &dmp.goal_pose(), 2.0 * dmp.duration(), DT).unwrap();
+        let samples = dmp
+            .rollout(
+                &dmp.start_pose(),
+                &dmp.goal_pose(),
+                2.0 * dmp.duration(),
+                DT,
+            )
+            .unwrap();
         let (position_rmse, angle_rmse, last_angle) = errors_against_demo(&samples, &demo, 2);
         eprintln!(
             "{demo_name} ×2 duration vs time-scaled demo: position RMSE {:.4} mm, orientation RMSE {:.4}°, \
@@ -240,10 +280,20 @@ fn a_flat_demo_sent_far_keeps_its_bump() {
     let case = &reference.cases["goal_50mm"];
     let samples = run_case(&fit("flat_bump", Integrator::Rk4), case);
     let z0 = samples[0].position.z;
-    let peak = samples.iter().map(|s| s.position.z - z0).fold(f64::MIN, f64::max);
-    let largest_excursion = samples.iter().map(|s| (s.position - samples[0].position).norm()).fold(0.0, f64::max);
+    let peak = samples
+        .iter()
+        .map(|s| s.position.z - z0)
+        .fold(f64::MIN, f64::max);
+    let largest_excursion = samples
+        .iter()
+        .map(|s| (s.position - samples[0].position).norm())
+        .fold(0.0, f64::max);
     let theirs = read_csv(&case.rollout);
-    let their_peak = theirs.positions().iter().map(|p| p.z - z0).fold(f64::MIN, f64::max);
+    let their_peak = theirs
+        .positions()
+        .iter()
+        .map(|p| p.z - z0)
+        .fold(f64::MIN, f64::max);
     eprintln!(
         "flat_bump to +50 mm: peak {:.2} mm above the start (movement_primitives {:.2} mm), largest excursion {:.2} mm",
         peak * 1e3,

@@ -58,17 +58,22 @@ impl CartesianDmp {
         params.validate()?;
         let times = demo.times();
         if demo.len() < 2 {
-            return Err(DmpError::InvalidDemonstration("fewer than two samples".to_owned()));
+            return Err(DmpError::InvalidDemonstration(
+                "fewer than two samples".to_owned(),
+            ));
         }
         let positions = demo.positions();
         let orientations = demo.orientations();
         if positions.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
-            return Err(DmpError::InvalidDemonstration("a position is not finite".to_owned()));
+            return Err(DmpError::InvalidDemonstration(
+                "a position is not finite".to_owned(),
+            ));
         }
         let basis = Basis::new(&params);
         let weights_position = fit_position_weights(times, positions, &params, &basis)?;
         let weights_orientation = fit_orientation_weights(times, orientations, &params, &basis)?;
-        let pose = |i: usize| Isometry3::from_parts(Translation3::from(positions[i]), orientations[i]);
+        let pose =
+            |i: usize| Isometry3::from_parts(Translation3::from(positions[i]), orientations[i]);
         Ok(Self {
             duration: demo.duration(),
             start: pose(0),
@@ -118,13 +123,17 @@ impl CartesianDmp {
         duration: f64,
     ) -> Result<CartesianRollout, DmpError> {
         if !(duration > 0.0 && duration.is_finite()) {
-            return Err(DmpError::InvalidRollout(format!("duration {duration} s; expected a finite value > 0")));
+            return Err(DmpError::InvalidRollout(format!(
+                "duration {duration} s; expected a finite value > 0"
+            )));
         }
         for (name, pose) in [("start", start), ("goal", goal)] {
             let finite = pose.translation.vector.iter().all(|v| v.is_finite())
                 && pose.rotation.coords.iter().all(|v| v.is_finite());
             if !finite {
-                return Err(DmpError::InvalidRollout(format!("the {name} pose is not finite")));
+                return Err(DmpError::InvalidRollout(format!(
+                    "the {name} pose is not finite"
+                )));
             }
         }
         let p = &self.params;
@@ -150,8 +159,14 @@ impl CartesianDmp {
                 tau: duration,
             },
             time: 0.0,
-            position_state: PositionState { position: start.translation.vector, velocity: Vector3::zeros() },
-            orientation_state: OrientationState { orientation: start.rotation, angular_velocity: Vector3::zeros() },
+            position_state: PositionState {
+                position: start.translation.vector,
+                velocity: Vector3::zeros(),
+            },
+            orientation_state: OrientationState {
+                orientation: start.rotation,
+                angular_velocity: Vector3::zeros(),
+            },
         })
     }
 
@@ -166,7 +181,7 @@ impl CartesianDmp {
         dt: f64,
     ) -> Result<Vec<CartesianSample>, DmpError> {
         let mut execution = self.execute(start, goal, duration)?;
-        let times = sample_times(duration, dt)?;
+        let times = rollout_times(duration, dt)?;
         let mut samples = Vec::with_capacity(times.len());
         samples.push(execution.sample());
         for pair in times.windows(2) {
@@ -198,11 +213,19 @@ impl CartesianDmp {
     }
 }
 
-/// `0, dt, 2 dt, …, duration`: the last step shortened if `dt` does not divide the
-/// duration (a remainder below 1e-9 steps counts as none).
-fn sample_times(duration: f64, dt: f64) -> Result<Vec<f64>, DmpError> {
+/// The sample times of [`CartesianDmp::rollout`]: `0, dt, 2 dt, …, duration`, the last
+/// step shortened if `dt` does not divide the duration (a remainder below 1e-9 steps
+/// counts as none); at most [`MAX_ROLLOUT_SAMPLES`].
+pub fn rollout_times(duration: f64, dt: f64) -> Result<Vec<f64>, DmpError> {
+    if !(duration > 0.0 && duration.is_finite()) {
+        return Err(DmpError::InvalidRollout(format!(
+            "duration {duration} s; expected a finite value > 0"
+        )));
+    }
     if !(dt > 0.0 && dt.is_finite()) {
-        return Err(DmpError::InvalidRollout(format!("time step {dt} s; expected a finite value > 0")));
+        return Err(DmpError::InvalidRollout(format!(
+            "time step {dt} s; expected a finite value > 0"
+        )));
     }
     let ratio = duration / dt;
     let steps = if (ratio - ratio.round()).abs() <= 1e-9 * ratio.max(1.0) {
@@ -210,7 +233,8 @@ fn sample_times(duration: f64, dt: f64) -> Result<Vec<f64>, DmpError> {
     } else {
         ratio.ceil()
     };
-    if !(steps < MAX_ROLLOUT_SAMPLES as f64) {
+    // `steps` is finite or +∞ (duration and dt were checked).
+    if steps >= MAX_ROLLOUT_SAMPLES as f64 {
         return Err(DmpError::InvalidRollout(format!(
             "{duration} s at dt {dt} s is more than {MAX_ROLLOUT_SAMPLES} samples"
         )));
@@ -249,10 +273,24 @@ impl CartesianRollout {
     /// duration the DMP keeps converging to the goal.
     pub fn step(&mut self, h: f64) -> Result<CartesianSample, DmpError> {
         if !(h > 0.0 && h.is_finite()) {
-            return Err(DmpError::InvalidRollout(format!("time step {h} s; expected a finite value > 0")));
+            return Err(DmpError::InvalidRollout(format!(
+                "time step {h} s; expected a finite value > 0"
+            )));
         }
-        self.position.step(&self.basis, self.integrator, self.time, h, &mut self.position_state);
-        self.orientation.step(&self.basis, self.integrator, self.time, h, &mut self.orientation_state);
+        self.position.step(
+            &self.basis,
+            self.integrator,
+            self.time,
+            h,
+            &mut self.position_state,
+        );
+        self.orientation.step(
+            &self.basis,
+            self.integrator,
+            self.time,
+            h,
+            &mut self.orientation_state,
+        );
         self.time += h;
         Ok(self.sample())
     }
@@ -269,7 +307,10 @@ impl CartesianRollout {
 
     /// The goal pose.
     pub fn goal(&self) -> Isometry3<f64> {
-        Isometry3::from_parts(Translation3::from(self.position.goal), self.orientation.goal)
+        Isometry3::from_parts(
+            Translation3::from(self.position.goal),
+            self.orientation.goal,
+        )
     }
 }
 
@@ -322,7 +363,10 @@ impl From<&Isometry3<f64>> for PoseFile {
     fn from(pose: &Isometry3<f64>) -> Self {
         let v = pose.translation.vector;
         let q = pose.rotation.quaternion();
-        Self { position: [v.x, v.y, v.z], orientation_wxyz: [q.w, q.i, q.j, q.k] }
+        Self {
+            position: [v.x, v.y, v.z],
+            orientation_wxyz: [q.w, q.i, q.j, q.k],
+        }
     }
 }
 
@@ -332,9 +376,14 @@ impl PoseFile {
         let rotation = unit_quaternion_wxyz(w, x, y, z)
             .map_err(|e| SkillFileError::Invalid(format!("`{name}.orientation_wxyz`: {e}")))?;
         if !self.position.iter().all(|v| v.is_finite()) {
-            return Err(SkillFileError::Invalid(format!("`{name}.position` is not finite")));
+            return Err(SkillFileError::Invalid(format!(
+                "`{name}.position` is not finite"
+            )));
         }
-        Ok(Isometry3::from_parts(Translation3::new(self.position[0], self.position[1], self.position[2]), rotation))
+        Ok(Isometry3::from_parts(
+            Translation3::new(self.position[0], self.position[1], self.position[2]),
+            rotation,
+        ))
     }
 }
 
@@ -363,12 +412,20 @@ impl TryFrom<SkillFile> for CartesianDmp {
                 file.format, file.version
             )));
         }
-        file.params.validate().map_err(|e| SkillFileError::Invalid(e.to_string()))?;
+        file.params
+            .validate()
+            .map_err(|e| SkillFileError::Invalid(e.to_string()))?;
         if !(file.duration > 0.0 && file.duration.is_finite()) {
-            return Err(SkillFileError::Invalid(format!("duration {}; expected a finite value > 0", file.duration)));
+            return Err(SkillFileError::Invalid(format!(
+                "duration {}; expected a finite value > 0",
+                file.duration
+            )));
         }
         let n = file.params.n_weights_per_dim;
-        for (name, weights) in [("weights_position", &file.weights_position), ("weights_orientation", &file.weights_orientation)] {
+        for (name, weights) in [
+            ("weights_position", &file.weights_position),
+            ("weights_orientation", &file.weights_orientation),
+        ] {
             for (dim, row) in weights.iter().enumerate() {
                 if row.len() != n {
                     return Err(SkillFileError::Invalid(format!(
@@ -377,7 +434,9 @@ impl TryFrom<SkillFile> for CartesianDmp {
                     )));
                 }
                 if !row.iter().all(|w| w.is_finite()) {
-                    return Err(SkillFileError::Invalid(format!("`{name}[{dim}]` holds a non-finite weight")));
+                    return Err(SkillFileError::Invalid(format!(
+                        "`{name}[{dim}]` holds a non-finite weight"
+                    )));
                 }
             }
         }
@@ -397,9 +456,12 @@ impl TryFrom<SkillFile> for CartesianDmp {
 pub fn pose_from_xyz_wxyz(values: [f64; 7]) -> Result<Isometry3<f64>, DmpError> {
     let [x, y, z, qw, qx, qy, qz] = values;
     if !values.iter().all(|v| v.is_finite()) {
-        return Err(DmpError::InvalidRollout("a pose value is not finite".to_owned()));
+        return Err(DmpError::InvalidRollout(
+            "a pose value is not finite".to_owned(),
+        ));
     }
-    let rotation = unit_quaternion_wxyz(qw, qx, qy, qz).map_err(|e| DmpError::InvalidRollout(e.to_string()))?;
+    let rotation = unit_quaternion_wxyz(qw, qx, qy, qz)
+        .map_err(|e| DmpError::InvalidRollout(e.to_string()))?;
     Ok(Isometry3::from_parts(Translation3::new(x, y, z), rotation))
 }
 
@@ -416,23 +478,30 @@ mod tests {
 
     #[test]
     fn sample_times_cover_the_duration_inclusive() {
-        let times = sample_times(1.0, 0.001).unwrap();
+        let times = rollout_times(1.0, 0.001).unwrap();
         assert_eq!(times.len(), 1001);
         assert_eq!(times[1000], 1.0);
-        let uneven = sample_times(0.25, 0.1).unwrap();
+        let uneven = rollout_times(0.25, 0.1).unwrap();
         assert_eq!(uneven.len(), 4);
         assert_eq!(uneven[3], 0.25);
         assert!((uneven[2] - 0.2).abs() < 1e-15);
-        assert_eq!(sample_times(0.05, 0.1).unwrap(), vec![0.0, 0.05]);
-        assert!(sample_times(1.0, 0.0).is_err());
-        assert!(sample_times(1.0, f64::NAN).is_err());
-        assert!(sample_times(1e9, 1e-3).is_err());
+        assert_eq!(rollout_times(0.05, 0.1).unwrap(), vec![0.0, 0.05]);
+        assert!(rollout_times(1.0, 0.0).is_err());
+        assert!(rollout_times(1.0, f64::NAN).is_err());
+        assert!(rollout_times(1e9, 1e-3).is_err());
+        assert!(rollout_times(-1.0, 1e-3).is_err());
     }
 
     fn line_demo() -> Demonstration {
         let times: Vec<f64> = (0..=100).map(|k| k as f64 * 0.01).collect();
-        let positions = times.iter().map(|t| Vector3::new(t * t, 0.5 * t, -t)).collect();
-        let orientations = times.iter().map(|t| UnitQuaternion::from_euler_angles(0.5 * t, 0.0, -t)).collect();
+        let positions = times
+            .iter()
+            .map(|t| Vector3::new(t * t, 0.5 * t, -t))
+            .collect();
+        let orientations = times
+            .iter()
+            .map(|t| UnitQuaternion::from_euler_angles(0.5 * t, 0.0, -t))
+            .collect();
         Demonstration::new(times, positions, orientations).unwrap()
     }
 
@@ -442,20 +511,37 @@ mod tests {
         let json = dmp.to_json();
         assert_eq!(CartesianDmp::from_json(&json).unwrap(), dmp);
 
-        let truncated = json.replacen("\"weights_position\": [\n    [", "\"weights_position\": [\n    [1.0, ", 1);
+        let truncated = json.replacen(
+            "\"weights_position\": [\n    [",
+            "\"weights_position\": [\n    [1.0, ",
+            1,
+        );
         let error = CartesianDmp::from_json(&truncated).unwrap_err();
-        assert!(error.to_string().contains("`weights_position[0]` has 21 weights"), "{error}");
+        assert!(
+            error
+                .to_string()
+                .contains("`weights_position[0]` has 21 weights"),
+            "{error}"
+        );
 
         let broken = CartesianDmp::from_json("{\n  \"format\": 3\n}").unwrap_err();
-        assert!(matches!(broken, SkillFileError::Json { line: 2, .. }), "{broken}");
+        assert!(
+            matches!(broken, SkillFileError::Json { line: 2, .. }),
+            "{broken}"
+        );
     }
 
     #[test]
     fn step_rejects_a_bad_time_step() {
         let dmp = CartesianDmp::fit(&line_demo(), DmpParams::default()).unwrap();
-        let mut execution = dmp.execute(&dmp.start_pose(), &dmp.goal_pose(), 1.0).unwrap();
+        let mut execution = dmp
+            .execute(&dmp.start_pose(), &dmp.goal_pose(), 1.0)
+            .unwrap();
         assert!(execution.step(0.0).is_err());
         assert!(execution.step(-1.0).is_err());
-        assert!(dmp.execute(&dmp.start_pose(), &dmp.goal_pose(), 0.0).is_err());
+        assert!(
+            dmp.execute(&dmp.start_pose(), &dmp.goal_pose(), 0.0)
+                .is_err()
+        );
     }
 }

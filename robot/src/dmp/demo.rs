@@ -26,16 +26,22 @@ pub struct Demonstration {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DemoErrorKind {
     /// The text has no header line.
-    #[error("the file is empty; expected the header `t,x,y,z,qw,qx,qy,qz` and at least two samples")]
+    #[error(
+        "the file is empty; expected the header `t,x,y,z,qw,qx,qy,qz` and at least two samples"
+    )]
     Empty,
     /// The header does not start with the expected columns.
-    #[error("expected the header `t,x,y,z,qw,qx,qy,qz` (extra columns allowed after it), found `{found}`")]
+    #[error(
+        "expected the header `t,x,y,z,qw,qx,qy,qz` (extra columns allowed after it), found `{found}`"
+    )]
     Header {
         /// The header line as found.
         found: String,
     },
     /// A row has too few fields.
-    #[error("expected {expected} comma-separated numbers (t,x,y,z,qw,qx,qy,qz…), found {found} fields")]
+    #[error(
+        "expected {expected} comma-separated numbers (t,x,y,z,qw,qx,qy,qz…), found {found} fields"
+    )]
     FieldCount {
         /// Fields the header announced.
         expected: usize,
@@ -59,7 +65,9 @@ pub enum DemoErrorKind {
         previous: f64,
     },
     /// A quaternion is far from unit norm.
-    #[error("the quaternion (qw,qx,qy,qz) has norm {norm}; expected a unit quaternion (within {UNIT_NORM_TOLERANCE})")]
+    #[error(
+        "the quaternion (qw,qx,qy,qz) has norm {norm}; expected a unit quaternion (within {UNIT_NORM_TOLERANCE})"
+    )]
     Quaternion {
         /// Its norm.
         norm: f64,
@@ -71,7 +79,9 @@ pub enum DemoErrorKind {
         found: usize,
     },
     /// Columns of different lengths were given to [`Demonstration::new`].
-    #[error("{times} times, {positions} positions and {orientations} orientations: expected one of each per sample")]
+    #[error(
+        "{times} times, {positions} positions and {orientations} orientations: expected one of each per sample"
+    )]
     LengthMismatch {
         /// Number of times.
         times: usize,
@@ -104,13 +114,21 @@ impl std::error::Error for DemoError {}
 
 impl DemoError {
     fn at(line: usize, kind: DemoErrorKind) -> Self {
-        Self { line: Some(line), kind }
+        Self {
+            line: Some(line),
+            kind,
+        }
     }
 }
 
 /// A unit quaternion from (w, x, y, z), normalised if its norm is within
 /// [`UNIT_NORM_TOLERANCE`] of 1.
-pub fn unit_quaternion_wxyz(w: f64, x: f64, y: f64, z: f64) -> Result<UnitQuaternion<f64>, DemoErrorKind> {
+pub fn unit_quaternion_wxyz(
+    w: f64,
+    x: f64,
+    y: f64,
+    z: f64,
+) -> Result<UnitQuaternion<f64>, DemoErrorKind> {
     let q = Quaternion::new(w, x, y, z);
     let norm = q.norm();
     if !norm.is_finite() || (norm - 1.0).abs() > UNIT_NORM_TOLERANCE {
@@ -138,14 +156,33 @@ impl Demonstration {
         if times.len() < 2 {
             return Err(whole(DemoErrorKind::TooFewSamples { found: times.len() }));
         }
+        if let Some(&time) = times.iter().find(|t| !t.is_finite()) {
+            return Err(whole(DemoErrorKind::Number {
+                column: "t".to_owned(),
+                found: time.to_string(),
+            }));
+        }
+        if let Some(position) = positions.iter().find(|p| !p.iter().all(|v| v.is_finite())) {
+            return Err(whole(DemoErrorKind::Number {
+                column: "x,y,z".to_owned(),
+                found: format!("{position:?}"),
+            }));
+        }
         for pair in times.windows(2) {
-            if !(pair[1] > pair[0]) {
-                return Err(whole(DemoErrorKind::Time { time: pair[1], previous: pair[0] }));
+            if pair[1] <= pair[0] {
+                return Err(whole(DemoErrorKind::Time {
+                    time: pair[1],
+                    previous: pair[0],
+                }));
             }
         }
         let t0 = times[0];
         let times = times.into_iter().map(|t| t - t0).collect();
-        Ok(Self { times, positions, orientations })
+        Ok(Self {
+            times,
+            positions,
+            orientations,
+        })
     }
 
     /// Parses `t,x,y,z,qw,qx,qy,qz` CSV (a header line, then one sample per line; blank
@@ -153,11 +190,21 @@ impl Demonstration {
     pub fn from_csv(text: &str) -> Result<Self, DemoError> {
         let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim()));
         let Some((header_line, header)) = lines.by_ref().find(|(_, l)| !l.is_empty()) else {
-            return Err(DemoError { line: None, kind: DemoErrorKind::Empty });
+            return Err(DemoError {
+                line: None,
+                kind: DemoErrorKind::Empty,
+            });
         };
         let columns: Vec<&str> = header.split(',').map(str::trim).collect();
-        if columns.len() < DEMO_CSV_HEADER.len() || columns[..DEMO_CSV_HEADER.len()] != DEMO_CSV_HEADER {
-            return Err(DemoError::at(header_line, DemoErrorKind::Header { found: header.to_owned() }));
+        if columns.len() < DEMO_CSV_HEADER.len()
+            || columns[..DEMO_CSV_HEADER.len()] != DEMO_CSV_HEADER
+        {
+            return Err(DemoError::at(
+                header_line,
+                DemoErrorKind::Header {
+                    found: header.to_owned(),
+                },
+            ));
         }
         let mut times = Vec::new();
         let mut positions = Vec::new();
@@ -171,34 +218,52 @@ impl Demonstration {
             if fields.len() != columns.len() {
                 return Err(DemoError::at(
                     line,
-                    DemoErrorKind::FieldCount { expected: columns.len(), found: fields.len() },
+                    DemoErrorKind::FieldCount {
+                        expected: columns.len(),
+                        found: fields.len(),
+                    },
                 ));
             }
             let mut values = [0.0; 8];
             for (index, field) in fields.iter().enumerate() {
-                let value = field.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                    DemoError::at(
-                        line,
-                        DemoErrorKind::Number { column: columns[index].to_owned(), found: (*field).to_owned() },
-                    )
-                })?;
+                let value = field
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| {
+                        DemoError::at(
+                            line,
+                            DemoErrorKind::Number {
+                                column: columns[index].to_owned(),
+                                found: (*field).to_owned(),
+                            },
+                        )
+                    })?;
                 if let Some(slot) = values.get_mut(index) {
                     *slot = value;
                 }
             }
             let [t, x, y, z, qw, qx, qy, qz] = values;
             if let Some(&previous) = times.last()
-                && !(t > previous)
+                && t <= previous
             {
-                return Err(DemoError::at(line, DemoErrorKind::Time { time: t, previous }));
+                return Err(DemoError::at(
+                    line,
+                    DemoErrorKind::Time { time: t, previous },
+                ));
             }
             times.push(t);
             positions.push(Vector3::new(x, y, z));
-            orientations.push(unit_quaternion_wxyz(qw, qx, qy, qz).map_err(|kind| DemoError::at(line, kind))?);
+            orientations.push(
+                unit_quaternion_wxyz(qw, qx, qy, qz).map_err(|kind| DemoError::at(line, kind))?,
+            );
             last_line = line;
         }
         if times.len() < 2 {
-            return Err(DemoError::at(last_line, DemoErrorKind::TooFewSamples { found: times.len() }));
+            return Err(DemoError::at(
+                last_line,
+                DemoErrorKind::TooFewSamples { found: times.len() },
+            ));
         }
         Self::new(times, positions, orientations)
     }
@@ -257,7 +322,10 @@ mod tests {
     #[test]
     fn extra_columns_are_ignored() {
         let text = "t,x,y,z,qw,qx,qy,qz,vx\n0,0,0,0,1,0,0,0,9\n1,1,0,0,1,0,0,0,9\n";
-        assert_eq!(Demonstration::from_csv(text).unwrap().positions()[1], Vector3::new(1.0, 0.0, 0.0));
+        assert_eq!(
+            Demonstration::from_csv(text).unwrap().positions()[1],
+            Vector3::new(1.0, 0.0, 0.0)
+        );
     }
 
     fn error_of(text: &str) -> DemoError {
@@ -269,14 +337,28 @@ mod tests {
         assert_eq!(error_of("").kind, DemoErrorKind::Empty);
         let header = error_of("t,x,y,z,qx,qy,qz,qw\n");
         assert_eq!(header.line, Some(1));
-        assert!(header.to_string().contains("expected the header `t,x,y,z,qw,qx,qy,qz`"), "{header}");
+        assert!(
+            header
+                .to_string()
+                .contains("expected the header `t,x,y,z,qw,qx,qy,qz`"),
+            "{header}"
+        );
 
         let short = error_of("t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n1,0,0,1,0,0,0\n");
         assert_eq!(short.line, Some(3));
-        assert_eq!(short.kind, DemoErrorKind::FieldCount { expected: 8, found: 7 });
+        assert_eq!(
+            short.kind,
+            DemoErrorKind::FieldCount {
+                expected: 8,
+                found: 7
+            }
+        );
 
         let word = error_of("t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n1,0,abc,0,1,0,0,0\n");
-        assert_eq!(word.to_string(), "line 3: column `y`: expected a finite number, found `abc`");
+        assert_eq!(
+            word.to_string(),
+            "line 3: column `y`: expected a finite number, found `abc`"
+        );
         let nan = error_of("t,x,y,z,qw,qx,qy,qz\n0,0,0,NaN,1,0,0,0\n");
         assert_eq!(nan.line, Some(2));
 

@@ -20,7 +20,9 @@ pub(crate) struct Phase {
 impl Phase {
     /// The phase that reaches `final_phase` (in (0, 1)) at the end of the movement.
     pub(crate) fn new(final_phase: f64) -> Self {
-        Self { alpha: -final_phase.ln() }
+        Self {
+            alpha: -final_phase.ln(),
+        }
     }
 
     /// The phase at time `t` of a movement of duration `tau`.
@@ -61,7 +63,11 @@ impl Basis {
             .collect();
         // The last width cannot be derived from a next centre: reuse the previous one.
         widths.push(widths[widths.len() - 1]);
-        Self { centers, widths, phase }
+        Self {
+            centers,
+            widths,
+            phase,
+        }
     }
 
     /// Number of basis functions.
@@ -137,7 +143,9 @@ impl Basis {
             .solve(&rhs, cutoff)
             .map_err(|reason| DmpError::Regression(reason.to_owned()))?;
         if solution.iter().any(|w| !w.is_finite()) {
-            return Err(DmpError::Regression("the weights are not finite".to_owned()));
+            return Err(DmpError::Regression(
+                "the weights are not finite".to_owned(),
+            ));
         }
         Ok([0, 1, 2].map(|dim| solution.column(dim).iter().copied().collect()))
     }
@@ -190,7 +198,8 @@ mod tests {
         assert_eq!(basis.centers[0], 1.0);
         assert!((basis.centers[19] - 0.01).abs() < 1e-15);
         for i in 0..19 {
-            let at_next = (-basis.widths[i] * (basis.centers[i + 1] - basis.centers[i]).powi(2)).exp();
+            let at_next =
+                (-basis.widths[i] * (basis.centers[i + 1] - basis.centers[i]).powi(2)).exp();
             assert!((at_next - 0.8).abs() < 1e-12);
         }
         assert_eq!(basis.widths[19], basis.widths[18]);
@@ -198,9 +207,16 @@ mod tests {
 
     #[test]
     fn forcing_term_matches_the_feature_dot_product() {
-        let params = DmpParams { n_weights_per_dim: 70, ..DmpParams::default() };
+        let params = DmpParams {
+            n_weights_per_dim: 70,
+            ..DmpParams::default()
+        };
         let basis = Basis::new(&params);
-        let weights = [0, 1, 2].map(|d| (0..70).map(|i| (i as f64 * 0.37 + d as f64).sin()).collect());
+        let weights = [0, 1, 2].map(|d| {
+            (0..70)
+                .map(|i| (i as f64 * 0.37 + d as f64).sin())
+                .collect()
+        });
         let mut features = vec![0.0; 70];
         for z in [1.0, 0.5, 0.1, 0.01] {
             basis.features_into(z, &mut features);
@@ -214,8 +230,14 @@ mod tests {
 
     #[test]
     fn gradient_is_numpys() {
-        assert_eq!(unit_gradient(&[1.0, 2.0, 4.0, 7.0]), vec![1.0, 1.5, 2.5, 3.0]);
-        let g = gradient3(&[Vector3::new(0.0, 0.0, 0.0), Vector3::new(2.0, 4.0, 6.0)], &[2.0, 2.0]);
+        assert_eq!(
+            unit_gradient(&[1.0, 2.0, 4.0, 7.0]),
+            vec![1.0, 1.5, 2.5, 3.0]
+        );
+        let g = gradient3(
+            &[Vector3::new(0.0, 0.0, 0.0), Vector3::new(2.0, 4.0, 6.0)],
+            &[2.0, 2.0],
+        );
         assert_eq!(g[0], Vector3::new(1.0, 2.0, 3.0));
         assert_eq!(g[1], Vector3::new(1.0, 2.0, 3.0));
     }

@@ -35,10 +35,13 @@ mod orientation;
 mod position;
 
 pub use cartesian::{
-    CartesianDmp, CartesianRollout, CartesianSample, MAX_ROLLOUT_SAMPLES, SKILL_FORMAT, SKILL_FORMAT_VERSION, SkillFileError,
-    pose_from_xyz_wxyz, pose_to_xyz_wxyz,
+    CartesianDmp, CartesianRollout, CartesianSample, MAX_ROLLOUT_SAMPLES, SKILL_FORMAT,
+    SKILL_FORMAT_VERSION, SkillFileError, pose_from_xyz_wxyz, pose_to_xyz_wxyz, rollout_times,
 };
-pub use demo::{DEMO_CSV_HEADER, DemoError, DemoErrorKind, Demonstration, UNIT_NORM_TOLERANCE, unit_quaternion_wxyz};
+pub use demo::{
+    DEMO_CSV_HEADER, DemoError, DemoErrorKind, Demonstration, UNIT_NORM_TOLERANCE,
+    unit_quaternion_wxyz,
+};
 pub use orientation::{quaternion_exp, quaternion_log, rotation_angle_between};
 
 use serde::{Deserialize, Serialize};
@@ -117,10 +120,18 @@ impl DmpParams {
     /// Checks every parameter's range.
     pub fn validate(&self) -> Result<(), DmpError> {
         let invalid = |name: &'static str, value: f64, expected: &'static str| {
-            Err(DmpError::InvalidParameter { name, value, expected })
+            Err(DmpError::InvalidParameter {
+                name,
+                value,
+                expected,
+            })
         };
         if !(2..=MAX_WEIGHTS_PER_DIM).contains(&self.n_weights_per_dim) {
-            return invalid("n_weights_per_dim", self.n_weights_per_dim as f64, "an integer in 2..=1000");
+            return invalid(
+                "n_weights_per_dim",
+                self.n_weights_per_dim as f64,
+                "an integer in 2..=1000",
+            );
         }
         if !(self.overlap > 0.0 && self.overlap < 1.0) {
             return invalid("overlap", self.overlap, "a value in (0, 1)");

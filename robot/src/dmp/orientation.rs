@@ -10,7 +10,11 @@ use super::{DmpError, DmpParams, GoalScaling, Integrator};
 /// of the two rotations `q` and `−q` describe. Uses `atan2`, accurate near 0 and π, and is
 /// insensitive to `q`'s norm.
 pub fn quaternion_log(q: &Quaternion<f64>) -> Vector3<f64> {
-    let (w, v) = if q.w < 0.0 { (-q.w, -q.imag()) } else { (q.w, q.imag()) };
+    let (w, v) = if q.w < 0.0 {
+        (-q.w, -q.imag())
+    } else {
+        (q.w, q.imag())
+    };
     let norm = q.norm();
     let v_norm = v.norm();
     if norm == 0.0 || v_norm / norm < f64::EPSILON {
@@ -146,7 +150,8 @@ impl OrientationSystem {
             }
         };
         let error = quaternion_log((self.goal * q.conjugate()).quaternion());
-        (self.alpha_y * (self.beta_y * error - self.tau * omega - smoothing) + basis.forcing(z, &self.weights))
+        (self.alpha_y * (self.beta_y * error - self.tau * omega - smoothing)
+            + basis.forcing(z, &self.weights))
             / (self.tau * self.tau)
     }
 
@@ -171,27 +176,33 @@ impl OrientationSystem {
                 let theta2 = half * k1_theta;
                 let w2 = w0 + half * k1_omega;
                 let k2_theta = inverse_left_jacobian(&theta2) * w2;
-                let k2_omega = self.acceleration(basis, t + half, &(quaternion_exp(&theta2) * q0), &w2);
+                let k2_omega =
+                    self.acceleration(basis, t + half, &(quaternion_exp(&theta2) * q0), &w2);
 
                 let theta3 = half * k2_theta;
                 let w3 = w0 + half * k2_omega;
                 let k3_theta = inverse_left_jacobian(&theta3) * w3;
-                let k3_omega = self.acceleration(basis, t + half, &(quaternion_exp(&theta3) * q0), &w3);
+                let k3_omega =
+                    self.acceleration(basis, t + half, &(quaternion_exp(&theta3) * q0), &w3);
 
                 let theta4 = h * k3_theta;
                 let w4 = w0 + h * k3_omega;
                 let k4_theta = inverse_left_jacobian(&theta4) * w4;
-                let k4_omega = self.acceleration(basis, t + h, &(quaternion_exp(&theta4) * q0), &w4);
+                let k4_omega =
+                    self.acceleration(basis, t + h, &(quaternion_exp(&theta4) * q0), &w4);
 
                 let theta = h / 6.0 * (k1_theta + 2.0 * k2_theta + 2.0 * k3_theta + k4_theta);
-                state.angular_velocity = w0 + h / 6.0 * (k1_omega + 2.0 * k2_omega + 2.0 * k3_omega + k4_omega);
-                state.orientation = UnitQuaternion::new_normalize((quaternion_exp(&theta) * q0).into_inner());
+                state.angular_velocity =
+                    w0 + h / 6.0 * (k1_omega + 2.0 * k2_omega + 2.0 * k3_omega + k4_omega);
+                state.orientation =
+                    UnitQuaternion::new_normalize((quaternion_exp(&theta) * q0).into_inner());
             }
             Integrator::MovementPrimitives => {
                 // `dmp_step_quaternion`: ω += h ω̇(t + h, q, ω); q ← exp(h ω) q.
                 state.angular_velocity = w0 + h * self.acceleration(basis, t + h, &q0, &w0);
-                state.orientation =
-                    UnitQuaternion::new_normalize((quaternion_exp(&(h * state.angular_velocity)) * q0).into_inner());
+                state.orientation = UnitQuaternion::new_normalize(
+                    (quaternion_exp(&(h * state.angular_velocity)) * q0).into_inner(),
+                );
             }
         }
     }
@@ -212,15 +223,23 @@ mod tests {
         assert!((quaternion_log(&-q.into_inner()) - rotation).norm() < 1e-15);
         // A rotation by 1.5π about z is a rotation by 0.5π about −z.
         let long = quaternion_exp(&Vector3::new(0.0, 0.0, 1.5 * PI));
-        assert!((quaternion_log(long.quaternion()) - Vector3::new(0.0, 0.0, -0.5 * PI)).norm() < 1e-14);
-        assert_eq!(quaternion_log(UnitQuaternion::identity().quaternion()), Vector3::zeros());
+        assert!(
+            (quaternion_log(long.quaternion()) - Vector3::new(0.0, 0.0, -0.5 * PI)).norm() < 1e-14
+        );
+        assert_eq!(
+            quaternion_log(UnitQuaternion::identity().quaternion()),
+            Vector3::zeros()
+        );
         // Scale does not matter.
         assert!((quaternion_log(&(q.into_inner() * 3.0)) - rotation).norm() < 1e-15);
     }
 
     #[test]
     fn inverse_left_jacobian_inverts_the_left_jacobian() {
-        for theta in [Vector3::<f64>::new(0.2, -0.4, 0.9), Vector3::new(1e-4, 2e-4, -3e-4)] {
+        for theta in [
+            Vector3::<f64>::new(0.2, -0.4, 0.9),
+            Vector3::new(1e-4, 2e-4, -3e-4),
+        ] {
             let a = theta.norm();
             let skew = theta.cross_matrix();
             let left = Matrix3::identity()
@@ -251,13 +270,21 @@ mod tests {
         };
         let lambda = params.alpha_y / (2.0 * system.tau);
         let e0 = quaternion_log((goal * start.conjugate()).quaternion());
-        let exact = |t: f64| quaternion_exp(&((1.0 - (1.0 + lambda * t) * (-lambda * t).exp()) * e0)) * start;
-        let mut state = OrientationState { orientation: start, angular_velocity: Vector3::zeros() };
+        let exact = |t: f64| {
+            quaternion_exp(&((1.0 - (1.0 + lambda * t) * (-lambda * t).exp()) * e0)) * start
+        };
+        let mut state = OrientationState {
+            orientation: start,
+            angular_velocity: Vector3::zeros(),
+        };
         let h = 0.001;
         let mut worst: f64 = 0.0;
         for k in 0..2000 {
             system.step(&basis, Integrator::Rk4, k as f64 * h, h, &mut state);
-            worst = worst.max(rotation_angle_between(&state.orientation, &exact((k + 1) as f64 * h)));
+            worst = worst.max(rotation_angle_between(
+                &state.orientation,
+                &exact((k + 1) as f64 * h),
+            ));
             assert!((state.orientation.quaternion().norm() - 1.0).abs() < 1e-14);
         }
         // Measured 2.4e-11 rad.

@@ -66,7 +66,13 @@ pub(crate) struct PositionSystem {
 impl PositionSystem {
     /// `ÿ = (α_y (β_y (g − y) − τ ẏ − s) + f(z)) / τ²` at time `t`, `s` the smooth-scaling
     /// term when enabled.
-    fn acceleration(&self, basis: &Basis, t: f64, y: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    fn acceleration(
+        &self,
+        basis: &Basis,
+        t: f64,
+        y: &Vector3<f64>,
+        v: &Vector3<f64>,
+    ) -> Vector3<f64> {
         let z = basis.phase().at(t, self.tau);
         let smoothing = match self.scaling {
             GoalScaling::None => Vector3::zeros(),
@@ -78,7 +84,14 @@ impl PositionSystem {
     }
 
     /// Advances `state` from time `t` by `h` seconds.
-    pub(crate) fn step(&self, basis: &Basis, integrator: Integrator, t: f64, h: f64, state: &mut PositionState) {
+    pub(crate) fn step(
+        &self,
+        basis: &Basis,
+        integrator: Integrator,
+        t: f64,
+        h: f64,
+        state: &mut PositionState,
+    ) {
         // movement_primitives evaluates the stages at the step's end time instead of its
         // start (`T = [t, t + dt/2, t + dt]` with t the new time).
         let t0 = match integrator {
@@ -123,8 +136,13 @@ mod tests {
             tau: 1.0,
         };
         let lambda = params.alpha_y / 2.0;
-        let exact = |t: f64| system.goal + (system.start - system.goal) * (1.0 + lambda * t) * (-lambda * t).exp();
-        let mut state = PositionState { position: system.start, velocity: Vector3::zeros() };
+        let exact = |t: f64| {
+            system.goal + (system.start - system.goal) * (1.0 + lambda * t) * (-lambda * t).exp()
+        };
+        let mut state = PositionState {
+            position: system.start,
+            velocity: Vector3::zeros(),
+        };
         let h = 0.001;
         let mut worst: f64 = 0.0;
         for k in 0..1000 {
