@@ -109,9 +109,11 @@ def rotate_world(q, axis, angle_deg):
     return pr.concatenate_quaternions(q_axis_angle(axis, math.radians(angle_deg)), q)
 
 
-def rollout(t_demo, y_demo, start=None, goal=None, duration=None):
+def rollout(t_demo, y_demo, start=None, goal=None, duration=None, smooth_scaling=False):
     duration_demo = t_demo[-1] - t_demo[0]
-    dmp = CartesianDMP(execution_time=duration_demo, dt=DT, n_weights_per_dim=N_WEIGHTS_PER_DIM, int_dt=DT)
+    dmp = CartesianDMP(
+        execution_time=duration_demo, dt=DT, n_weights_per_dim=N_WEIGHTS_PER_DIM, int_dt=DT,
+        smooth_scaling=smooth_scaling)
     dmp.imitate(t_demo, y_demo)
     weights_pos = dmp.forcing_term_pos.weights_.copy()
     weights_rot = dmp.forcing_term_rot.weights_.copy()
@@ -147,6 +149,9 @@ def main():
             cases["new_goal"] = {"goal": np.hstack((goal[:3] + [0.05, 0.10, -0.05], rotate_world(goal[3:], [0, 0, 1], 30.0)))}
             cases["new_start"] = {"start": np.hstack((start[:3] + [-0.03, 0.02, 0.04], rotate_world(start[3:], [1, 0, 0], 15.0)))}
             cases["slow"] = {"duration": 2.0 * duration}
+        if name == "reach":
+            # The optional Pastor et al. (2009) scaling, to check that option too.
+            cases["new_goal_smooth"] = dict(cases["new_goal"], smooth_scaling=True)
         meta = {
             "generator": "robot/reference/mp_reference.py",
             "versions": {p: version(p) for p in ("movement_primitives", "numpy", "pytransform3d")},
@@ -158,16 +163,23 @@ def main():
         }
         for case, params in cases.items():
             w_pos, w_rot, t, y = rollout(t_demo, y_demo, **params)
-            meta["weights_position"] = w_pos.tolist()
-            meta["weights_orientation"] = w_rot.tolist()
+            smooth = params.get("smooth_scaling", False)
+            if not smooth:
+                meta["weights_position"] = w_pos.tolist()
+                meta["weights_orientation"] = w_rot.tolist()
             rollout_file = f"{name}.{case}.mp.csv"
             write_rollout(os.path.join(OUT_DIR, rollout_file), t, y)
             meta["cases"][case] = {
                 "start": [float(v) for v in params.get("start", start)],
                 "goal": [float(v) for v in params.get("goal", goal)],
                 "duration": float(params.get("duration", duration)),
+                "smooth_scaling": smooth,
                 "rollout": rollout_file,
             }
+            if smooth:
+                # Smooth scaling changes the target forces, hence the weights.
+                meta["cases"][case]["weights_position"] = w_pos.tolist()
+                meta["cases"][case]["weights_orientation"] = w_rot.tolist()
         with open(os.path.join(OUT_DIR, f"{name}.mp.json"), "w") as f:
             json.dump(meta, f, indent=1)
             f.write("\n")

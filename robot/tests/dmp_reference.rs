@@ -6,8 +6,8 @@
 use std::path::PathBuf;
 
 use hoi_robot::dmp::{
-    CartesianDmp, CartesianSample, Demonstration, DmpParams, Integrator, pose_from_xyz_wxyz,
-    rotation_angle_between,
+    CartesianDmp, CartesianSample, Demonstration, DmpParams, GoalScaling, Integrator,
+    pose_from_xyz_wxyz, rotation_angle_between,
 };
 use nalgebra::Isometry3;
 use serde::Deserialize;
@@ -30,7 +30,22 @@ struct Case {
     start: [f64; 7],
     goal: [f64; 7],
     duration: f64,
+    /// Fitted and rolled out with Pastor et al.'s smooth scaling.
+    smooth_scaling: bool,
+    /// The weights of that fit, where they differ from the default fit's.
+    weights_position: Option<[Vec<f64>; 3]>,
+    weights_orientation: Option<[Vec<f64>; 3]>,
     rollout: String,
+}
+
+impl Case {
+    fn scaling(&self) -> GoalScaling {
+        if self.smooth_scaling {
+            GoalScaling::Smooth
+        } else {
+            GoalScaling::None
+        }
+    }
 }
 
 #[derive(Deserialize)]
@@ -48,15 +63,17 @@ fn reference(demo: &str) -> Reference {
     serde_json::from_str(&text).expect("reference JSON parses")
 }
 
+fn fit_with(demo: &str, integrator: Integrator, scaling: GoalScaling) -> CartesianDmp {
+    let params = DmpParams {
+        integrator,
+        scaling,
+        ..DmpParams::default()
+    };
+    CartesianDmp::fit(&read_csv(&format!("{demo}.csv")), params).expect("demo fits")
+}
+
 fn fit(demo: &str, integrator: Integrator) -> CartesianDmp {
-    CartesianDmp::fit(
-        &read_csv(&format!("{demo}.csv")),
-        DmpParams {
-            integrator,
-            ..DmpParams::default()
-        },
-    )
-    .expect("demo fits")
+    fit_with(demo, integrator, GoalScaling::None)
 }
 
 fn pose(values: [f64; 7]) -> Isometry3<f64> {
@@ -111,6 +128,34 @@ fn errors_against_demo(
     ((position_sq / n).sqrt(), (angle_sq / n).sqrt(), last)
 }
 
+/// Asserts `ours` equals `theirs` to 1e-8 relative, element by element and relative to
+/// the largest weight, and prints both figures.
+fn assert_weights_equal(label: &str, ours: &[Vec<f64>; 3], theirs: &[Vec<f64>; 3]) {
+    let scale = theirs.iter().flatten().fold(0.0_f64, |m, w| m.max(w.abs()));
+    let mut worst_relative_to_scale: f64 = 0.0;
+    let mut worst_elementwise: f64 = 0.0;
+    for (our_row, their_row) in ours.iter().zip(theirs) {
+        assert_eq!(our_row.len(), their_row.len());
+        for (a, b) in our_row.iter().zip(their_row) {
+            if scale == 0.0 {
+                // No motion in these dimensions: both fits are exactly zero.
+                assert_eq!(*a, 0.0);
+                continue;
+            }
+            worst_relative_to_scale = worst_relative_to_scale.max((a - b).abs() / scale);
+            if *b != 0.0 {
+                worst_elementwise = worst_elementwise.max((a - b).abs() / b.abs());
+            }
+        }
+    }
+    eprintln!(
+        "{label} weights: max|Δw|/max|w| = {worst_relative_to_scale:.2e}, \
+         max elementwise |Δw/w| = {worst_elementwise:.2e} (max|w| = {scale:.1})"
+    );
+    assert!(worst_relative_to_scale < 1e-8);
+    assert!(worst_elementwise < 1e-8);
+}
+
 #[test]
 fn weights_equal_movement_primitives() {
     for demo in DEMOS {
@@ -118,41 +163,32 @@ fn weights_equal_movement_primitives() {
         assert_eq!(reference.n_weights_per_dim, 20);
         assert_eq!(reference.dt, DT);
         let dmp = fit(demo, Integrator::Rk4);
-        for (name, ours, theirs) in [
-            (
-                "position",
-                dmp.weights_position(),
-                &reference.weights_position,
-            ),
-            (
-                "orientation",
-                dmp.weights_orientation(),
-                &reference.weights_orientation,
-            ),
-        ] {
-            let scale = theirs.iter().flatten().fold(0.0_f64, |m, w| m.max(w.abs()));
-            let mut worst_relative_to_scale: f64 = 0.0;
-            let mut worst_elementwise: f64 = 0.0;
-            for (our_row, their_row) in ours.iter().zip(theirs) {
-                assert_eq!(our_row.len(), their_row.len());
-                for (a, b) in our_row.iter().zip(their_row) {
-                    if scale == 0.0 {
-                        // A dimension without motion: both fits are exactly zero.
-                        assert_eq!(*a, 0.0);
-                        continue;
-                    }
-                    worst_relative_to_scale = worst_relative_to_scale.max((a - b).abs() / scale);
-                    if *b != 0.0 {
-                        worst_elementwise = worst_elementwise.max((a - b).abs() / b.abs());
-                    }
-                }
+        assert_weights_equal(
+            &format!("{demo} position"),
+            dmp.weights_position(),
+            &reference.weights_position,
+        );
+        assert_weights_equal(
+            &format!("{demo} orientation"),
+            dmp.weights_orientation(),
+            &reference.weights_orientation,
+        );
+        for (case_name, case) in &reference.cases {
+            if let (Some(position), Some(orientation)) =
+                (&case.weights_position, &case.weights_orientation)
+            {
+                let dmp = fit_with(demo, Integrator::Rk4, case.scaling());
+                assert_weights_equal(
+                    &format!("{demo}.{case_name} position"),
+                    dmp.weights_position(),
+                    position,
+                );
+                assert_weights_equal(
+                    &format!("{demo}.{case_name} orientation"),
+                    dmp.weights_orientation(),
+                    orientation,
+                );
             }
-            eprintln!(
-                "{demo} {name} weights: max|Δw|/max|w| = {worst_relative_to_scale:.2e}, \
-                 max elementwise |Δw/w| = {worst_elementwise:.2e} (max|w| = {scale:.1})"
-            );
-            assert!(worst_relative_to_scale < 1e-8);
-            assert!(worst_elementwise < 1e-8);
         }
     }
 }
@@ -183,9 +219,9 @@ fn reproduction_matches_the_demonstration() {
 fn rollouts_stay_close_to_movement_primitives() {
     for demo in DEMOS {
         let reference = reference(demo);
-        let ours = fit(demo, Integrator::Rk4);
-        let quirk_for_quirk = fit(demo, Integrator::MovementPrimitives);
         for (case_name, case) in &reference.cases {
+            let ours = fit_with(demo, Integrator::Rk4, case.scaling());
+            let quirk_for_quirk = fit_with(demo, Integrator::MovementPrimitives, case.scaling());
             let theirs = read_csv(&case.rollout);
             let (position, angle) = distance_to_reference(&run_case(&ours, case), &theirs);
             let (same_position, same_angle) =
@@ -261,8 +297,8 @@ fn twice_the_duration_follows_the_time_scaled_demo() {
 fn quaternions_stay_unit_norm() {
     let mut worst: f64 = 0.0;
     for demo in DEMOS {
-        let dmp = fit(demo, Integrator::Rk4);
         for case in reference(demo).cases.values() {
+            let dmp = fit_with(demo, Integrator::Rk4, case.scaling());
             for sample in run_case(&dmp, case) {
                 worst = worst.max((sample.orientation.quaternion().norm() - 1.0).abs());
             }

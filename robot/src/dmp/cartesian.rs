@@ -15,8 +15,12 @@ pub const MAX_ROLLOUT_SAMPLES: usize = 10_000_000;
 
 /// A skill: position and orientation DMPs learned from one demonstration.
 ///
-/// Serialises (serde) to the skill-file layout of [`CartesianDmp::to_json`]; deserialising
-/// validates it.
+/// Serialises (serde) to the skill-file layout; deserialising validates it. The layout
+/// (JSON, [`SKILL_FORMAT`] version [`SKILL_FORMAT_VERSION`]):
+/// `{"format", "version", "params": DmpParams, "duration": s, "start"/"goal":
+/// {"position": [x, y, z], "orientation_wxyz": [w, x, y, z]}, "weights_position": [[…n],
+/// […n], […n]], "weights_orientation": [[…n], […n], […n]]}` with n =
+/// `params.n_weights_per_dim`; positions in m in the robot's base frame.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "SkillFile", into = "SkillFile")]
 pub struct CartesianDmp {
@@ -185,7 +189,7 @@ impl CartesianDmp {
         let mut samples = Vec::with_capacity(times.len());
         samples.push(execution.sample());
         for pair in times.windows(2) {
-            samples.push(execution.step(pair[1] - pair[0])?);
+            samples.push(execution.advance_to(pair[1])?);
         }
         Ok(samples)
     }
@@ -196,10 +200,8 @@ impl CartesianDmp {
     }
 
     /// The skill file: pretty JSON of [`CartesianDmp`]'s serde form.
-    pub fn to_json(&self) -> String {
-        // A SkillFile holds only numbers, strings and arrays: serialising cannot fail,
-        // but non-finite numbers would become `null`, which `fit` and `from_json` exclude.
-        serde_json::to_string_pretty(&SkillFile::from(self.clone())).unwrap_or_default()
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string_pretty(&SkillFile::from(self.clone()))
     }
 
     /// Reads and validates a skill file.
@@ -293,6 +295,14 @@ impl CartesianRollout {
         );
         self.time += h;
         Ok(self.sample())
+    }
+
+    /// Advances to `time` (s since the start, later than [`Self::time`]) and returns the
+    /// new sample, whose time is exactly `time` (no accumulated rounding from step sizes).
+    pub fn advance_to(&mut self, time: f64) -> Result<CartesianSample, DmpError> {
+        let sample = self.step(time - self.time)?;
+        self.time = time;
+        Ok(CartesianSample { time, ..sample })
     }
 
     /// Time since the start (s).
@@ -508,7 +518,7 @@ mod tests {
     #[test]
     fn skill_file_round_trips_and_rejects_inconsistency() {
         let dmp = CartesianDmp::fit(&line_demo(), DmpParams::default()).unwrap();
-        let json = dmp.to_json();
+        let json = dmp.to_json().unwrap();
         assert_eq!(CartesianDmp::from_json(&json).unwrap(), dmp);
 
         let truncated = json.replacen(

@@ -130,7 +130,10 @@ fn run_fit(args: &FitArgs) -> miette::Result<ExitCode> {
             args.demo.display()
         )
     })?;
-    fs::write(&args.out, dmp.to_json() + "\n")
+    let json = dmp
+        .to_json()
+        .map_err(|e| miette!("cannot serialise the skill: {e}"))?;
+    fs::write(&args.out, json + "\n")
         .into_diagnostic()
         .wrap_err_with(|| format!("cannot write {}", args.out.display()))?;
     let summary = serde_json::json!({
@@ -232,12 +235,8 @@ fn run_rollout(args: &RolloutArgs) -> miette::Result<ExitCode> {
     let write_error = |e: std::io::Error| miette!("cannot write {}: {e}", args.out.display());
     writeln!(out, "{TRAJECTORY_HEADER}").map_err(write_error)?;
     write_row(&mut out, &last).map_err(write_error)?;
-    for pair in times.windows(2) {
-        last = execution
-            .step(pair[1] - pair[0])
-            .map_err(|e| miette!("{e}"))?;
-        // The grid's last time is the duration itself; report it exactly.
-        last.time = pair[1];
+    for &time in &times[1..] {
+        last = execution.advance_to(time).map_err(|e| miette!("{e}"))?;
         write_row(&mut out, &last).map_err(write_error)?;
     }
     out.flush().map_err(write_error)?;
