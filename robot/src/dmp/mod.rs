@@ -70,7 +70,9 @@ pub enum Integrator {
     Rk4,
     /// movement_primitives 0.9.1 exactly: position RK4 whose stages evaluate the forcing
     /// term at `t + dt`, `t + 1.5 dt`, `t + 2 dt` (one step ahead), orientation
-    /// semi-implicit Euler with the forcing term at `t + dt`. For comparisons only: on
+    /// semi-implicit Euler with the forcing term at `t + dt` (movement_primitives
+    /// sub-steps its orientation at `int_dt`; this equals it for `dt = int_dt`, the
+    /// 1 ms of the references). For comparisons only: on
     /// the test demonstrations it reproduces them 50–65× less accurately (position RMSE
     /// 0.41 mm against 0.0064 mm for a 1 s reach).
     MovementPrimitives,
