@@ -78,7 +78,9 @@ impl Entry {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BlackboardError {
     /// A write whose value does not fit the entry's type.
-    #[error("blackboard entry `{key}` has type `{expected}`; cannot store {found} `{value}`: {reason}")]
+    #[error(
+        "blackboard entry `{key}` has type `{expected}`; cannot store {found} `{value}`: {reason}"
+    )]
     TypeMismatch {
         /// The key as written.
         key: String,
@@ -92,7 +94,9 @@ pub enum BlackboardError {
         reason: String,
     },
     /// Two ports of different types declared the same entry.
-    #[error("blackboard entry `{key}` was declared with type `{first}` and later with type `{second}`")]
+    #[error(
+        "blackboard entry `{key}` was declared with type `{first}` and later with type `{second}`"
+    )]
     TypeConflict {
         /// The key.
         key: String,
@@ -416,17 +420,15 @@ pub fn convert(value: &Value, ty: &PortType) -> Result<Value, String> {
 /// number; numbers keep the entry's numeric kind where that loses nothing.
 fn lock_to_previous(previous: &Value, value: Value) -> Result<Value, String> {
     match (previous, &value) {
-        (Value::Int(_) | Value::Double(_), Value::Str(s)) => {
-            crate::port::parse_double(s)
-                .map(|d| {
-                    if matches!(previous, Value::Int(_)) && d.fract() == 0.0 {
-                        Value::Int(d as i64)
-                    } else {
-                        Value::Double(d)
-                    }
-                })
-                .map_err(|_| "the entry holds a number".to_string())
-        }
+        (Value::Int(_) | Value::Double(_), Value::Str(s)) => crate::port::parse_double(s)
+            .map(|d| {
+                if matches!(previous, Value::Int(_)) && d.fract() == 0.0 {
+                    Value::Int(d as i64)
+                } else {
+                    Value::Double(d)
+                }
+            })
+            .map_err(|_| "the entry holds a number".to_string()),
         (Value::Int(_), Value::Double(d)) if d.fract() == 0.0 && d.abs() < 9.0e15 => {
             Ok(Value::Int(*d as i64))
         }
@@ -487,21 +489,36 @@ mod tests {
     #[test]
     fn typed_entries_parse_strings_and_refuse_garbage() {
         let mut bb = Blackboard::new();
-        bb.declare(ScopeId::ROOT, "n", &PortType::of::<i64>()).unwrap();
-        bb.set(ScopeId::ROOT, "n", Value::str("42"), stamp()).unwrap();
+        bb.declare(ScopeId::ROOT, "n", &PortType::of::<i64>())
+            .unwrap();
+        bb.set(ScopeId::ROOT, "n", Value::str("42"), stamp())
+            .unwrap();
         assert_eq!(bb.get(ScopeId::ROOT, "n"), Some(&Value::Int(42)));
-        assert!(bb.set(ScopeId::ROOT, "n", Value::str("many"), stamp()).is_err());
-        assert!(bb.declare(ScopeId::ROOT, "n", &PortType::of::<bool>()).is_err());
-        assert!(bb.declare(ScopeId::ROOT, "n", &PortType::of::<String>()).is_ok());
+        assert!(
+            bb.set(ScopeId::ROOT, "n", Value::str("many"), stamp())
+                .is_err()
+        );
+        assert!(
+            bb.declare(ScopeId::ROOT, "n", &PortType::of::<bool>())
+                .is_err()
+        );
+        assert!(
+            bb.declare(ScopeId::ROOT, "n", &PortType::of::<String>())
+                .is_ok()
+        );
     }
 
     #[test]
     fn untyped_numbers_lock_against_words() {
         let mut bb = Blackboard::new();
         bb.set(ScopeId::ROOT, "b", Value::Int(5), stamp()).unwrap();
-        bb.set(ScopeId::ROOT, "b", Value::Double(10.0), stamp()).unwrap();
+        bb.set(ScopeId::ROOT, "b", Value::Double(10.0), stamp())
+            .unwrap();
         assert_eq!(bb.get(ScopeId::ROOT, "b"), Some(&Value::Int(10)));
-        assert!(bb.set(ScopeId::ROOT, "b", Value::str("ten"), stamp()).is_err());
+        assert!(
+            bb.set(ScopeId::ROOT, "b", Value::str("ten"), stamp())
+                .is_err()
+        );
         assert_eq!(bb.entry(ScopeId::ROOT, "b").unwrap().sequence(), 2);
     }
 

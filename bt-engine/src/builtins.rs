@@ -31,13 +31,13 @@ pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
             .describe("Ticks children in order until one succeeds; remembers the running child"),
     )?;
     r.register(
-        NodeManifest::control("AsyncFallback", |_| Ok(Fallback::asynchronous())).describe(
-            "A Fallback that yields RUNNING after each child that failed synchronously",
-        ),
+        NodeManifest::control("AsyncFallback", |_| Ok(Fallback::asynchronous()))
+            .describe("A Fallback that yields RUNNING after each child that failed synchronously"),
     )?;
     r.register(
-        NodeManifest::control("ReactiveSequence", |_| Ok(ReactiveSequence::default()))
-            .describe("Re-ticks all children from the first every tick; fails as soon as one fails"),
+        NodeManifest::control("ReactiveSequence", |_| Ok(ReactiveSequence::default())).describe(
+            "Re-ticks all children from the first every tick; fails as soon as one fails",
+        ),
     )?;
     r.register(
         NodeManifest::control("ReactiveFallback", |_| Ok(ReactiveFallback::default())).describe(
@@ -58,10 +58,12 @@ pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
             ),
     )?;
     r.register(
-        NodeManifest::sync_action("AlwaysSuccess", |_| Ok(AlwaysSuccess)).describe("Returns SUCCESS"),
+        NodeManifest::sync_action("AlwaysSuccess", |_| Ok(AlwaysSuccess))
+            .describe("Returns SUCCESS"),
     )?;
     r.register(
-        NodeManifest::sync_action("AlwaysFailure", |_| Ok(AlwaysFailure)).describe("Returns FAILURE"),
+        NodeManifest::sync_action("AlwaysFailure", |_| Ok(AlwaysFailure))
+            .describe("Returns FAILURE"),
     )?;
     r.register(
         NodeManifest::stateful_action("TestAction", |cfg| Ok(TestAction::new(literal_id(cfg)?)))
@@ -75,9 +77,9 @@ pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
                     .description("Name under which the counters are kept"),
             )
             .port(
-                PortSpec::input::<i64>("running")
-                    .default("0")
-                    .description("Ticks that return RUNNING, the starting tick included; -1 forever"),
+                PortSpec::input::<i64>("running").default("0").description(
+                    "Ticks that return RUNNING, the starting tick included; -1 forever",
+                ),
             )
             .port(
                 PortSpec::input::<Status>("result")

@@ -224,8 +224,15 @@ mod tests {
         let f = sm.add_text("trees/x.xml", None, "<root>\n    <Sequenc/>\n</root>");
         let span = sm.span(f, 11, 19);
         let mut ds = Diagnostics::new(sm);
-        ds.push(Diagnostic::at(span, "unknown node `Sequenc`", "not registered"));
-        assert_eq!(ds.header(&ds.items[0]), "trees/x.xml:2:5: unknown node `Sequenc`");
+        ds.push(Diagnostic::at(
+            span,
+            "unknown node `Sequenc`",
+            "not registered",
+        ));
+        assert_eq!(
+            ds.header(&ds.items[0]),
+            "trees/x.xml:2:5: unknown node `Sequenc`"
+        );
         assert_eq!(ds.reports().len(), 1);
     }
 }

@@ -126,7 +126,10 @@ mod tests {
 
     #[test]
     fn globs_within_and_across_segments() {
-        assert!(path_matches("Main/**/Gripper*", "Main/Sequence[0]/Fallback[1]/Gripper[2]"));
+        assert!(path_matches(
+            "Main/**/Gripper*",
+            "Main/Sequence[0]/Fallback[1]/Gripper[2]"
+        ));
         assert!(path_matches("Main/**", "Main/Sequence[0]"));
         assert!(path_matches("Main/*/pour", "Main/Sequence[0]/pour"));
         assert!(!path_matches("Main/*/pour", "Main/Sequence[0]/x/pour"));

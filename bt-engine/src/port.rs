@@ -60,7 +60,9 @@ pub fn parse_bool(s: &str) -> Result<bool, String> {
     match s.trim() {
         "true" | "TRUE" | "True" | "1" => Ok(true),
         "false" | "FALSE" | "False" | "0" => Ok(false),
-        other => Err(format!("`{other}` is not a boolean (expected true or false)")),
+        other => Err(format!(
+            "`{other}` is not a boolean (expected true or false)"
+        )),
     }
 }
 
@@ -390,10 +392,13 @@ pub fn check_port_name(name: &str) -> Result<(), String> {
     if name.starts_with(|c: char| c.is_ascii_digit()) {
         return Err(format!("port name `{name}` must not start with a digit"));
     }
-    if let Some(c) = name.chars().find(|c| {
-        c.is_whitespace() || c.is_control() || "<>&\"'/\\:*?|.".contains(*c)
-    }) {
-        return Err(format!("port name `{name}` contains the forbidden character {c:?}"));
+    if let Some(c) = name
+        .chars()
+        .find(|c| c.is_whitespace() || c.is_control() || "<>&\"'/\\:*?|.".contains(*c))
+    {
+        return Err(format!(
+            "port name `{name}` contains the forbidden character {c:?}"
+        ));
     }
     if RESERVED_ATTRIBUTES.contains(&name) {
         return Err(format!("`{name}` is a reserved attribute, not a port name"));

@@ -417,7 +417,10 @@ mod tests {
             Err(RegistryError::Duplicate("AlwaysSuccess".into()))
         );
         let bad = NodeManifest::sync_action("My Node", |_| Ok(AlwaysSuccess));
-        assert!(matches!(r.register(bad), Err(RegistryError::InvalidName { .. })));
+        assert!(matches!(
+            r.register(bad),
+            Err(RegistryError::InvalidName { .. })
+        ));
         let bad_port = NodeManifest::sync_action("Mine", |_| Ok(AlwaysSuccess))
             .port(PortSpec::input::<i64>("n").default("three"));
         assert!(matches!(

@@ -26,10 +26,7 @@ pub(crate) fn swap(tree: &mut Tree, pending: Pending) {
     let old_infos = tree.env.infos.clone();
     let mut old_slots = std::mem::take(&mut tree.slots);
 
-    let by_path: HashMap<&str, u32> = new_infos
-        .iter()
-        .map(|i| (i.path.as_str(), i.uid))
-        .collect();
+    let by_path: HashMap<&str, u32> = new_infos.iter().map(|i| (i.path.as_str(), i.uid)).collect();
 
     // Running subtrees that survive unchanged (outermost first).
     let mut kept: Vec<(usize, usize)> = Vec::new();
@@ -67,7 +64,10 @@ pub(crate) fn swap(tree: &mut Tree, pending: Pending) {
     for &(ou, nu) in &kept {
         let size = old_slots[ou].size as usize;
         for k in 0..size {
-            std::mem::swap(&mut old_slots[ou + k].behavior, &mut new_slots[nu + k].behavior);
+            std::mem::swap(
+                &mut old_slots[ou + k].behavior,
+                &mut new_slots[nu + k].behavior,
+            );
             new_slots[nu + k].status = old_slots[ou + k].status;
             if let Some(s) = tree.env.stats.get(ou + k) {
                 stats[nu + k] = *s;
@@ -141,13 +141,7 @@ pub(crate) fn swap(tree: &mut Tree, pending: Pending) {
     }
 }
 
-fn halt_unkept(
-    slots: &mut [Slot],
-    u: usize,
-    kept: &[usize],
-    above_kept: &[bool],
-    tree: &mut Tree,
-) {
+fn halt_unkept(slots: &mut [Slot], u: usize, kept: &[usize], above_kept: &[bool], tree: &mut Tree) {
     if slots.get(u).map(|s| s.status) != Some(Status::Running) || kept.contains(&u) {
         return;
     }

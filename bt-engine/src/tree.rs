@@ -12,9 +12,7 @@ use crate::blackboard::{Blackboard, Entry, ScopeId, WriteStamp};
 use crate::clock::{Clock, SimClock};
 use crate::def::TreeSet;
 use crate::diagnostic::Diagnostics;
-use crate::event::{
-    EntrySnapshot, Event, EventSink, LogLevel, NodeInfo, NodeStats, TreeSnapshot,
-};
+use crate::event::{EntrySnapshot, Event, EventSink, LogLevel, NodeInfo, NodeStats, TreeSnapshot};
 use crate::hooks::{BreakHandler, Hook, HookAction, HookId, NodeSelector, Resume, path_matches};
 use crate::node::{Behavior, NodeError, NodeResult};
 use crate::port::{PortSpec, PortValue};
@@ -90,7 +88,9 @@ impl Env {
             return;
         }
         let infos = self.infos.clone();
-        let path = uid.and_then(|u| infos.get(u as usize)).map(|i| i.path.as_str());
+        let path = uid
+            .and_then(|u| infos.get(u as usize))
+            .map(|i| i.path.as_str());
         let ev = Event::Log {
             tick: self.tick,
             time: self.now(),
@@ -110,7 +110,9 @@ impl Env {
         };
         let Some(value) = entry.value() else { return };
         let infos = self.infos.clone();
-        let writer = writer.and_then(|u| infos.get(u as usize)).map(|i| i.path.as_str());
+        let writer = writer
+            .and_then(|u| infos.get(u as usize))
+            .map(|i| i.path.as_str());
         let ev = Event::Blackboard {
             tick: self.tick,
             time: self.clock.now(),
@@ -308,7 +310,11 @@ fn tick_behavior(b: &mut Behavior, ctx: &mut Ctx<'_>) -> NodeResult {
 }
 
 fn run_pre_hooks(env: &mut Env, uid: u32) -> Option<Status> {
-    let idx: Vec<usize> = env.hooks_by_uid.get(uid as usize).cloned().unwrap_or_default();
+    let idx: Vec<usize> = env
+        .hooks_by_uid
+        .get(uid as usize)
+        .cloned()
+        .unwrap_or_default();
     let infos = env.infos.clone();
     let info = infos.get(uid as usize)?;
     let mut forced = None;
@@ -363,7 +369,11 @@ fn run_pre_hooks(env: &mut Env, uid: u32) -> Option<Status> {
 }
 
 fn run_post_hooks(env: &mut Env, uid: u32, status: Status) -> Status {
-    let idx: Vec<usize> = env.hooks_by_uid.get(uid as usize).cloned().unwrap_or_default();
+    let idx: Vec<usize> = env
+        .hooks_by_uid
+        .get(uid as usize)
+        .cloned()
+        .unwrap_or_default();
     let infos = env.infos.clone();
     let Some(info) = infos.get(uid as usize) else {
         return status;
@@ -429,8 +439,11 @@ pub(crate) fn halt_slot(slots: &mut [Slot], env: &mut Env) {
         }));
         if let Err(p) = r {
             let msg = panic_message(p.as_ref());
-            ctx.env
-                .log(LogLevel::Error, &format!("node panicked while halting: {msg}"), Some(uid));
+            ctx.env.log(
+                LogLevel::Error,
+                &format!("node panicked while halting: {msg}"),
+                Some(uid),
+            );
         }
         // Whatever a control's halt did, its children end up halted and reset.
         ctx.reset_children();
@@ -901,9 +914,7 @@ impl Tree {
                 Ok(s) => s,
                 Err(e) => return Err(self.to_tick_error(e)),
             };
-            while mode != TickMode::ExactlyOnce
-                && status == Status::Running
-                && self.env.take_wake()
+            while mode != TickMode::ExactlyOnce && status == Status::Running && self.env.take_wake()
             {
                 rounds += 1;
                 if rounds > WHILE_RUNNING_LIMIT {
@@ -1003,10 +1014,7 @@ impl Tree {
             writer: None,
             time: self.env.now(),
         };
-        let (scope, k) = self
-            .env
-            .blackboard
-            .set(ScopeId::ROOT, key, value, stamp)?;
+        let (scope, k) = self.env.blackboard.set(ScopeId::ROOT, key, value, stamp)?;
         self.env.emit_blackboard(scope, &k, None);
         Ok(())
     }
@@ -1150,8 +1158,7 @@ impl Tree {
     /// is kept; every RUNNING node whose definition and path are unchanged keeps running;
     /// removed or changed RUNNING nodes are halted. On error the current tree is untouched.
     pub fn replace(&mut self, set: TreeSet) -> Result<(), Diagnostics> {
-        let layout =
-            crate::build::build_layout(&self.registry, &set, None, &self.env.resources)?;
+        let layout = crate::build::build_layout(&self.registry, &set, None, &self.env.resources)?;
         let mut scratch = self.env.blackboard.clone();
         if let Err(items) = crate::build::install(&layout, &mut scratch) {
             return Err(Diagnostics {

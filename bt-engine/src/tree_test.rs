@@ -221,11 +221,7 @@ fn matches_expected(expected: &serde_yaml::Value, actual: &Value) -> bool {
     }
 }
 
-fn load(
-    file_name: &str,
-    dir: Option<&Path>,
-    case: &Case,
-) -> Result<crate::def::TreeSet, String> {
+fn load(file_name: &str, dir: Option<&Path>, case: &Case) -> Result<crate::def::TreeSet, String> {
     match (&case.xml, &case.yaml, &case.file) {
         (Some(x), None, None) => {
             let label = format!("{file_name}#{}", case.name);
@@ -242,7 +238,12 @@ fn load(
     }
 }
 
-fn run_case(file_name: &str, dir: Option<&Path>, case: &Case, registry: &Arc<Registry>) -> Vec<String> {
+fn run_case(
+    file_name: &str,
+    dir: Option<&Path>,
+    case: &Case,
+    registry: &Arc<Registry>,
+) -> Vec<String> {
     let mut failures = Vec::new();
     if case.substitute.is_some() {
         failures.push("`substitute:` is not supported yet".to_string());
@@ -298,7 +299,9 @@ fn run_case(file_name: &str, dir: Option<&Path>, case: &Case, registry: &Arc<Reg
             if ms.is_finite() && ms >= 0.0 {
                 clock.advance(Duration::from_secs_f64(ms / 1000.0));
             } else {
-                failures.push(format!("step {n}: advance_ms must be a non-negative number"));
+                failures.push(format!(
+                    "step {n}: advance_ms must be a non-negative number"
+                ));
             }
         }
         let (status, error) = match step.mode {
@@ -425,7 +428,11 @@ cases:
     #[test]
     fn broken_files_and_unknown_fields_fail() {
         assert!(run("cases: [").error.is_some());
-        assert!(run("cases:\n  - name: x\n    xml: a\n    tickz: []\n").error.is_some());
+        assert!(
+            run("cases:\n  - name: x\n    xml: a\n    tickz: []\n")
+                .error
+                .is_some()
+        );
     }
 
     #[test]

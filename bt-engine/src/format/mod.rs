@@ -23,9 +23,7 @@ pub fn load_file(path: &Path) -> Result<TreeSet, Diagnostics> {
 pub fn load_text(name: &str, dir: Option<&Path>, text: &str) -> Result<TreeSet, Diagnostics> {
     let mut set = TreeSet::default();
     let mut diags = Vec::new();
-    let file = set
-        .sources
-        .add_text(name, dir.map(Path::to_path_buf), text);
+    let file = set.sources.add_text(name, dir.map(Path::to_path_buf), text);
     let mut seen = HashSet::new();
     parse_and_follow(file, &mut set, &mut diags, &mut seen);
     finish(set, diags)
@@ -59,7 +57,10 @@ fn load_recursive(
             diags.push(
                 Diagnostic::at(
                     span,
-                    format!("`{}` is included more than once or recursively", path.display()),
+                    format!(
+                        "`{}` is included more than once or recursively",
+                        path.display()
+                    ),
                     "included again here",
                 )
                 .with_help("each file may be included once; remove this <include>"),

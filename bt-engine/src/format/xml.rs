@@ -90,7 +90,9 @@ pub fn parse(text: &str, file: FileId, sources: &SourceMap) -> Result<TreeDef, V
     if let Some(fmt) = &def.format {
         if fmt != "4" {
             let a = root.attributes().find(|a| a.name() == "BTCPP_format");
-            let span = a.map(|a| cx.span(a.range_value())).unwrap_or(cx.elem_span(root));
+            let span = a
+                .map(|a| cx.span(a.range_value()))
+                .unwrap_or(cx.elem_span(root));
             cx.diags.push(
                 Diagnostic::at(
                     span,
@@ -118,7 +120,11 @@ pub fn parse(text: &str, file: FileId, sources: &SourceMap) -> Result<TreeDef, V
                 models_seen += 1;
                 if models_seen > 1 {
                     let span = cx.elem_span(child);
-                    cx.error(span, "only one <TreeNodesModel> is allowed per file", "second model");
+                    cx.error(
+                        span,
+                        "only one <TreeNodesModel> is allowed per file",
+                        "second model",
+                    );
                 }
                 parse_models(&mut cx, child, &mut def.models);
             }
@@ -276,12 +282,19 @@ fn parse_models(cx: &mut Ctx, n: Node, out: &mut Vec<ModelDef>) {
                 format!("unexpected element <{tag}> in <TreeNodesModel>"),
                 "not a model entry",
             )
-            .suggest(tag, ["Action", "Condition", "Control", "Decorator", "SubTree"]);
+            .suggest(
+                tag,
+                ["Action", "Condition", "Control", "Decorator", "SubTree"],
+            );
             cx.diags.push(d);
             continue;
         };
         let Some(id) = m.attribute("ID") else {
-            cx.error(span, format!("<{tag}> in <TreeNodesModel> needs an `ID`"), "no ID");
+            cx.error(
+                span,
+                format!("<{tag}> in <TreeNodesModel> needs an `ID`"),
+                "no ID",
+            );
             continue;
         };
         let mut ports = Vec::new();

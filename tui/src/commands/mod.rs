@@ -4,6 +4,7 @@ pub mod bench;
 pub mod eval;
 pub mod fluency;
 pub mod run;
+pub mod skill;
 pub mod test;
 pub mod validate;
 
@@ -12,7 +13,6 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use crate::app::App;
-
 
 /// `hoi-bt`: author, run, inspect and test behavior trees that read human intention.
 #[derive(Debug, Parser)]
@@ -38,6 +38,8 @@ pub enum Command {
     Eval(eval::Args),
     /// Fluency metrics of an activity log: H-IDLE, R-IDLE, C-ACT and F-DEL.
     Fluency(fluency::Args),
+    /// Learn DMP skills from one demonstration and roll them out (`fit`, `rollout`).
+    Skill(skill::Args),
 }
 
 impl Command {
@@ -50,6 +52,7 @@ impl Command {
             Command::Bench(a) => bench::run(a, app),
             Command::Eval(args) => eval::run(args),
             Command::Fluency(args) => fluency::run(args),
+            Command::Skill(args) => skill::run(args),
         }
     }
 }

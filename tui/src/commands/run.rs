@@ -71,7 +71,9 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
         ));
     }
     if !(args.tick_ms.is_finite() && args.tick_ms > 0.0) {
-        return Err(miette::miette!("--tick-ms must be a positive number of milliseconds"));
+        return Err(miette::miette!(
+            "--tick-ms must be a positive number of milliseconds"
+        ));
     }
     if let Some(s) = args.seconds {
         if !(s.is_finite() && s >= 0.0) {
@@ -109,7 +111,9 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
     let trace_to_stdout = args.trace.as_deref() == Some(std::path::Path::new("-"));
     match &args.trace {
         Some(_) if trace_to_stdout => {
-            tree.add_sink(Box::new(TraceWriter::new(BufWriter::new(std::io::stdout()))));
+            tree.add_sink(Box::new(TraceWriter::new(
+                BufWriter::new(std::io::stdout()),
+            )));
         }
         Some(p) => {
             let f = std::fs::File::create(p).map_err(|e| {
