@@ -216,7 +216,7 @@ impl Blackboard {
             let parent = s.spec.parent?;
             if let Some(outer) = s.spec.remap.get(&k) {
                 k = outer.clone();
-            } else if !(s.spec.autoremap && !is_private(&k)) {
+            } else if !s.spec.autoremap || is_private(&k) {
                 return None;
             }
             id = parent;

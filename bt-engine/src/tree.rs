@@ -869,8 +869,8 @@ impl Tree {
 
     /// Ticks the root once in `mode`. Applies a pending [`Tree::replace`] first.
     pub fn tick(&mut self, mode: TickMode) -> Result<Status, TickError> {
-        self.apply_pending();
         self.env.tick += 1;
+        self.apply_pending();
         let result = self.tick_root(mode);
         let status = match &result {
             Ok(s) => s.as_str(),

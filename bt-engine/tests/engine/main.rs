@@ -1,0 +1,9 @@
+//! Behaviour of the engine as a whole: hooks, caught panics, hot reload, traces, halt order.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod halt_order;
+mod hooks;
+mod panics;
+mod reload;
+mod support;
+mod trace;
