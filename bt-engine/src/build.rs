@@ -208,6 +208,9 @@ fn check_node(
             }
         }
     }
+    if let Some(check) = m.check {
+        diags.extend(check(def));
+    }
     if m.kind == NodeKind::SubTree {
         check_subtree(idx, def, diags);
         return;

@@ -91,6 +91,10 @@ pub fn blackboard_key<'a>(port: &'a str, v: &'a str) -> Option<&'a str> {
 
 type BuildFn = dyn Fn(&NodeConfig) -> Result<Behavior, String> + Send + Sync;
 
+/// A node-specific load-time check (child counts that depend on ports, thresholds that
+/// cannot be met, …): returns the problems found in one use of the node.
+pub type CheckFn = fn(&NodeDef) -> Vec<crate::diagnostic::Diagnostic>;
+
 /// Everything the registry knows about one node type.
 #[derive(Clone)]
 pub struct NodeManifest {
@@ -108,6 +112,8 @@ pub struct NodeManifest {
     pub resources: Vec<ResourceRequirement>,
     /// Whether it is one of the engine's built-ins.
     pub builtin: bool,
+    /// Extra load-time checks of one use of the node.
+    pub check: Option<CheckFn>,
     pub(crate) build: Arc<BuildFn>,
 }
 
@@ -132,6 +138,7 @@ impl NodeManifest {
             description: String::new(),
             resources: Vec::new(),
             builtin: false,
+            check: None,
             build,
         }
     }
@@ -241,6 +248,12 @@ impl NodeManifest {
     /// Sets the description.
     pub fn describe(mut self, text: impl Into<String>) -> Self {
         self.description = text.into();
+        self
+    }
+
+    /// Adds a load-time check run on every use of the node.
+    pub fn with_check(mut self, check: CheckFn) -> Self {
+        self.check = Some(check);
         self
     }
 
