@@ -753,6 +753,8 @@ pub struct Tree {
     pub(crate) registry: Arc<Registry>,
     pub(crate) set: TreeSet,
     pub(crate) main: String,
+    /// The main tree the caller asked for (kept for hot reloads), if not the file's own.
+    pub(crate) main_override: Option<String>,
     pub(crate) pending: Option<Box<Pending>>,
 }
 
@@ -832,6 +834,7 @@ impl TreeBuilder {
             });
         }
         let main = layout.main.clone();
+        let main_override = self.main_tree;
         let n = layout.infos.len();
         let mut env = Env {
             blackboard,
@@ -856,6 +859,7 @@ impl TreeBuilder {
             registry: self.registry,
             set,
             main,
+            main_override,
             pending: None,
         })
     }
