@@ -1162,7 +1162,12 @@ impl Tree {
     /// is kept; every RUNNING node whose definition and path are unchanged keeps running;
     /// removed or changed RUNNING nodes are halted. On error the current tree is untouched.
     pub fn replace(&mut self, set: TreeSet) -> Result<(), Diagnostics> {
-        let layout = crate::build::build_layout(&self.registry, &set, None, &self.env.resources)?;
+        let layout = crate::build::build_layout(
+            &self.registry,
+            &set,
+            self.main_override.as_deref(),
+            &self.env.resources,
+        )?;
         let mut scratch = self.env.blackboard.clone();
         if let Err(items) = crate::build::install(&layout, &mut scratch) {
             return Err(Diagnostics {
