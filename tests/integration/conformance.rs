@@ -14,13 +14,13 @@ use bt_engine::tree_test::{TreeTestReport, run_file};
 /// slip that swallows entries, an accidental deletion) fails the suite. Raise a number when
 /// adding cases; a new file must be listed here.
 const MIN_CASES: &[(&str, usize)] = &[
-    ("async.yaml", 16),
-    ("decorators.yaml", 22),
+    ("async.yaml", 18),
+    ("decorators.yaml", 24),
     ("fallback.yaml", 10),
     ("load_errors.yaml", 27),
-    ("reactive.yaml", 18),
+    ("reactive.yaml", 19),
     ("sequence.yaml", 13),
-    ("subtree.yaml", 24),
+    ("subtree.yaml", 25),
     ("test_nodes.yaml", 14),
 ];
 

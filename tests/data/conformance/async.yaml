@@ -295,3 +295,40 @@ cases:
       - mode: while_running
         expect_status: FAILURE
         expect_counters: { a_ticks: 1, b_ticks: 2, c_ticks: 1 }
+
+  - name: wake_up_left_pending_by_exactly_once_makes_the_next_once_step_retick
+    # include/behaviortree_cpp/utils/wakeup_signal.hpp: emitSignal() sets ready_, only
+    # waitFor() clears it, and tickRoot(EXACTLY_ONCE) never calls waitFor. So the yield of step
+    # 1 is still pending in step 2: tickOnce() ticks (Repeat done, b starts RUNNING), sees the
+    # stale signal, and ticks once more (b_ticks 2).
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Sequence>
+          <Repeat num_cycles="2"><TestAction id="a"/></Repeat>
+          <TestAction id="b" running="-1"/>
+        </Sequence>
+      </BehaviorTree></root>
+    ticks:
+      - mode: exactly_once
+        expect_status: RUNNING
+        expect_counters: { a_ticks: 1, b_ticks: 0 }
+      - expect_status: RUNNING
+        expect_counters: { a_ticks: 2, b_ticks: 2 }
+      - expect_status: RUNNING
+        expect_counters: { b_ticks: 3 }
+
+  - name: wake_up_is_consumed_by_a_once_step
+    # The same tree ticked with tickOnce() from the start: the yield is consumed by the inner
+    # waitFor(0) loop, so the next step ticks exactly once.
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Sequence>
+          <Repeat num_cycles="2"><TestAction id="a"/></Repeat>
+          <TestAction id="b" running="-1"/>
+        </Sequence>
+      </BehaviorTree></root>
+    ticks:
+      - expect_status: RUNNING
+        expect_counters: { a_ticks: 2, b_ticks: 1 }
+      - expect_status: RUNNING
+        expect_counters: { b_ticks: 2 }

@@ -321,3 +321,45 @@ cases:
         expect_status: RUNNING
       - mode: exactly_once
         expect_status: SUCCESS
+
+  - name: repeat_under_reactive_sequence_once_mode_rechecks_the_condition_each_cycle
+    # tickOnce() re-ticks the ROOT on a wake-up, so the reactive condition runs once per cycle.
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <ReactiveSequence>
+          <TestCondition id="c" value="{go}"/>
+          <Repeat num_cycles="3"><TestAction id="a"/></Repeat>
+        </ReactiveSequence>
+      </BehaviorTree></root>
+    setup: { go: true }
+    ticks:
+      - expect_status: SUCCESS
+        expect_counters: { c_ticks: 3, a_ticks: 3 }
+
+  - name: repeat_under_reactive_sequence_exactly_once_interrupted_between_cycles
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <ReactiveSequence>
+          <TestCondition id="c" value="{go}"/>
+          <Repeat num_cycles="3"><TestAction id="a"/></Repeat>
+        </ReactiveSequence>
+      </BehaviorTree></root>
+    setup: { go: true }
+    ticks:
+      - mode: exactly_once
+        expect_status: RUNNING
+        expect_counters: { c_ticks: 1, a_ticks: 1 }
+      - set: { go: false }
+        mode: exactly_once
+        expect_status: FAILURE
+        expect_counters: { c_ticks: 2, a_ticks: 1 }
+      # The halt reset the Repeat's counter: three more cycles are needed.
+      - set: { go: true }
+        mode: exactly_once
+        expect_status: RUNNING
+        expect_counters: { a_ticks: 2 }
+      - mode: exactly_once
+        expect_status: RUNNING
+      - mode: exactly_once
+        expect_status: SUCCESS
+        expect_counters: { c_ticks: 5, a_ticks: 4 }

@@ -347,3 +347,28 @@ cases:
         expect_counters: { a_starts: 2, b_ticks: 1, b_halts: 1 }
       - expect_status: RUNNING
         expect_counters: { a_ticks: 3, a_starts: 2, b_starts: 2, b_halts: 1 }
+
+  - name: reactive_fallback_halt_propagates_through_a_running_sequence
+    # resetChildren -> haltNode on the RUNNING Sequence -> SequenceNode::halt -> resetChildren
+    # halts its RUNNING grandchild; the Sequence's index is reset, so `a` runs again later.
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <ReactiveFallback>
+          <TestCondition id="done" value="{done}"/>
+          <Sequence>
+            <TestAction id="a"/>
+            <TestAction id="b" running="-1"/>
+          </Sequence>
+        </ReactiveFallback>
+      </BehaviorTree></root>
+    setup: { done: false }
+    ticks:
+      - expect_status: RUNNING
+      - expect_status: RUNNING
+        expect_counters: { a_ticks: 1, b_ticks: 2 }
+      - set: { done: true }
+        expect_status: SUCCESS
+        expect_counters: { b_halts: 1, a_halts: 0, a_ticks: 1 }
+      - set: { done: false }
+        expect_status: RUNNING
+        expect_counters: { a_ticks: 2, b_starts: 2 }
