@@ -15,12 +15,12 @@ use bt_engine::tree_test::{TreeTestReport, run_file};
 /// adding cases; a new file must be listed here.
 const MIN_CASES: &[(&str, usize)] = &[
     ("async.yaml", 18),
-    ("decorators.yaml", 24),
+    ("decorators.yaml", 26),
     ("fallback.yaml", 10),
-    ("load_errors.yaml", 27),
-    ("reactive.yaml", 19),
+    ("load_errors.yaml", 32),
+    ("reactive.yaml", 20),
     ("sequence.yaml", 13),
-    ("subtree.yaml", 25),
+    ("subtree.yaml", 31),
     ("test_nodes.yaml", 14),
 ];
 

@@ -101,7 +101,8 @@ cases:
 
   # --- load_errors.yaml --------------------------------------------------------------------
   - name: reactive_sequence_with_two_async_sequences_is_a_load_error
-    # tests/gtest_reactive.cpp Reactive.TwoAsyncNodesInReactiveSequence:
+    # src/xml_parsing.cpp VerifyXML (ReactiveSequence branch): "A ReactiveSequence cannot have
+    # more than one async child." — tests/gtest_reactive.cpp Reactive.TwoAsyncNodesInReactiveSequence:
     #   EXPECT_ANY_THROW(auto tree = factory.createTreeFromText(reactive_xml_text));
     # (bt-semantics.md 1.1.1: "ReactiveSequence may not have more than one AsyncSequence
     # child"). hoi-bt loads the tree.

@@ -363,3 +363,34 @@ cases:
       - mode: exactly_once
         expect_status: SUCCESS
         expect_counters: { c_ticks: 5, a_ticks: 4 }
+
+  - name: repeat_rereads_num_cycles_on_every_tick
+    # RepeatNode::tick calls getInput(NUM_CYCLES, num_cycles_) on every tick: after one cycle,
+    # num_cycles 1 makes do_loop false, so Repeat succeeds without ticking the child again.
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Repeat num_cycles="{n}"><TestAction id="a"/></Repeat>
+      </BehaviorTree></root>
+    setup: { n: 3 }
+    ticks:
+      - mode: exactly_once
+        expect_status: RUNNING
+        expect_counters: { a_ticks: 1 }
+      - set: { n: 1 }
+        mode: exactly_once
+        expect_status: SUCCESS
+        expect_counters: { a_ticks: 1 }
+
+  - name: repeat_forever_stops_on_child_failure
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Repeat num_cycles="-1"><TestAction id="a" result="{r}"/></Repeat>
+      </BehaviorTree></root>
+    setup: { r: SUCCESS }
+    ticks:
+      - mode: exactly_once
+        expect_status: RUNNING
+      - set: { r: FAILURE }
+        mode: exactly_once
+        expect_status: FAILURE
+        expect_counters: { a_ticks: 2 }

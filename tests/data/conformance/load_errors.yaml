@@ -200,3 +200,45 @@ cases:
     xml: |
       <root BTCPP_format="4"><BehaviorTree ID="Main"><Action id="a"/></BehaviorTree></root>
     expect_load_error: true
+
+  - name: tree_id_uses_a_registered_node_name
+    # VerifyXML: "The attribute [ID] of tag <BehaviorTree> must not use the name of a
+    # registered Node" (and the same for <SubTree ID>).
+    xml: |
+      <root BTCPP_format="4" main_tree_to_execute="Main">
+        <BehaviorTree ID="Main"><SubTree ID="Inverter"/></BehaviorTree>
+        <BehaviorTree ID="Inverter"><AlwaysSuccess/></BehaviorTree>
+      </root>
+    expect_load_error: true
+
+  - name: subtree_without_an_id
+    # VerifyXML: "The tag <SubTree> must have the attribute [ID]".
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main"><SubTree/></BehaviorTree></root>
+    expect_load_error: true
+
+  - name: two_tree_nodes_models
+    # VerifyXML: "Only a single node <TreeNodesModel> is supported".
+    xml: |
+      <root BTCPP_format="4">
+        <TreeNodesModel><SubTree ID="Sub"/></TreeNodesModel>
+        <TreeNodesModel><SubTree ID="Other"/></TreeNodesModel>
+        <BehaviorTree ID="Main"><AlwaysSuccess/></BehaviorTree>
+      </root>
+    expect_load_error: true
+
+  - name: two_trees_without_ids
+    # VerifyXML: "The tag <BehaviorTree> must have the attribute [ID]" when there are several.
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree><AlwaysSuccess/></BehaviorTree>
+        <BehaviorTree><AlwaysFailure/></BehaviorTree>
+      </root>
+    expect_load_error: true
+
+  - name: missing_btcpp_format_is_only_a_warning
+    # loadDocImpl: a missing BTCPP_format prints a warning; the tree loads.
+    xml: |
+      <root><BehaviorTree ID="Main"><AlwaysSuccess/></BehaviorTree></root>
+    ticks:
+      - expect_status: SUCCESS

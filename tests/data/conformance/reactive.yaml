@@ -372,3 +372,17 @@ cases:
       - set: { done: false }
         expect_status: RUNNING
         expect_counters: { a_ticks: 2, b_starts: 2 }
+
+  - name: reactive_sequence_running_first_child_blocks_later_children
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <ReactiveSequence>
+          <TestAction id="a" running="1"/>
+          <TestCondition id="c" value="false"/>
+        </ReactiveSequence>
+      </BehaviorTree></root>
+    ticks:
+      - expect_status: RUNNING
+        expect_counters: { a_ticks: 1, c_ticks: 0 }
+      - expect_status: FAILURE
+        expect_counters: { a_ticks: 2, c_ticks: 1, a_halts: 0 }

@@ -348,6 +348,79 @@ cases:
       - expect_status: SUCCESS
         expect_counters: { a_ticks: 2, b_ticks: 2 }
 
+  - name: subtree_numeric_literal_feeds_a_typed_port
+    # Literal "2" stored in the subtree blackboard (4.10: as a number,
+    # gtest_subtree.cpp LiteralNumericPortsPreserveType) and read by Repeat's int port.
+    xml: |
+      <root BTCPP_format="4" main_tree_to_execute="Main">
+        <BehaviorTree ID="Main"><SubTree ID="Sub" n="2"/></BehaviorTree>
+        <BehaviorTree ID="Sub"><Repeat num_cycles="{n}"><TestAction id="a"/></Repeat></BehaviorTree>
+      </root>
+    ticks:
+      - expect_status: SUCCESS
+        expect_counters: { a_ticks: 2 }
+
+  - name: subtree_name_attribute_is_not_a_remapping
+    # recursivelyCreateSubtree skips attributes for which IsAllowedPortName() is false
+    # ("name", "ID", "_autoremap", ...).
+    xml: |
+      <root BTCPP_format="4" main_tree_to_execute="Main">
+        <BehaviorTree ID="Main"><SubTree ID="Sub" name="true"/></BehaviorTree>
+        <BehaviorTree ID="Sub"><TestCondition id="c" value="{name}"/></BehaviorTree>
+      </root>
+    ticks:
+      - expect_status: FAILURE
+        expect_counters: { c_ticks: 1 }
+
+  - name: subtree_autoremap_false_is_like_no_autoremap
+    # SubtreeIssue592: _autoremap="false" with an explicit remap.
+    xml: |
+      <root BTCPP_format="4" main_tree_to_execute="Main">
+        <BehaviorTree ID="Main">
+          <Sequence>
+            <SubTree ID="Sub" _autoremap="false" flag="{outer}"/>
+            <SubTree ID="Other" _autoremap="false"/>
+          </Sequence>
+        </BehaviorTree>
+        <BehaviorTree ID="Sub"><TestCondition id="c" value="{flag}"/></BehaviorTree>
+        <BehaviorTree ID="Other"><TestCondition id="d" value="{flag}"/></BehaviorTree>
+      </root>
+    setup: { outer: true, flag: true }
+    ticks:
+      - expect_status: FAILURE
+        expect_counters: { c_ticks: 1, d_ticks: 1 }
+
+  - name: subtree_model_does_not_restrict_other_remappings
+    # createNodeFromXML looks up the manifest by the subtree ID (none registered), so no
+    # "not in the providedPorts()" check applies to <SubTree> attributes.
+    xml: |
+      <root BTCPP_format="4" main_tree_to_execute="Main">
+        <TreeNodesModel><SubTree ID="Sub"><input_port name="flag" default="true"/></SubTree></TreeNodesModel>
+        <BehaviorTree ID="Main"><SubTree ID="Sub" extra="1"/></BehaviorTree>
+        <BehaviorTree ID="Sub"><TestCondition id="c" value="{flag}"/></BehaviorTree>
+      </root>
+    ticks:
+      - expect_status: SUCCESS
+
+  - name: main_tree_case_field_overrides_main_tree_to_execute
+    # XMLParser::instantiateTree: a main_tree_ID passed to createTree() wins over the attribute.
+    xml: |
+      <root BTCPP_format="4" main_tree_to_execute="A">
+        <BehaviorTree ID="A"><AlwaysSuccess/></BehaviorTree>
+        <BehaviorTree ID="B"><AlwaysFailure/></BehaviorTree>
+      </root>
+    main_tree: B
+    ticks:
+      - expect_status: FAILURE
+
+  - name: single_tree_without_an_id_is_the_main_tree
+    # VerifyXML: ID is mandatory only with more than one <BehaviorTree>.
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree><TestAction id="a"/></BehaviorTree></root>
+    ticks:
+      - expect_status: SUCCESS
+        expect_counters: { a_ticks: 1 }
+
   - name: main_tree_case_field_selects_the_tree
     xml: |
       <root BTCPP_format="4">
