@@ -15,7 +15,7 @@ use bt_engine::tree_test::{TreeTestReport, run_file};
 /// adding cases; a new file must be listed here.
 const MIN_CASES: &[(&str, usize)] = &[
     ("async.yaml", 18),
-    ("decorators.yaml", 26),
+    ("decorators.yaml", 28),
     ("fallback.yaml", 10),
     ("load_errors.yaml", 32),
     ("reactive.yaml", 20),

@@ -134,3 +134,19 @@ cases:
     ticks:
       - expect_status: ERROR
         expect_counters: { a_ticks: 0 }
+
+  - name: repeat_num_cycles_from_a_non_numeric_string_entry_is_a_tick_error
+    # A std::string entry is a "universal donor": createNodeFromXML only rejects a type clash
+    # when `port_type_mismatch && !string_input` (string_input = prev_info->type() ==
+    # typeid(std::string)), so the tree loads; at tick, getInputStamped's parseString<int>("three")
+    # throws inside its try/catch -> getInput fails -> RepeatNode::tick throws "Missing parameter
+    # [num_cycles] in RepeatNode". hoi-bt refuses to build the tree: "blackboard entry `n` has
+    # type `int`; cannot store string `three`".
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Repeat num_cycles="{n}"><TestAction id="a"/></Repeat>
+      </BehaviorTree></root>
+    setup: { n: three }
+    ticks:
+      - expect_status: ERROR
+        expect_counters: { a_ticks: 0 }

@@ -394,3 +394,29 @@ cases:
         mode: exactly_once
         expect_status: FAILURE
         expect_counters: { a_ticks: 2 }
+
+  - name: repeat_num_cycles_from_a_string_entry_is_parsed
+    # tree_node.h getInputStamped: `if(!std::is_same_v<T, std::string> && any_value.isString())
+    # destination = parseString<T>(...)` — a string entry "2" feeds the int port.
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Repeat num_cycles="{n}"><TestAction id="a"/></Repeat>
+      </BehaviorTree></root>
+    setup: { n: "2" }
+    ticks:
+      - expect_status: SUCCESS
+        expect_counters: { a_ticks: 2 }
+
+  - name: repeat_num_cycles_entry_missing_is_a_tick_error
+    # getInputStamped: "getInput() failed because it was unable to find the key [num_cycles]
+    # ..." -> RepeatNode::tick throws "Missing parameter [num_cycles] in RepeatNode".
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Repeat num_cycles="{n}"><TestAction id="a"/></Repeat>
+      </BehaviorTree></root>
+    ticks:
+      - expect_status: ERROR
+        expect_counters: { a_ticks: 0 }
+      - set: { n: 1 }
+        expect_status: SUCCESS
+        expect_counters: { a_ticks: 1 }
