@@ -215,6 +215,10 @@ impl Blackboard {
             }
             let parent = s.spec.parent?;
             if let Some(outer) = s.spec.remap.get(&k) {
+                if outer.starts_with('@') {
+                    // A remap to `{@key}` names the root entry (BT.CPP's getEntry).
+                    return self.locate(ScopeId::ROOT, outer);
+                }
                 k = outer.clone();
             } else if !s.spec.autoremap || is_private(&k) {
                 return None;
@@ -238,6 +242,9 @@ impl Blackboard {
             let Some(s) = self.scope(id) else { break };
             let Some(parent) = s.spec.parent else { break };
             if let Some(outer) = s.spec.remap.get(&k) {
+                if let Some(root_key) = outer.strip_prefix('@') {
+                    return (ScopeId::ROOT, root_key.to_string());
+                }
                 k = outer.clone();
             } else if s.spec.autoremap && !is_private(&k) {
                 // same key in the parent
@@ -301,6 +308,9 @@ impl Blackboard {
                         });
                     }
                     Some(_) => {}
+                    // A string value is a universal donor: the port parses it when it
+                    // reads it (BT.CPP only fails at tick time if it does not parse).
+                    None if matches!(entry.value, Some(Value::Str(_))) => {}
                     None => {
                         if !ty.is_universal() {
                             if let Some(v) = &entry.value {
@@ -360,6 +370,22 @@ impl Blackboard {
         entry.sequence += 1;
         entry.stamp = stamp;
         Ok((id, k))
+    }
+
+    /// Writes `value` into `scope` itself, bypassing its remapping (BT.CPP stores SubTree
+    /// literals this way: "this must not be autoremapped").
+    pub fn set_local(&mut self, scope: ScopeId, key: &str, value: Value, stamp: WriteStamp) {
+        if let Some(s) = self.scopes.get_mut(scope.index()) {
+            let entry = s.entries.entry(key.to_string()).or_insert_with(|| Entry {
+                value: None,
+                ty: None,
+                sequence: 0,
+                stamp,
+            });
+            entry.value = Some(value);
+            entry.sequence += 1;
+            entry.stamp = stamp;
+        }
     }
 
     /// Removes `key` as seen from `scope`; `true` if it existed.

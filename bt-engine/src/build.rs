@@ -666,7 +666,8 @@ impl LayoutBuilder<'_> {
                 )),
             }
         }
-        if let Some(m) = model {
+        // With _autoremap the model's defaults are not used: the keys map to the caller's.
+        if let Some(m) = model.filter(|_| !autoremap) {
             for p in &m.ports {
                 if def.attr(&p.name).is_some() {
                     continue;
@@ -695,9 +696,7 @@ pub(crate) fn install(layout: &Layout, bb: &mut Blackboard) -> Result<(), Vec<Di
     bb.install_scopes(&layout.scopes);
     let mut diags = Vec::new();
     for (scope, key, value) in &layout.literals {
-        if let Err(e) = bb.set(*scope, key, value.clone(), WriteStamp::default()) {
-            diags.push(Diagnostic::bare(e.to_string()));
-        }
+        bb.set_local(*scope, key, value.clone(), WriteStamp::default());
     }
     for (scope, key, ty, span) in &layout.declarations {
         if let Err(e) = bb.declare(*scope, key, ty) {

@@ -4,6 +4,8 @@ use crate::actions::{AlwaysFailure, AlwaysSuccess, TestAction};
 use crate::conditions::TestCondition;
 use crate::controls::{Fallback, ReactiveFallback, ReactiveSequence, Sequence};
 use crate::decorators::{Inverter, Repeat};
+use crate::def::NodeDef;
+use crate::diagnostic::Diagnostic;
 use crate::port::PortSpec;
 use crate::registry::{NodeConfig, NodeManifest, Registry, RegistryError};
 use crate::status::Status;
@@ -13,6 +15,23 @@ fn literal_id(cfg: &NodeConfig) -> Result<String, String> {
     cfg.literal("id")
         .map(str::to_string)
         .ok_or_else(|| "`id` must be a literal name, not a blackboard entry".to_string())
+}
+
+/// BT.CPP's VerifyXML: "A ReactiveSequence cannot have more than one async child."
+fn at_most_one_async_child(def: &NodeDef) -> Vec<Diagnostic> {
+    def.children
+        .iter()
+        .filter(|c| c.type_name == "AsyncSequence")
+        .skip(1)
+        .map(|c| {
+            Diagnostic::at(
+                c.span,
+                "a ReactiveSequence cannot have more than one AsyncSequence child",
+                "second AsyncSequence",
+            )
+            .with_help("the reactive parent would interleave them; use one, or a Sequence")
+        })
+        .collect()
 }
 
 /// Registers the engine's built-in nodes.
@@ -35,9 +54,9 @@ pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
             .describe("A Fallback that yields RUNNING after each child that failed synchronously"),
     )?;
     r.register(
-        NodeManifest::control("ReactiveSequence", |_| Ok(ReactiveSequence::default())).describe(
-            "Re-ticks all children from the first every tick; fails as soon as one fails",
-        ),
+        NodeManifest::control("ReactiveSequence", |_| Ok(ReactiveSequence::default()))
+            .describe("Re-ticks all children from the first every tick; fails as soon as one fails")
+            .with_check(at_most_one_async_child),
     )?;
     r.register(
         NodeManifest::control("ReactiveFallback", |_| Ok(ReactiveFallback::default())).describe(
@@ -52,8 +71,8 @@ pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
         NodeManifest::decorator("Repeat", |_| Ok(Repeat::default()))
             .describe("Repeats a succeeding child num_cycles times")
             .port(
+                // Not `required`: as in BT.CPP, a missing value is a tick-time error.
                 PortSpec::input::<i64>("num_cycles")
-                    .required()
                     .description("Repeat a successful child up to N times; -1 repeats forever"),
             ),
     )?;

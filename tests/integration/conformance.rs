@@ -1,8 +1,7 @@
 //! The engine's conformance suite: every tree-test file under `tests/data/conformance/` runs
 //! through `bt_engine::tree_test::run_file` with the built-in registry. The expectations in
 //! those files come from BehaviorTree.CPP 4.x's sources and tests (each file names them);
-//! cases the engine does not meet yet live in `tests/data/conformance-pending/`, which is
-//! not run here.
+//! `engine_fixes.yaml` holds the cases that first failed against the engine.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -16,6 +15,7 @@ use bt_engine::tree_test::{TreeTestReport, run_file};
 const MIN_CASES: &[(&str, usize)] = &[
     ("async.yaml", 18),
     ("decorators.yaml", 28),
+    ("engine_fixes.yaml", 9),
     ("fallback.yaml", 10),
     ("load_errors.yaml", 32),
     ("reactive.yaml", 20),

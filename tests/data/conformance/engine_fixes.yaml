@@ -1,7 +1,6 @@
-# Conformance cases whose expectations follow BehaviorTree.CPP 4.x but which hoi-bt's engine
-# does not meet yet. NOT run by `cargo test` (tests/integration/conformance.rs only reads
-# tests/data/conformance/). Each case names the BT.CPP code that fixes the expectation; once
-# the engine is fixed, move the case back into the themed file under tests/data/conformance/.
+# Conformance cases that first failed against hoi-bt's engine (each a bug, now fixed; they
+# guard against regressions). Expectations follow BehaviorTree.CPP 4.x; each case names the
+# BT.CPP code that fixes it. The comments describe what hoi-bt did before each fix.
 #
 # Sources: src/xml_parsing.cpp at 2ed6d496 (XMLParser::PImpl::recursivelyCreateSubtree,
 # createNodeFromXML), src/blackboard.cpp at c4b93cfd (Blackboard::getEntry),
