@@ -258,6 +258,10 @@ impl Blackboard {
 
     /// The entry for `key` as seen from `scope`.
     pub fn entry(&self, scope: ScopeId, key: &str) -> Option<&Entry> {
+        // Fast path without allocating: the key lives in the scope itself.
+        if let Some(e) = self.scope(scope)?.entries.get(key) {
+            return Some(e);
+        }
         let (id, k) = self.locate(scope, key)?;
         self.scope(id)?.entries.get(&k)
     }
@@ -344,7 +348,14 @@ impl Blackboard {
         value: Value,
         stamp: WriteStamp,
     ) -> Result<(ScopeId, String), BlackboardError> {
-        let (id, k) = self.creation_target(scope, key);
+        let (id, k) = if self
+            .scope(scope)
+            .is_some_and(|s| s.entries.contains_key(key))
+        {
+            (scope, key.to_string())
+        } else {
+            self.creation_target(scope, key)
+        };
         let Some(s) = self.scopes.get_mut(id.index()) else {
             return Ok((id, k));
         };
