@@ -3,6 +3,7 @@
 
 mod halt_order;
 mod hooks;
+mod includes;
 mod panics;
 mod reload;
 mod support;

@@ -1,0 +1,5 @@
+<?xml version="1.0"?>
+<root BTCPP_format="4">
+  <include path="cycle_a.xml"/>
+  <BehaviorTree ID="B"><AlwaysSuccess/></BehaviorTree>
+</root>
