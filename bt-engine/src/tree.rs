@@ -186,17 +186,24 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// Ticks the node at `slots[0]` (BehaviorTree.CPP's `TreeNode::executeTick`): hooks, the
 /// node's own tick with panics caught, status bookkeeping, and the decorator child reset.
 pub(crate) fn execute(slots: &mut [Slot], env: &mut Env) -> NodeResult {
-    let Some((me, rest)) = slots.split_first_mut() else {
+    let Some((uid, hooked, prev)) = slots.first().map(|s| (s.uid, s.hooked, s.status)) else {
         return Err(NodeError::new("internal error: ticked an empty node range"));
     };
-    let uid = me.uid;
     if let Some(st) = env.stats.get_mut(uid as usize) {
         st.ticks += 1;
     }
-    let forced = if me.hooked && !me.status.is_completed() {
+    let forced = if hooked && !prev.is_completed() {
         run_pre_hooks(env, uid)
     } else {
         None
+    };
+    // A result forced onto a RUNNING node replaces its work: stop that work first, so no
+    // motion is left running below a node that reports it is done.
+    if forced.is_some() && prev == Status::Running {
+        halt_slot(slots, env);
+    }
+    let Some((me, rest)) = slots.split_first_mut() else {
+        return Err(NodeError::new("internal error: ticked an empty node range"));
     };
     let mut status = match forced {
         Some(s) => s,

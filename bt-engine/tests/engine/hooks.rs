@@ -110,3 +110,22 @@ fn a_breakpoint_handler_can_force_a_result() {
     assert!(tree.remove_hook(id));
     assert_eq!(tree.tick(TickMode::Once).unwrap(), Status::Running);
 }
+
+#[test]
+fn forcing_a_result_onto_a_running_node_halts_what_it_was_doing() {
+    let (mut tree, _clock, _log) = builtin(
+        r#"<root BTCPP_format="4"><BehaviorTree ID="Main">
+             <Sequence name="work"><TestAction id="a" running="-1"/></Sequence>
+           </BehaviorTree></root>"#,
+    );
+    assert_eq!(tree.tick(TickMode::Once).unwrap(), Status::Running);
+    tree.add_hook(
+        NodeSelector::Path("Main/work".into()),
+        HookAction::Force {
+            status: Status::Success,
+            once: true,
+        },
+    );
+    assert_eq!(tree.tick(TickMode::Once).unwrap(), Status::Success);
+    assert_eq!(counter(&tree, "a_halts"), 1);
+}
