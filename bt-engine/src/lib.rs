@@ -28,6 +28,7 @@ pub mod port;
 pub mod registry;
 mod reload;
 pub mod resources;
+pub mod script;
 pub mod status;
 pub mod tree;
 pub mod tree_test;
