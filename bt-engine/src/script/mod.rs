@@ -150,6 +150,20 @@ impl Script {
         Ok(last)
     }
 
+    /// A script made of `statements` (built in code); its source is their printed text.
+    /// `None` when there are no statements (an empty script is an error).
+    pub fn from_statements(statements: Vec<Expr>) -> Option<Script> {
+        if statements.is_empty() {
+            return None;
+        }
+        let mut script = Script {
+            statements,
+            source: String::new(),
+        };
+        script.source = script.to_source();
+        Some(script)
+    }
+
     /// The source the script was parsed from.
     pub fn source(&self) -> &str {
         &self.source

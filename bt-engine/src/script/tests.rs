@@ -81,6 +81,7 @@ fn is_double(v: &Value, expected: f64) -> bool {
 
 /// `ParserTest.AnyTypes`.
 #[test]
+#[allow(clippy::approx_constant)] // 3.14 is the literal under test, not π.
 fn literals_any_types() {
     assert!(matches!(eval_fresh("628"), Value::Int(628)));
     assert_eq!(num(&eval_fresh("-628")), -628.0);
@@ -441,11 +442,10 @@ fn compare_node_output_with_zero() {
     assert!(is_double(&ok(&mut env, "!flag"), 0.0));
     assert!(is_double(&ok(&mut env, "flag + 1"), 2.0));
     assert!(matches!(ok(&mut env, "flag = 0"), Value::Bool(false)));
-    assert_eq!(
+    assert!(
         err(&mut env, "flag = 2")
             .message
-            .contains("can't be converted"),
-        true
+            .contains("can't be converted")
     );
     assert_eq!(ok(&mut env, "'f'..flag").as_str(), Some("f0"));
 }
