@@ -163,10 +163,7 @@ fn string_to_number(text: &str) -> Result<f64, String> {
             i = j;
         }
     }
-    match text[..i].parse::<f64>() {
-        Ok(value) if value.is_finite() => Ok(value),
-        _ => Err(FAILED.to_string()),
-    }
+    super::parser::parse_real(&text[..i]).ok_or_else(|| FAILED.to_string())
 }
 
 /// `Ast::StringToDouble`: `true`/`false`, then enum names, then a number.

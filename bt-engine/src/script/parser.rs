@@ -103,15 +103,14 @@ impl<'src> Parser<'src> {
             }
             TokenKind::Boolean => ExprKind::Bool(token.text == "true"),
             TokenKind::Integer => ExprKind::Int(parse_integer(token.text)),
-            TokenKind::Real => match token.text.parse::<f64>() {
-                Ok(value) if value.is_finite() => ExprKind::Real(value),
-                _ => {
+            TokenKind::Real => match parse_real(token.text) {
+                Some(value) => ExprKind::Real(value),
+                None => {
+                    // BT.CPP: `convertFromString<double>` (std::from_chars) throws on a value
+                    // out of range; `ParseScript` reports it.
                     return Err(error_at(
                         &token,
-                        format!(
-                            "Invalid token '{}' at position {} (real number out of range)",
-                            token.text, token.offset
-                        ),
+                        format!("Can't convert string [{}] to double", token.text),
                     ));
                 }
             },
@@ -262,6 +261,15 @@ fn parse_integer(text: &str) -> i64 {
         _ => text.parse::<i64>(),
     };
     parsed.unwrap_or(0)
+}
+
+/// A real literal's value; `None` when it overflows to infinity or underflows to zero
+/// (`std::from_chars` reports both as out of range).
+pub(crate) fn parse_real(text: &str) -> Option<f64> {
+    let value = text.parse::<f64>().ok()?;
+    let mantissa = text.split(['e', 'E']).next().unwrap_or("");
+    let nonzero_mantissa = mantissa.bytes().any(|b| (b'1'..=b'9').contains(&b));
+    (value.is_finite() && (value != 0.0 || !nonzero_mantissa)).then_some(value)
 }
 
 fn left_binding_power(kind: TokenKind) -> Option<u8> {
