@@ -430,6 +430,32 @@ fn enums() {
     assert!(matches!(env.value("battery_level"), Some(Value::Int(30))));
 }
 
+/// `Enums.SubtreeRemapping` (`gtest_enums.cpp`): `fault_status = trigger_fault_status`
+/// where the right side is the string `LOW_BATTERY` (a SubTree port literal) and the entry
+/// holds the enum `NO_FAULT`: the string converts through the enum table.
+#[test]
+fn enum_name_string_assigned_to_enum_entry() {
+    let mut env = MapEnv::with_enums(&[("NO_FAULT", 0), ("LOW_BATTERY", 1)]);
+    ok(&mut env, " fault_status := NO_FAULT ");
+    assert!(matches!(
+        env.value("fault_status"),
+        Some(Value::Double(0.0))
+    ));
+    env.entries.insert(
+        "trigger_fault_status".into(),
+        Some(Value::str("LOW_BATTERY")),
+    );
+    ok(&mut env, "fault_status = trigger_fault_status");
+    assert!(matches!(
+        env.value("fault_status"),
+        Some(Value::Double(1.0))
+    ));
+    // `Enums.StrintToEnum` / `SwitchNodeWithEnum`: `my_color := Blue` stores the number.
+    let mut env = MapEnv::with_enums(&[("Red", 0), ("Blue", 1), ("Green", 2)]);
+    ok(&mut env, " my_color := Blue ");
+    assert_eq!(env.value("my_color").as_ref().map(num), Some(1.0));
+}
+
 /// `ParserTest.Issue595`: `find_enemy==0` with a value written by a node (an integer).
 #[test]
 fn compare_node_output_with_zero() {
@@ -904,4 +930,56 @@ fn large_invalid_script() {
         script += "\u{7f}n\u{7f}r;6.6+66.H>6+6\u{80}6\u{1e};@e66";
     }
     assert!(Script::parse(&script).is_err());
+}
+
+/// Scripts of `gtest_preconditions.cpp`, evaluated as the conditions would be (`cast<bool>`).
+#[test]
+fn precondition_scripts() {
+    let condition = |env: &mut MapEnv, src: &str| try_truthy(&ok(env, src));
+    // `PreconditionsDecorator.Integers`
+    let mut env = MapEnv::default();
+    ok(&mut env, "A:=1; B:=1; C:=3");
+    assert_eq!(condition(&mut env, "A==B"), Ok(true));
+    assert_eq!(condition(&mut env, "A==C"), Ok(false));
+    assert_eq!(condition(&mut env, "A!=C"), Ok(true));
+    // `PreconditionsDecorator.DoubleEquals`
+    // Re-using the integer entries fails: 1.1 is not an integer (type lock).
+    assert!(
+        err(&mut env, " A:=1.1; B:=(1.0+0.1); C:= 2.0 ")
+            .message
+            .contains("[int]")
+    );
+    assert!(matches!(env.value("A"), Some(Value::Int(1))));
+    let mut env = MapEnv::default();
+    ok(&mut env, " A:=1.1; B:=(1.0+0.1); C:= 2.0 ");
+    assert_eq!(condition(&mut env, "A==B"), Ok(true));
+    assert_eq!(condition(&mut env, "A==C"), Ok(false));
+    assert_eq!(condition(&mut env, "A!=C"), Ok(true));
+    // `PreconditionsDecorator.StringEquals`
+    ok(&mut env, "S1:='hello'; S2:='world'; S3:='world'");
+    assert_eq!(condition(&mut env, " S1==S2 "), Ok(false));
+    assert_eq!(condition(&mut env, " S2==S3 "), Ok(true));
+    // `Preconditions.Remapping`: a bool output, a script `true`, and the string "true".
+    let mut env = MapEnv::default();
+    env.entries.insert("param".into(), Some(Value::Bool(true)));
+    assert_eq!(condition(&mut env, "param != true"), Ok(false));
+    ok(&mut env, "value:=true");
+    env.entries.insert("param".into(), env.value("value"));
+    assert_eq!(condition(&mut env, "param != true"), Ok(false));
+    env.entries.insert("param".into(), Some(Value::str("true")));
+    assert_eq!(condition(&mut env, "param != true"), Ok(false));
+    // `Preconditions.Issue615_NoSkipWhenRunning_A` / `SkippedSequence`
+    env.entries.insert("check".into(), Some(Value::Bool(false)));
+    assert_eq!(condition(&mut env, "check == true"), Ok(false));
+    env.entries.insert("skip".into(), Some(Value::Bool(true)));
+    assert_eq!(condition(&mut env, "skip"), Ok(true));
+    // `Preconditions.WhileCallsOnHalt`: `B=69` on an integer set by the application.
+    env.entries.insert("B".into(), Some(Value::Int(0)));
+    ok(&mut env, "B=69");
+    assert!(matches!(env.value("B"), Some(Value::Int(69))));
+    // `Preconditions.Issue533`: `A=1` with A an integer.
+    env.entries.insert("A".into(), Some(Value::Int(3)));
+    assert_eq!(condition(&mut env, "A!=3"), Ok(false));
+    ok(&mut env, "A=2");
+    assert!(matches!(env.value("A"), Some(Value::Int(2))));
 }
