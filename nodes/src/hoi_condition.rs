@@ -319,7 +319,7 @@ fn check(def: &NodeDef) -> Vec<Diagnostic> {
     let lit = |name: &str| {
         def.attr(name)
             .filter(|a| !is_blackboard_ref(&a.value))
-            .map(|a| (a.value.clone(), a.value_span.clone()))
+            .map(|a| (a.value.clone(), a.value_span))
     };
     let mut bad = |span, msg: String| out.push(Diagnostic::at(span, msg, "here"));
     if let Some((v, span)) = lit("human") {

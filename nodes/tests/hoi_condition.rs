@@ -1,4 +1,5 @@
 //! `HoiCondition` in built trees: matching, hysteresis, `max_age`, dwell, outputs, checks.
+#![allow(clippy::unwrap_used)] // test helpers, outside `#[test]` functions
 
 use std::sync::Arc;
 use std::time::Duration;
@@ -220,7 +221,11 @@ fn hysteresis_holds_where_a_plain_threshold_flaps() {
     let after_rise = &plain[7..];
     assert!(after_rise.contains(&Status::Success) && after_rise.contains(&Status::Failure));
     assert!(flips(&plain) >= 10, "{} flips: {plain:?}", flips(&plain));
-    eprintln!("hysteresis: {} flip(s); plain 0.5 threshold: {} flips", flips(&with), flips(&plain));
+    eprintln!(
+        "hysteresis: {} flip(s); plain 0.5 threshold: {} flips",
+        flips(&with),
+        flips(&plain)
+    );
 }
 
 #[test]

@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use std::str::FromStr;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, Sender, TryRecvError};
+use std::sync::mpsc::{self, Receiver, Sender};
 use std::thread::JoinHandle;
 use std::time::Duration;
 
@@ -249,11 +249,8 @@ impl Perception for StreamSource {
     }
 
     fn step(&mut self, now: Duration) -> PerceptionFrame {
-        loop {
-            match self.rx.try_recv() {
-                Ok(ev) => self.apply(ev, now),
-                Err(TryRecvError::Empty | TryRecvError::Disconnected) => break,
-            }
+        while let Ok(ev) = self.rx.try_recv() {
+            self.apply(ev, now);
         }
         if let Some(cutoff) = now.checked_sub(self.config.health.lost_after) {
             self.table.prune_before(cutoff);

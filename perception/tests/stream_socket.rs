@@ -1,4 +1,5 @@
 //! The stream source over real local sockets: malformed lines, a disconnect, a reconnect.
+#![allow(clippy::unwrap_used)] // test helpers, outside `#[test]` functions
 
 use std::io::Write;
 use std::time::{Duration, Instant};
