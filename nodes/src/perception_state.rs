@@ -2,6 +2,7 @@
 
 use std::time::Duration;
 
+use hoi_perception::wire::prediction_from_json;
 use hoi_perception::{
     Health, HoiPrediction, ObjectInstance, Perception, PerceptionFrame, TrackedObject,
 };
@@ -61,8 +62,54 @@ impl PerceptionState {
         self.predictions = predictions;
     }
 
+    /// Replaces the predictions with a JSON array of predictions in the stream's form
+    /// (`[{"human":1,"object":"cup#1","interaction":"next_to","horizon_s":3,"confidence":0.72}]`,
+    /// `docs/perception-stream.md`), observed at `now` — what a tree test's `predictions:`
+    /// step field holds. On an error nothing changes; the message names the bad element.
+    pub fn set_predictions_json(
+        &mut self,
+        now: Duration,
+        predictions: &serde_json::Value,
+    ) -> Result<(), String> {
+        let list = predictions
+            .as_array()
+            .ok_or_else(|| "`predictions` must be a list of predictions".to_string())?;
+        let parsed = list
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                prediction_from_json(v, now).map_err(|e| format!("predictions[{i}]: {e}"))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        self.set_predictions(now, parsed);
+        Ok(())
+    }
+
     /// The latest pose of `instance`, if it is tracked.
     pub fn pose_of(&self, instance: &ObjectInstance) -> Option<&TrackedObject> {
         self.objects.iter().find(|o| &o.instance == instance)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tree_test_predictions_parse() {
+        let mut s = PerceptionState::new();
+        let v = serde_json::json!([
+            {"human": 1, "object": "cup#1", "interaction": "next_to", "horizon_s": 3, "confidence": 0.72}
+        ]);
+        s.set_predictions_json(Duration::from_secs(2), &v).unwrap();
+        assert_eq!(s.health, Health::Fresh);
+        assert_eq!(s.predictions.len(), 1);
+        assert_eq!(s.predictions[0].time, Duration::from_secs(2));
+        let bad = serde_json::json!([{"human": 1, "object": "cup", "interaction": "hold", "confidence": 0.5}]);
+        let e = s
+            .set_predictions_json(Duration::from_secs(3), &bad)
+            .unwrap_err();
+        assert!(e.starts_with("predictions[0]: field `object`"), "{e}");
+        assert_eq!(s.predictions.len(), 1, "unchanged on error");
     }
 }

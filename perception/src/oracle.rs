@@ -25,7 +25,7 @@
 //! (seed, key, step number): the same seed and the same sequence of steps give the same
 //! predictions, whatever order pairs come in.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::time::Duration;
 
 use crate::health::{Health, HealthThresholds};
@@ -233,11 +233,11 @@ impl Oracle {
             .map(|h| truth.labels_at(t_obs + Duration::from_secs_f64(*h)))
             .collect();
         let mut predictions = Vec::with_capacity(pairs.len() * c.interactions.len() * labels.len());
-        let mut seen = Vec::new();
+        let mut seen = HashSet::new();
         for (human, object) in &pairs {
             for interaction in &c.interactions {
-                for (hi, h) in c.horizons_s.iter().enumerate() {
-                    let y = labels[hi].iter().any(|l| {
+                for (hi, (h, labels_at_h)) in c.horizons_s.iter().zip(&labels).enumerate() {
+                    let y = labels_at_h.iter().any(|l| {
                         l.human == *human && &l.object == object && &l.interaction == interaction
                     });
                     let key = format!("{human}|{object}|{interaction}|{hi}");
@@ -264,7 +264,7 @@ impl Oracle {
                         (true, true) => (0.2 + 0.3 * u).min(BELOW),
                         (false, true) => DECISION_THRESHOLD + 0.3 * u,
                     };
-                    seen.push(key);
+                    seen.insert(key);
                     predictions.push(HoiPrediction {
                         time: t_obs,
                         human: *human,

@@ -10,7 +10,7 @@
 
 use std::fmt;
 use std::io::{BufRead, BufReader, ErrorKind, Read};
-use std::net::TcpStream;
+use std::net::{TcpStream, ToSocketAddrs};
 use std::path::PathBuf;
 use std::str::FromStr;
 use std::sync::Arc;
@@ -293,10 +293,27 @@ fn sleep_unless_stopped(total: Duration, stop: &AtomicBool) {
     }
 }
 
+/// How long one TCP connection attempt may take (so dropping the source stays quick).
+const CONNECT_TIMEOUT: Duration = Duration::from_secs(1);
+
+fn connect_tcp(addr: &str) -> std::io::Result<TcpStream> {
+    let mut last = std::io::Error::new(
+        ErrorKind::NotFound,
+        format!("`{addr}` resolves to no address"),
+    );
+    for a in addr.to_socket_addrs()? {
+        match TcpStream::connect_timeout(&a, CONNECT_TIMEOUT) {
+            Ok(s) => return Ok(s),
+            Err(e) => last = e,
+        }
+    }
+    Err(last)
+}
+
 fn open(addr: &StreamAddr) -> std::io::Result<Box<dyn Read + Send>> {
     match addr {
         StreamAddr::Tcp(a) => {
-            let s = TcpStream::connect(a)?;
+            let s = connect_tcp(a)?;
             s.set_read_timeout(Some(POLL))?;
             Ok(Box::new(s))
         }
