@@ -6,14 +6,15 @@ use std::collections::{HashMap, HashSet};
 use std::hash::{Hash, Hasher};
 
 use crate::blackboard::{Blackboard, ScopeId, ScopeSpec, WriteStamp};
-use crate::def::{BehaviorTreeDef, ModelDef, NodeDef, NodeKind, Span, TreeSet};
+use crate::def::{Attribute, BehaviorTreeDef, ModelDef, NodeDef, NodeKind, Span, TreeSet};
 use crate::diagnostic::{Diagnostic, Diagnostics, closest};
 use crate::event::NodeInfo;
 use crate::node::Behavior;
 use crate::port::{PortDirection, PortType, RESERVED_ATTRIBUTES, parse_double, parse_int};
 use crate::registry::{NodeConfig, Registry, blackboard_key};
 use crate::resources::Resources;
-use crate::tree::{PortBinding, PortSource, Slot};
+use crate::script::{Script, ScriptError};
+use crate::tree::{Conditions, POST_CONDITIONS, PRE_CONDITIONS, PortBinding, PortSource, Slot};
 use crate::value::Value;
 
 /// A built but not yet installed tree.
@@ -210,6 +211,18 @@ fn check_node(
     }
     if let Some(check) = m.check {
         diags.extend(check(def));
+    }
+    for a in &def.attributes {
+        let is_condition =
+            PRE_CONDITIONS.contains(&a.name.as_str()) || POST_CONDITIONS.contains(&a.name.as_str());
+        let is_script_port = m.port_spec(&a.name).is_some_and(|p| {
+            p.ty.name() == SCRIPT_TYPE && blackboard_key(&a.name, &a.value).is_none()
+        });
+        if is_condition || is_script_port {
+            if let Err(e) = Script::parse(&a.value) {
+                diags.push(script_error_at(a, &e));
+            }
+        }
     }
     if m.kind == NodeKind::SubTree {
         check_subtree(idx, def, diags);
@@ -520,6 +533,7 @@ impl LayoutBuilder<'_> {
             children: Box::new([]),
             size: 1,
             ports: Box::new([]),
+            conditions: conditions_of(def),
         });
         self.layout.infos.push(NodeInfo {
             uid,
@@ -689,6 +703,54 @@ impl LayoutBuilder<'_> {
         id
     }
 }
+
+/// Parses a node's `_skipIf`-style attributes (validated before, so errors cannot occur).
+fn conditions_of(def: &NodeDef) -> Option<Box<Conditions>> {
+    let mut c = Conditions::default();
+    let mut any = false;
+    for (i, name) in PRE_CONDITIONS.iter().enumerate() {
+        if let Some(script) = def.attr(name).and_then(|a| Script::parse(&a.value).ok()) {
+            c.pre[i] = Some(script);
+            any = true;
+        }
+    }
+    for (i, name) in POST_CONDITIONS.iter().enumerate() {
+        if let Some(script) = def.attr(name).and_then(|a| Script::parse(&a.value).ok()) {
+            c.post[i] = Some(script);
+            any = true;
+        }
+    }
+    any.then(|| Box::new(c))
+}
+
+/// A script syntax error located inside the attribute value that holds the script.
+pub(crate) fn script_error_at(a: &Attribute, e: &ScriptError) -> Diagnostic {
+    let offset = e.offset.min(a.value.len());
+    let before = a.value.get(..offset).unwrap_or("");
+    let lines = before.matches('\n').count() as u32;
+    let col = match before.rfind('\n') {
+        Some(nl) => before[nl + 1..].chars().count() as u32 + 1,
+        None => a.value_span.col + before.chars().count() as u32,
+    };
+    let start = (a.value_span.start as usize + offset).min(a.value_span.end as usize);
+    let end = (start + e.len.max(1)).min(a.value_span.end.max(a.value_span.start + 1) as usize);
+    let span = Span {
+        file: a.value_span.file,
+        start: start as u32,
+        end: end as u32,
+        line: a.value_span.line + lines,
+        col,
+    };
+    Diagnostic::at(
+        span,
+        format!("bad script in `{}`: {}", a.name, e.message),
+        "here",
+    )
+    .with_help("scripts use BehaviorTree.CPP's syntax: `x := 1; x > 0 && y == 'text'`")
+}
+
+/// Whether a port takes a script (its syntax is checked at load time).
+pub(crate) const SCRIPT_TYPE: &str = "script";
 
 /// Installs a layout's scopes, literals and entry declarations on `bb`; type conflicts are
 /// reported with the span of the port that declared the entry.

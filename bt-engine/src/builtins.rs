@@ -1,13 +1,14 @@
 //! Registration of the built-in nodes.
 
-use crate::actions::{AlwaysFailure, AlwaysSuccess, TestAction};
-use crate::conditions::TestCondition;
+use crate::actions::{AlwaysFailure, AlwaysSuccess, Script, TestAction};
+use crate::conditions::{ScriptCondition, TestCondition};
 use crate::controls::{Fallback, ReactiveFallback, ReactiveSequence, Sequence};
-use crate::decorators::{Inverter, Repeat};
+use crate::decorators::{Inverter, Precondition, Repeat};
 use crate::def::NodeDef;
 use crate::diagnostic::Diagnostic;
 use crate::port::PortSpec;
 use crate::registry::{NodeConfig, NodeManifest, Registry, RegistryError};
+use crate::script::script_port_type;
 use crate::status::Status;
 use crate::value::Value;
 
@@ -74,6 +75,38 @@ pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
                 // Not `required`: as in BT.CPP, a missing value is a tick-time error.
                 PortSpec::input::<i64>("num_cycles")
                     .description("Repeat a successful child up to N times; -1 repeats forever"),
+            ),
+    )?;
+    r.register(
+        NodeManifest::sync_action("Script", |_| Ok(Script::default()))
+            .describe("Runs a script on the blackboard; always SUCCESS")
+            .port(
+                PortSpec::input::<String>("code")
+                    .with_type(script_port_type())
+                    .description("Piece of code that can be parsed"),
+            ),
+    )?;
+    r.register(
+        NodeManifest::condition("ScriptCondition", |_| Ok(ScriptCondition::default()))
+            .describe("SUCCESS if the script evaluates to true")
+            .port(
+                PortSpec::input::<String>("code")
+                    .with_type(script_port_type())
+                    .description("Piece of code that can be parsed. Must return false or true"),
+            ),
+    )?;
+    r.register(
+        NodeManifest::decorator("Precondition", |_| Ok(Precondition::default()))
+            .describe("Ticks the child if the script `if` holds, else returns `else`")
+            .port(
+                PortSpec::input::<String>("if")
+                    .with_type(script_port_type())
+                    .description("The condition, checked before the child starts"),
+            )
+            .port(
+                PortSpec::input::<Status>("else")
+                    .default("FAILURE")
+                    .description("Return status if condition is false"),
             ),
     )?;
     r.register(

@@ -29,6 +29,7 @@ pub mod registry;
 mod reload;
 pub mod resources;
 pub mod script;
+mod script_env;
 pub mod status;
 pub mod tree;
 pub mod tree_test;

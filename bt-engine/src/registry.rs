@@ -315,6 +315,7 @@ where
 #[derive(Debug, Clone, Default)]
 pub struct Registry {
     nodes: BTreeMap<String, NodeManifest>,
+    enums: BTreeMap<String, i64>,
 }
 
 fn check_node_name(name: &str) -> Result<(), String> {
@@ -388,6 +389,28 @@ impl Registry {
         }
         self.nodes.insert(manifest.type_name.clone(), manifest);
         Ok(())
+    }
+
+    /// Registers a scripting enum name (BT.CPP's `registerScriptingEnum`): scripts read the
+    /// bare name as its number, and `Switch` cases and typed ports accept it.
+    pub fn register_enum(&mut self, name: &str, value: i64) -> Result<(), RegistryError> {
+        check_node_name(name).map_err(|reason| RegistryError::InvalidName {
+            name: name.to_string(),
+            reason,
+        })?;
+        if self
+            .enums
+            .insert(name.to_string(), value)
+            .is_some_and(|v| v != value)
+        {
+            return Err(RegistryError::Duplicate(name.to_string()));
+        }
+        Ok(())
+    }
+
+    /// The scripting enums.
+    pub fn enums(&self) -> &BTreeMap<String, i64> {
+        &self.enums
     }
 
     /// The manifest of `type_name`.

@@ -18,6 +18,8 @@ use crate::node::{Behavior, NodeError, NodeResult};
 use crate::port::{PortSpec, PortValue};
 use crate::registry::Registry;
 use crate::resources::Resources;
+use crate::script::Script;
+use crate::script_env::NodeScriptEnv;
 use crate::status::Status;
 use crate::value::Value;
 
@@ -49,6 +51,105 @@ pub(crate) struct Slot {
     /// Number of slots in this node's subtree, itself included.
     pub size: u32,
     pub ports: Box<[PortBinding]>,
+    /// `_skipIf`, `_onSuccess`, … scripts, parsed at build time.
+    pub conditions: Option<Box<Conditions>>,
+}
+
+/// The pre-condition attributes, in BT.CPP's evaluation order.
+pub(crate) const PRE_CONDITIONS: [&str; 4] = ["_failureIf", "_successIf", "_skipIf", "_while"];
+/// The post-condition attributes: `_onSuccess`, `_onFailure`, `_post`, `_onHalted`.
+pub(crate) const POST_CONDITIONS: [&str; 4] = ["_onSuccess", "_onFailure", "_post", "_onHalted"];
+
+/// A node's pre- and post-condition scripts (BT.CPP's `PreScripts` / `PostScripts`).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Conditions {
+    pub pre: [Option<Script>; 4],
+    pub post: [Option<Script>; 4],
+}
+
+fn run_script(
+    env: &mut Env,
+    scope: ScopeId,
+    uid: u32,
+    script: &Script,
+    attr: &str,
+) -> Result<Option<Value>, NodeError> {
+    let mut senv = NodeScriptEnv {
+        env,
+        scope,
+        uid: Some(uid),
+    };
+    script
+        .eval_maybe_empty(&mut senv)
+        .map_err(|e| NodeError::new(format!("{attr}=\"{}\": {e}", script.source())))
+}
+
+fn script_is_true(
+    env: &mut Env,
+    scope: ScopeId,
+    uid: u32,
+    script: &Script,
+    attr: &str,
+) -> Result<bool, NodeError> {
+    match run_script(env, scope, uid, script, attr)? {
+        Some(v) => crate::script::try_truthy(&v)
+            .map_err(|e| NodeError::new(format!("{attr}=\"{}\": {e}", script.source()))),
+        None => Err(NodeError::new(format!(
+            "{attr}=\"{}\": the script has no value",
+            script.source()
+        ))),
+    }
+}
+
+/// BT.CPP's `checkPreConditions`: `Some(status)` replaces the tick.
+fn check_preconditions(slots: &mut [Slot], env: &mut Env) -> Result<Option<Status>, NodeError> {
+    let Some(me) = slots.first() else {
+        return Ok(None);
+    };
+    let Some(conditions) = me.conditions.clone() else {
+        return Ok(None);
+    };
+    let (uid, scope, status) = (me.uid, me.scope, me.status);
+    for (i, script) in conditions.pre.iter().enumerate() {
+        let Some(script) = script else { continue };
+        let attr = PRE_CONDITIONS[i];
+        let is_while = i == 3;
+        if matches!(status, Status::Idle | Status::Skipped) {
+            let holds = script_is_true(env, scope, uid, script, attr)?;
+            match (i, holds) {
+                (0, true) => return Ok(Some(Status::Failure)),
+                (1, true) => return Ok(Some(Status::Success)),
+                (2, true) => return Ok(Some(Status::Skipped)),
+                (3, false) => return Ok(Some(Status::Skipped)),
+                _ => {}
+            }
+        } else if status == Status::Running && is_while {
+            if !script_is_true(env, scope, uid, script, attr)? {
+                halt_slot(slots, env);
+                return Ok(Some(Status::Skipped));
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// BT.CPP's `checkPostConditions`, run when the node completed.
+fn run_postconditions(me: &Slot, env: &mut Env, status: Status) -> Result<(), NodeError> {
+    let Some(c) = &me.conditions else {
+        return Ok(());
+    };
+    let first = match status {
+        Status::Success => c.post[0].as_ref().map(|s| (s, POST_CONDITIONS[0])),
+        Status::Failure => c.post[1].as_ref().map(|s| (s, POST_CONDITIONS[1])),
+        _ => None,
+    };
+    for (script, attr) in first
+        .into_iter()
+        .chain(c.post[2].as_ref().map(|s| (s, POST_CONDITIONS[2])))
+    {
+        run_script(env, me.scope, me.uid, script, attr)?;
+    }
+    Ok(())
 }
 
 /// A timer registered with [`Ctx::wake_up_at`].
@@ -70,6 +171,7 @@ pub(crate) struct Env {
     pub hooks_by_uid: Vec<Vec<usize>>,
     pub next_hook: u64,
     pub break_handler: Option<Box<dyn BreakHandler>>,
+    pub enums: Arc<std::collections::BTreeMap<String, i64>>,
 }
 
 impl Env {
@@ -101,7 +203,7 @@ impl Env {
         self.emit(&ev);
     }
 
-    fn emit_blackboard(&mut self, scope: ScopeId, key: &str, writer: Option<u32>) {
+    pub(crate) fn emit_blackboard(&mut self, scope: ScopeId, key: &str, writer: Option<u32>) {
         if self.sinks.is_empty() {
             return;
         }
@@ -192,7 +294,11 @@ pub(crate) fn execute(slots: &mut [Slot], env: &mut Env) -> NodeResult {
     if let Some(st) = env.stats.get_mut(uid as usize) {
         st.ticks += 1;
     }
-    let forced = if hooked && !prev.is_completed() {
+    let pre = check_preconditions(slots, env).map_err(|mut e| {
+        e.uid.get_or_insert(uid);
+        e
+    })?;
+    let forced = if pre.is_none() && hooked && !prev.is_completed() {
         run_pre_hooks(env, uid)
     } else {
         None
@@ -205,10 +311,16 @@ pub(crate) fn execute(slots: &mut [Slot], env: &mut Env) -> NodeResult {
     let Some((me, rest)) = slots.split_first_mut() else {
         return Err(NodeError::new("internal error: ticked an empty node range"));
     };
-    let mut status = match forced {
+    let mut status = match pre.or(forced) {
         Some(s) => s,
         None => dispatch(me, rest, env)?,
     };
+    if status.is_completed() {
+        run_postconditions(me, env, status).map_err(|mut e| {
+            e.uid.get_or_insert(uid);
+            e
+        })?;
+    }
     if me.hooked {
         status = run_post_hooks(env, uid, status);
     }
@@ -454,6 +566,12 @@ pub(crate) fn halt_slot(slots: &mut [Slot], env: &mut Env) {
         }
         // Whatever a control's halt did, its children end up halted and reset.
         ctx.reset_children();
+        // BT.CPP's haltNode: `_onHalted` runs after halt(), only for a RUNNING node.
+        if let Some(script) = me.conditions.as_ref().and_then(|c| c.post[3].as_ref()) {
+            if let Err(e) = run_script(env, me.scope, uid, script, POST_CONDITIONS[3]) {
+                env.log(LogLevel::Error, &e.message, Some(uid));
+            }
+        }
     }
     let uid = me.uid;
     change_status(env, uid, &mut me.status, Status::Idle);
@@ -670,6 +788,18 @@ impl<'a> Ctx<'a> {
         Ok(())
     }
 
+    /// Runs a script on this node's blackboard scope; `None` when its value is empty.
+    pub fn eval_script(&mut self, script: &Script) -> Result<Option<Value>, NodeError> {
+        let mut senv = NodeScriptEnv {
+            env: self.env,
+            scope: self.scope,
+            uid: Some(self.uid),
+        };
+        script
+            .eval_maybe_empty(&mut senv)
+            .map_err(|e| NodeError::new(format!("script \"{}\": {e}", script.source())))
+    }
+
     /// Removes `key` from this node's scope; `true` if it existed.
     pub fn remove(&mut self, key: &str) -> bool {
         self.env.blackboard.remove(self.scope, key)
@@ -858,6 +988,7 @@ impl TreeBuilder {
             hooks_by_uid: vec![Vec::new(); n],
             next_hook: 0,
             break_handler: None,
+            enums: Arc::new(self.registry.enums().clone()),
         };
         resolve_hooks(&mut env);
         Ok(Tree {

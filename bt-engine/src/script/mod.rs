@@ -260,3 +260,34 @@ pub fn try_truthy(value: &Value) -> Result<bool, String> {
 pub fn truthy(value: &Value) -> bool {
     try_truthy(value).unwrap_or(false)
 }
+
+/// The port type of script-valued ports (`code`, `if`): any text, whose syntax the loader
+/// checks with a precise span.
+pub fn script_port_type() -> crate::port::PortType {
+    crate::port::PortType::custom("script", |s| Ok(Value::str(s)))
+}
+
+/// A script read from a port, re-parsed only when the port's text changes (BT.CPP's
+/// `loadExecutor`).
+#[derive(Debug, Default, Clone)]
+pub struct CachedScript {
+    script: Option<Script>,
+}
+
+impl CachedScript {
+    /// The parsed script for `source`, parsing it if it differs from the cached one.
+    pub fn get(&mut self, source: &str) -> Result<&Script, ScriptError> {
+        let stale = self.script.as_ref().is_none_or(|s| s.source() != source);
+        if stale {
+            self.script = Some(Script::parse(source)?);
+        }
+        match &self.script {
+            Some(s) => Ok(s),
+            None => Err(ScriptError {
+                message: "Empty Script".into(),
+                offset: 0,
+                len: 0,
+            }),
+        }
+    }
+}
