@@ -123,11 +123,12 @@ fn check_preconditions(slots: &mut [Slot], env: &mut Env) -> Result<Option<Statu
                 (3, false) => return Ok(Some(Status::Skipped)),
                 _ => {}
             }
-        } else if status == Status::Running && is_while {
-            if !script_is_true(env, scope, uid, script, attr)? {
-                halt_slot(slots, env);
-                return Ok(Some(Status::Skipped));
-            }
+        } else if status == Status::Running
+            && is_while
+            && !script_is_true(env, scope, uid, script, attr)?
+        {
+            halt_slot(slots, env);
+            return Ok(Some(Status::Skipped));
         }
     }
     Ok(None)
