@@ -49,5 +49,52 @@ fn blackboard(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, ticks, blackboard);
+struct MapEnv(std::collections::HashMap<String, Value>);
+
+impl bt_engine::script::ScriptEnv for MapEnv {
+    fn get(&self, key: &str) -> Option<Value> {
+        self.0.get(key).cloned()
+    }
+    fn exists(&self, key: &str) -> bool {
+        self.0.contains_key(key)
+    }
+    fn set(&mut self, key: &str, value: Value) -> Result<(), String> {
+        self.0.insert(key.to_string(), value);
+        Ok(())
+    }
+    fn enum_value(&self, _: &str) -> Option<i64> {
+        None
+    }
+}
+
+fn scripts(c: &mut Criterion) {
+    let script = bt_engine::script::Script::parse("a := a + 1; a > 3 && b == 'x'")
+        .expect("benchmark script parses");
+    let mut env = MapEnv(
+        [
+            ("a".to_string(), Value::Int(0)),
+            ("b".to_string(), Value::str("x")),
+        ]
+        .into_iter()
+        .collect(),
+    );
+    c.bench_function("script eval (2 statements)", |b| {
+        b.iter(|| black_box(script.eval(&mut env).ok()))
+    });
+    let xml = r#"<root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Sequence>
+          <Script code="a := 1"/>
+          <ScriptCondition code="a == 1 &amp;&amp; b != 'y'"/>
+        </Sequence></BehaviorTree></root>"#;
+    let set = format::load_text("bench.xml", None, xml).expect("loads");
+    let mut tree = Tree::builder(Arc::new(Registry::with_builtins()))
+        .entry("b", Value::str("x"))
+        .build(set)
+        .expect("builds");
+    c.bench_function("tick Script + ScriptCondition", |b| {
+        b.iter(|| black_box(tree.tick(TickMode::ExactlyOnce).ok()))
+    });
+}
+
+criterion_group!(benches, ticks, blackboard, scripts);
 criterion_main!(benches);
