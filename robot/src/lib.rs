@@ -6,3 +6,20 @@
 //! learned from one demonstration.
 //!
 //! Control maths is nalgebra `f64`; simulators and drivers convert at their boundary.
+
+pub mod command;
+pub mod impedance;
+pub mod kinematics;
+pub mod pose;
+pub mod robot;
+pub mod safety;
+
+pub use command::{
+    CartesianStiffness, CommandBook, CommandChannel, CommandHandle, CommandOwner, CommandStatus,
+    GripperCommand, ImpedanceTarget, StopOutcome,
+};
+pub use impedance::{ImpedanceController, ImpedanceOutput, ImpedanceParams, Payload};
+pub use kinematics::{JointVector, PANDA_DOF, PandaKinematics, panda_home};
+pub use pose::Pose;
+pub use robot::{Reachability, Robot, RobotState};
+pub use safety::{CommandRefused, SafetyEvent, SafetyLimits, WorkspaceBox};

@@ -1,0 +1,384 @@
+//! Safety limits that every [`Robot`](crate::Robot) implementation enforces, and the reports it
+//! gives when it refuses or clamps a command.
+//!
+//! Refused: a target outside the workspace box, a pose no posture within the joint limits
+//! reaches, a nullspace posture outside the joint limits, a non-finite value, a gripper width out
+//! of the stroke. Clamped (and reported): desired TCP speeds above the Cartesian limits, stiffness
+//! outside the controller's ranges; the controller itself clamps force, torque and torque rate.
+
+use nalgebra::Vector3;
+use thiserror::Error;
+
+use crate::command::{CartesianStiffness, ImpedanceTarget};
+use crate::kinematics::{IkError, JointVector, PandaKinematics};
+
+/// An axis-aligned box the TCP target must lie in (world frame, metres).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorkspaceBox {
+    /// Lower corner.
+    pub min: Vector3<f64>,
+    /// Upper corner.
+    pub max: Vector3<f64>,
+}
+
+impl WorkspaceBox {
+    /// Whether `p` lies inside the box (boundary included).
+    pub fn contains(&self, p: &Vector3<f64>) -> bool {
+        (0..3).all(|i| p[i] >= self.min[i] && p[i] <= self.max[i])
+    }
+}
+
+impl Default for WorkspaceBox {
+    /// In front of and beside the base, above its mounting plane, within the Panda's 0.855 m reach.
+    fn default() -> Self {
+        Self {
+            min: Vector3::new(-0.3, -0.8, 0.0),
+            max: Vector3::new(0.9, 0.8, 1.2),
+        }
+    }
+}
+
+/// The limits an implementation enforces on every command and every control tick.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SafetyLimits {
+    /// Where TCP targets may lie.
+    pub workspace: WorkspaceBox,
+    /// Largest commanded TCP linear speed (m/s); Franka's limit is 1.7 m/s.
+    pub max_tcp_speed: f64,
+    /// Largest commanded TCP angular speed (rad/s); Franka's limit is 2.5 rad/s.
+    pub max_tcp_angular_speed: f64,
+    /// Largest torque change per second (Nm/s); Franka's limit is 1000 Nm/s.
+    pub max_torque_rate: f64,
+    /// Largest commanded task force at the TCP (N).
+    pub max_force: f64,
+    /// Largest commanded task moment at the TCP (Nm).
+    pub max_moment: f64,
+    /// Allowed translational stiffness range (N/m).
+    pub translational_stiffness_range: (f64, f64),
+    /// Allowed rotational stiffness range (Nm/rad).
+    pub rotational_stiffness_range: (f64, f64),
+    /// Gripper finger opening range (m, distance between the fingers).
+    pub gripper_width_range: (f64, f64),
+}
+
+impl Default for SafetyLimits {
+    fn default() -> Self {
+        Self {
+            workspace: WorkspaceBox::default(),
+            max_tcp_speed: 1.7,
+            max_tcp_angular_speed: 2.5,
+            max_torque_rate: 1000.0,
+            max_force: 60.0,
+            max_moment: 15.0,
+            translational_stiffness_range: (0.0, 400.0),
+            rotational_stiffness_range: (0.0, 30.0),
+            gripper_width_range: (0.0, 0.08),
+        }
+    }
+}
+
+/// Why a command was refused. A refused command is never executed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum CommandRefused {
+    /// The target position is outside the workspace box.
+    #[error("target ({:.3}, {:.3}, {:.3}) m is outside the workspace box", position.x, position.y, position.z)]
+    OutsideWorkspace {
+        /// The refused position.
+        position: Vector3<f64>,
+    },
+    /// A joint value lies outside its limits.
+    #[error("joint {} value {value:.4} rad is outside [{min:.4}, {max:.4}]", joint + 1)]
+    JointLimit {
+        /// Zero-based joint index.
+        joint: usize,
+        /// The refused value.
+        value: f64,
+        /// Lower limit.
+        min: f64,
+        /// Upper limit.
+        max: f64,
+    },
+    /// No posture within the joint limits reaches the target.
+    #[error("target unreachable: {0}")]
+    Unreachable(#[from] IkError),
+    /// A value in the command is NaN or infinite.
+    #[error("command contains a non-finite value")]
+    NotFinite,
+    /// The gripper width is outside the finger stroke.
+    #[error("gripper width {width:.4} m is outside [{min:.4}, {max:.4}]")]
+    GripperWidth {
+        /// The refused width.
+        width: f64,
+        /// Smallest width.
+        min: f64,
+        /// Largest width.
+        max: f64,
+    },
+}
+
+/// What was limited when a command or a control tick was clamped rather than refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ClampedQuantity {
+    /// Desired TCP linear speed (m/s).
+    TcpSpeed,
+    /// Desired TCP angular speed (rad/s).
+    TcpAngularSpeed,
+    /// Translational stiffness (N/m).
+    TranslationalStiffness,
+    /// Rotational stiffness (Nm/rad).
+    RotationalStiffness,
+    /// Commanded task force (N).
+    Force,
+    /// Commanded task moment (Nm).
+    Moment,
+    /// A joint torque beyond its limit (Nm).
+    JointTorque,
+}
+
+/// A report of something the safety layer did.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SafetyEvent {
+    /// A command was refused.
+    Refused(CommandRefused),
+    /// A value was limited: `requested` became `applied`.
+    Clamped {
+        /// Which quantity.
+        quantity: ClampedQuantity,
+        /// The value asked for.
+        requested: f64,
+        /// The value used.
+        applied: f64,
+    },
+}
+
+impl SafetyLimits {
+    /// Checks an arm target before it is executed: refuses what must not run, clamps what may run
+    /// limited (the clamps are returned as events). `seed` is the current posture, used for the
+    /// reachability check.
+    pub fn check_target(
+        &self,
+        kinematics: &PandaKinematics,
+        target: &ImpedanceTarget,
+        seed: &JointVector,
+    ) -> Result<(ImpedanceTarget, Vec<SafetyEvent>), CommandRefused> {
+        let mut checked = *target;
+        let mut events = Vec::new();
+        let finite = target.pose.is_finite()
+            && target
+                .velocity
+                .is_none_or(|v| v.iter().all(|x| x.is_finite()))
+            && target
+                .stiffness
+                .is_none_or(|s| s.translational.is_finite() && s.rotational.is_finite())
+            && target
+                .nullspace_posture
+                .is_none_or(|q| q.iter().all(|x| x.is_finite()));
+        if !finite {
+            return Err(CommandRefused::NotFinite);
+        }
+        if !self.workspace.contains(&target.pose.position) {
+            return Err(CommandRefused::OutsideWorkspace {
+                position: target.pose.position,
+            });
+        }
+        if let Some(q_ns) = &target.nullspace_posture {
+            check_joint_limits(kinematics, q_ns)?;
+        }
+        kinematics.inverse(&target.pose, seed)?;
+        if let Some(v) = &mut checked.velocity {
+            let lin = v.fixed_rows::<3>(0).norm();
+            if lin > self.max_tcp_speed {
+                let scale = self.max_tcp_speed / lin;
+                v.fixed_rows_mut::<3>(0).scale_mut(scale);
+                events.push(SafetyEvent::Clamped {
+                    quantity: ClampedQuantity::TcpSpeed,
+                    requested: lin,
+                    applied: self.max_tcp_speed,
+                });
+            }
+            let ang = v.fixed_rows::<3>(3).norm();
+            if ang > self.max_tcp_angular_speed {
+                let scale = self.max_tcp_angular_speed / ang;
+                v.fixed_rows_mut::<3>(3).scale_mut(scale);
+                events.push(SafetyEvent::Clamped {
+                    quantity: ClampedQuantity::TcpAngularSpeed,
+                    requested: ang,
+                    applied: self.max_tcp_angular_speed,
+                });
+            }
+        }
+        if let Some(s) = &mut checked.stiffness {
+            *s = self.clamp_stiffness(s, &mut events);
+        }
+        Ok((checked, events))
+    }
+
+    fn clamp_stiffness(
+        &self,
+        s: &CartesianStiffness,
+        events: &mut Vec<SafetyEvent>,
+    ) -> CartesianStiffness {
+        let mut clamp = |value: f64, (lo, hi): (f64, f64), quantity| {
+            let applied = value.clamp(lo, hi);
+            if applied != value {
+                events.push(SafetyEvent::Clamped {
+                    quantity,
+                    requested: value,
+                    applied,
+                });
+            }
+            applied
+        };
+        CartesianStiffness {
+            translational: clamp(
+                s.translational,
+                self.translational_stiffness_range,
+                ClampedQuantity::TranslationalStiffness,
+            ),
+            rotational: clamp(
+                s.rotational,
+                self.rotational_stiffness_range,
+                ClampedQuantity::RotationalStiffness,
+            ),
+        }
+    }
+
+    /// Refuses a gripper width outside the finger stroke.
+    pub fn check_gripper_width(&self, width: f64) -> Result<(), CommandRefused> {
+        let (min, max) = self.gripper_width_range;
+        if !width.is_finite() {
+            return Err(CommandRefused::NotFinite);
+        }
+        if width < min || width > max {
+            return Err(CommandRefused::GripperWidth { width, min, max });
+        }
+        Ok(())
+    }
+}
+
+/// Refuses a posture with any joint outside its limits, naming the first such joint.
+pub fn check_joint_limits(
+    kinematics: &PandaKinematics,
+    q: &JointVector,
+) -> Result<(), CommandRefused> {
+    for (joint, (dh, &value)) in kinematics.joints.iter().zip(q.iter()).enumerate() {
+        if !(value >= dh.q_min && value <= dh.q_max) {
+            return Err(CommandRefused::JointLimit {
+                joint,
+                value,
+                min: dh.q_min,
+                max: dh.q_max,
+            });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Vector6;
+
+    use super::*;
+    use crate::kinematics::panda_home;
+
+    fn home_target() -> ImpedanceTarget {
+        ImpedanceTarget::pose(PandaKinematics::new().forward(&panda_home()))
+    }
+
+    #[test]
+    fn a_target_outside_the_workspace_box_is_refused_with_its_position() {
+        let kin = PandaKinematics::new();
+        let mut target = home_target();
+        target.pose.position.z = -0.2;
+        let err = SafetyLimits::default()
+            .check_target(&kin, &target, &panda_home())
+            .unwrap_err();
+        assert!(matches!(err, CommandRefused::OutsideWorkspace { position } if position.z == -0.2));
+        assert!(err.to_string().contains("outside the workspace box"));
+    }
+
+    #[test]
+    fn a_nullspace_posture_beyond_a_joint_limit_is_refused_naming_the_joint() {
+        let kin = PandaKinematics::new();
+        let mut q = panda_home();
+        q[3] = 0.1; // joint 4 must stay below −0.0698 rad
+        let target = home_target().with_nullspace_posture(q);
+        let err = SafetyLimits::default()
+            .check_target(&kin, &target, &panda_home())
+            .unwrap_err();
+        assert_eq!(
+            err,
+            CommandRefused::JointLimit {
+                joint: 3,
+                value: 0.1,
+                min: -3.0718,
+                max: -0.0698
+            }
+        );
+        assert!(err.to_string().starts_with("joint 4"));
+    }
+
+    #[test]
+    fn an_unreachable_target_inside_the_box_is_refused() {
+        let kin = PandaKinematics::new();
+        let mut target = home_target();
+        target.pose.position = Vector3::new(0.88, 0.7, 1.1);
+        let err = SafetyLimits::default()
+            .check_target(&kin, &target, &panda_home())
+            .unwrap_err();
+        assert!(matches!(err, CommandRefused::Unreachable(_)), "{err}");
+    }
+
+    #[test]
+    fn too_fast_a_desired_velocity_is_clamped_and_reported() {
+        let kin = PandaKinematics::new();
+        let target = home_target().with_velocity(Vector6::new(3.0, 0.0, 0.0, 0.0, 0.0, 0.1));
+        let (checked, events) = SafetyLimits::default()
+            .check_target(&kin, &target, &panda_home())
+            .unwrap();
+        let v = checked.velocity.unwrap();
+        assert!((v[0] - 1.7).abs() < 1e-12);
+        assert_eq!(v[5], 0.1);
+        assert_eq!(
+            events,
+            vec![SafetyEvent::Clamped {
+                quantity: ClampedQuantity::TcpSpeed,
+                requested: 3.0,
+                applied: 1.7
+            }]
+        );
+    }
+
+    #[test]
+    fn stiffness_out_of_range_is_clamped_and_reported() {
+        let kin = PandaKinematics::new();
+        let target = home_target().with_stiffness(CartesianStiffness {
+            translational: 1000.0,
+            rotational: 10.0,
+        });
+        let (checked, events) = SafetyLimits::default()
+            .check_target(&kin, &target, &panda_home())
+            .unwrap();
+        assert_eq!(checked.stiffness.unwrap().translational, 400.0);
+        assert_eq!(events.len(), 1);
+    }
+
+    #[test]
+    fn non_finite_targets_and_bad_gripper_widths_are_refused() {
+        let kin = PandaKinematics::new();
+        let mut target = home_target();
+        target.pose.position.x = f64::NAN;
+        let limits = SafetyLimits::default();
+        assert_eq!(
+            limits
+                .check_target(&kin, &target, &panda_home())
+                .unwrap_err(),
+            CommandRefused::NotFinite
+        );
+        assert!(matches!(
+            limits.check_gripper_width(0.09),
+            Err(CommandRefused::GripperWidth { .. })
+        ));
+        assert!(limits.check_gripper_width(0.04).is_ok());
+    }
+}
