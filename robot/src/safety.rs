@@ -104,6 +104,12 @@ pub enum CommandRefused {
     /// A value in the command is NaN or infinite.
     #[error("command contains a non-finite value")]
     NotFinite,
+    /// This robot has no such actuator or feature.
+    #[error("not supported by this robot: {what}")]
+    NotSupported {
+        /// What is missing.
+        what: &'static str,
+    },
     /// The gripper width is outside the finger stroke.
     #[error("gripper width {width:.4} m is outside [{min:.4}, {max:.4}]")]
     GripperWidth {

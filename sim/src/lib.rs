@@ -6,3 +6,9 @@
 //! `Robot` trait, so the same skills drive it and a real arm.
 //!
 //! Nothing here knows about behavior trees.
+
+pub mod convert;
+pub mod panda_model;
+pub mod world;
+
+pub use world::{SIM_DT, SimConfig, SimWorld};

@@ -1,0 +1,379 @@
+//! [`SimWorld`]: the rapier world stepped at 1 kHz with the Panda torque-controlled by
+//! [`ImpedanceController`], implementing [`Robot`].
+//!
+//! Each tick: read `q`, `q̇` from the multibody, compute the controller's torques, apply each
+//! joint torque `τ_i` as `+τ_i·axis` on link `i` and `−τ_i·axis` on its parent (user torques are
+//! reset first: rapier keeps them across steps), then step. No joint motor is used. Joint damping
+//! is rapier's default 0.1 Nm·s/rad per joint; the arm links have `gravity_scale(0)`, the ideal
+//! gravity compensation of the real arm. The solver is rapier's sequential one (the `parallel`
+//! feature stays off), so the same inputs give bit-identical trajectories.
+
+use hoi_robot::command::CommandChannel;
+use hoi_robot::impedance::ImpedanceOutput;
+use hoi_robot::kinematics::{JointVector, Matrix6x7, PANDA_DOF, PandaKinematics, panda_home};
+use hoi_robot::{
+    CommandBook, CommandHandle, CommandOwner, CommandRefused, CommandStatus, GripperCommand,
+    ImpedanceController, ImpedanceParams, ImpedanceTarget, Payload, Pose, Reachability, Robot,
+    RobotState, SafetyEvent, SafetyLimits, StopOutcome,
+};
+use nalgebra::{Isometry3, Vector3};
+use rapier3d::prelude::*;
+
+use crate::convert::{from_glam, pose_from_rapier, to_glam};
+use crate::panda_model::{PandaHandles, build_panda};
+
+/// Control and physics step (s): 1 kHz, the Franka's control rate.
+pub const SIM_DT: f64 = 0.001;
+
+/// Most safety events kept between two drains (older ones are counted, not kept).
+const MAX_PENDING_EVENTS: usize = 4096;
+
+/// How a [`SimWorld`] is set up.
+#[derive(Debug, Clone)]
+pub struct SimConfig {
+    /// Seed for everything random in the world (placements); equal seeds give equal runs.
+    pub seed: u64,
+    /// Posture the arm starts in.
+    pub initial_q: JointVector,
+    /// Controller tuning.
+    pub controller: ImpedanceParams,
+    /// Limits the robot enforces.
+    pub limits: SafetyLimits,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            seed: 0,
+            initial_q: panda_home(),
+            controller: ImpedanceParams::default(),
+            limits: SafetyLimits::default(),
+        }
+    }
+}
+
+/// The simulated world with a torque-controlled Panda.
+pub struct SimWorld {
+    physics: PhysicsWorld,
+    arm: PandaHandles,
+    kinematics: PandaKinematics,
+    controller: ImpedanceController,
+    book: CommandBook,
+    limits: SafetyLimits,
+    events: Vec<SafetyEvent>,
+    dropped_events: u64,
+    tick: u64,
+    seed: u64,
+    external_force: Vector3<f64>,
+    last_output: Option<ImpedanceOutput>,
+}
+
+impl SimWorld {
+    /// Builds the world: gravity −Z, 1 kHz step, the arm at `config.initial_q` holding its pose.
+    pub fn new(config: SimConfig) -> Self {
+        let mut physics = PhysicsWorld::new();
+        physics.gravity = Vector::new(0.0, 0.0, -9.81);
+        physics.integration_parameters.dt = SIM_DT as f32;
+        let kinematics = PandaKinematics::new();
+        let arm = build_panda(
+            &mut physics,
+            &kinematics,
+            &Isometry3::identity(),
+            &config.initial_q,
+        );
+        let controller =
+            ImpedanceController::new(kinematics.clone(), config.controller, &config.initial_q);
+        Self {
+            physics,
+            arm,
+            kinematics,
+            controller,
+            book: CommandBook::new(),
+            limits: config.limits,
+            events: Vec::new(),
+            dropped_events: 0,
+            tick: 0,
+            seed: config.seed,
+            external_force: Vector3::zeros(),
+            last_output: None,
+        }
+    }
+
+    /// The seed this world was built with.
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+
+    /// Simulated time (s).
+    pub fn time_s(&self) -> f64 {
+        self.tick as f64 * SIM_DT
+    }
+
+    /// Ticks stepped so far.
+    pub fn tick(&self) -> u64 {
+        self.tick
+    }
+
+    /// The arm kinematics (shared with the controller).
+    pub fn kinematics(&self) -> &PandaKinematics {
+        &self.kinematics
+    }
+
+    /// The controller driving the arm.
+    pub fn controller(&self) -> &ImpedanceController {
+        &self.controller
+    }
+
+    /// The last tick's controller output (torques, error, saturation).
+    pub fn last_output(&self) -> Option<&ImpedanceOutput> {
+        self.last_output.as_ref()
+    }
+
+    /// Declares the load carried by the hand, whose weight the controller feeds forward.
+    pub fn set_payload_feed_forward(&mut self, payload: Option<Payload>) {
+        self.controller.set_payload(payload);
+    }
+
+    /// A constant external force (N, world frame) on the TCP from now on, e.g. a person pushing
+    /// the hand; zero removes it.
+    pub fn set_external_tcp_force(&mut self, force: Vector3<f64>) {
+        self.external_force = force;
+    }
+
+    /// Joint positions and velocities as rapier has them.
+    pub fn joint_state(&self) -> (JointVector, JointVector) {
+        let mut q = JointVector::zeros();
+        let mut dq = JointVector::zeros();
+        if let Some((mb, _)) = self.physics.multibody_joints.get(self.arm.joints[0]) {
+            let vel = mb.generalized_velocity();
+            for i in 0..PANDA_DOF {
+                if let Some(link) = mb.link(i + 1) {
+                    // The free axis is rapier's angular x: coordinate index 3.
+                    q[i] = f64::from(link.joint().coords()[3]);
+                    dq[i] = f64::from(vel[link.assembly_id()]);
+                }
+            }
+        }
+        (q, dq)
+    }
+
+    /// TCP pose from rapier's link-7 body (not from the analytic FK).
+    pub fn tcp_pose(&self) -> Pose {
+        let link7 = &self.physics.bodies[self.arm.tool_link()];
+        let iso = pose_from_rapier(link7.position()) * self.kinematics.flange_to_tcp;
+        Pose::from_isometry(&iso)
+    }
+
+    /// The TCP Jacobian `[v; ω]` from rapier's multibody (world frame), its linear part shifted
+    /// from link 7's centre of mass to the TCP: `J_v,tcp = J_v,com − [p_tcp − c]× J_ω`.
+    pub fn rapier_tcp_jacobian(&self) -> Option<Matrix6x7<f64>> {
+        let (mb, _) = self.physics.multibody_joints.get(self.arm.joints[0])?;
+        let mut jac = Jacobian::zeros(0);
+        let link_pose = mb.forward_kinematics_single_link(
+            &self.physics.bodies,
+            PANDA_DOF,
+            None,
+            Some(&mut jac),
+        );
+        let link7 = &self.physics.bodies[self.arm.tool_link()];
+        let com = from_glam(link_pose * link7.local_center_of_mass());
+        let tcp = (pose_from_rapier(&link_pose) * self.kinematics.flange_to_tcp)
+            .translation
+            .vector;
+        let r = tcp - com;
+        let mut out = Matrix6x7::zeros();
+        for c in 0..PANDA_DOF {
+            let v = Vector3::new(
+                f64::from(jac[(0, c)]),
+                f64::from(jac[(1, c)]),
+                f64::from(jac[(2, c)]),
+            );
+            let w = Vector3::new(
+                f64::from(jac[(3, c)]),
+                f64::from(jac[(4, c)]),
+                f64::from(jac[(5, c)]),
+            );
+            let v_tcp = v + w.cross(&r);
+            out.fixed_view_mut::<3, 1>(0, c).copy_from(&v_tcp);
+            out.fixed_view_mut::<3, 1>(3, c).copy_from(&w);
+        }
+        Some(out)
+    }
+
+    fn push_events(&mut self, events: impl IntoIterator<Item = SafetyEvent>) {
+        for e in events {
+            if self.events.len() < MAX_PENDING_EVENTS {
+                self.events.push(e);
+            } else {
+                self.dropped_events += 1;
+            }
+        }
+    }
+
+    /// Safety events dropped because nobody drained them (more than 4096 pending).
+    pub fn dropped_safety_events(&self) -> u64 {
+        self.dropped_events
+    }
+
+    /// Advances the world by one 1 kHz tick.
+    pub fn step(&mut self) {
+        let (q, dq) = self.joint_state();
+        // rapier simulates the Coriolis forces of the multibody but offers no model term to cancel
+        // them with, so none is fed forward (slow motions make them small).
+        let output = self.controller.update(&q, &dq, &JointVector::zeros());
+        let tau = output.tau;
+        let events = output.events.clone();
+        self.last_output = Some(output);
+        self.push_events(events);
+
+        for body in self.arm.links.iter().skip(1) {
+            if let Some(rb) = self.physics.bodies.get_mut(*body) {
+                rb.reset_torques(false);
+                rb.reset_forces(false);
+            }
+        }
+        for i in 0..PANDA_DOF {
+            let child = self.arm.links[i + 1];
+            let parent = self.arm.links[i];
+            let axis = self.physics.bodies[child].rotation() * Vector::Z;
+            let torque = axis * tau[i] as f32;
+            if let Some(rb) = self.physics.bodies.get_mut(child) {
+                rb.add_torque(torque, true);
+            }
+            if let Some(rb) = self.physics.bodies.get_mut(parent) {
+                rb.add_torque(-torque, true);
+            }
+        }
+        if self.external_force != Vector3::zeros() {
+            let tcp = to_glam(&self.tcp_pose().position);
+            if let Some(rb) = self.physics.bodies.get_mut(self.arm.tool_link()) {
+                rb.add_force_at_point(to_glam(&self.external_force), tcp, true);
+            }
+        }
+        self.physics.step();
+        self.tick += 1;
+    }
+
+    /// Steps for `seconds` of simulated time (rounded to whole ticks).
+    pub fn run_for(&mut self, seconds: f64) {
+        let ticks = (seconds / SIM_DT).round().max(0.0) as u64;
+        for _ in 0..ticks {
+            self.step();
+        }
+    }
+
+    fn refuse(&mut self, reason: CommandRefused) -> CommandRefused {
+        self.push_events([SafetyEvent::Refused(reason.clone())]);
+        reason
+    }
+
+    fn checked(&mut self, target: &ImpedanceTarget) -> Result<ImpedanceTarget, CommandRefused> {
+        let (q, _) = self.joint_state();
+        match self.limits.check_target(&self.kinematics, target, &q) {
+            Ok((checked, clamps)) => {
+                self.push_events(clamps);
+                Ok(checked)
+            }
+            Err(reason) => Err(self.refuse(reason)),
+        }
+    }
+
+    fn hold_current_pose(&mut self) {
+        let pose = self.tcp_pose();
+        self.controller.hold(&pose);
+    }
+}
+
+impl Robot for SimWorld {
+    fn state(&self) -> RobotState {
+        let (q, dq) = self.joint_state();
+        RobotState {
+            time_s: self.time_s(),
+            q,
+            dq,
+            tau: *self.controller.last_torque(),
+            tcp: self.tcp_pose(),
+            tcp_twist: self.kinematics.jacobian(&q) * dq,
+            gripper_width: 0.0,
+            grasped: None,
+            active_arm_command: self.book.active_arm().map(|(h, _)| *h),
+        }
+    }
+
+    fn limits(&self) -> &SafetyLimits {
+        &self.limits
+    }
+
+    fn command_arm(
+        &mut self,
+        owner: CommandOwner,
+        target: ImpedanceTarget,
+    ) -> Result<CommandHandle, CommandRefused> {
+        let checked = self.checked(&target)?;
+        self.controller.set_target(&checked);
+        Ok(self.book.issue_arm(owner, checked))
+    }
+
+    fn update_arm(
+        &mut self,
+        handle: CommandHandle,
+        target: ImpedanceTarget,
+    ) -> Result<bool, CommandRefused> {
+        if self.book.active_arm().map(|(h, _)| *h) != Some(handle) {
+            return Ok(false);
+        }
+        let checked = self.checked(&target)?;
+        self.controller.set_target(&checked);
+        Ok(self.book.update_arm(handle, checked))
+    }
+
+    fn command_gripper(
+        &mut self,
+        _owner: CommandOwner,
+        _command: GripperCommand,
+    ) -> Result<CommandHandle, CommandRefused> {
+        Err(self.refuse(CommandRefused::NotSupported {
+            what: "gripper (not simulated yet)",
+        }))
+    }
+
+    fn stop(&mut self, handle: CommandHandle) -> StopOutcome {
+        let outcome = self.book.stop(handle);
+        if outcome == StopOutcome::Stopped && handle.channel == CommandChannel::Arm {
+            self.hold_current_pose();
+        }
+        outcome
+    }
+
+    fn stop_owner(&mut self, owner: CommandOwner) -> Vec<CommandHandle> {
+        let stopped = self.book.stop_owner(owner);
+        if stopped.iter().any(|h| h.channel == CommandChannel::Arm) {
+            self.hold_current_pose();
+        }
+        stopped
+    }
+
+    fn command_status(&self, handle: CommandHandle) -> CommandStatus {
+        self.book.status(handle)
+    }
+
+    fn reachability(&self, pose: &Pose) -> Reachability {
+        if !pose.is_finite() {
+            return Reachability::Unreachable(CommandRefused::NotFinite);
+        }
+        if !self.limits.workspace.contains(&pose.position) {
+            return Reachability::Unreachable(CommandRefused::OutsideWorkspace {
+                position: pose.position,
+            });
+        }
+        let (q, _) = self.joint_state();
+        match self.kinematics.inverse(pose, &q) {
+            Ok(q) => Reachability::Reachable(q),
+            Err(e) => Reachability::Unreachable(CommandRefused::Unreachable(e)),
+        }
+    }
+
+    fn drain_safety_events(&mut self) -> Vec<SafetyEvent> {
+        std::mem::take(&mut self.events)
+    }
+}
