@@ -59,6 +59,8 @@ pub struct SafetyLimits {
     pub rotational_stiffness_range: (f64, f64),
     /// Gripper finger opening range (m, distance between the fingers).
     pub gripper_width_range: (f64, f64),
+    /// Largest grasp force (N); the Franka hand's continuous force is 70 N.
+    pub max_grasp_force: f64,
 }
 
 impl Default for SafetyLimits {
@@ -73,6 +75,7 @@ impl Default for SafetyLimits {
             translational_stiffness_range: (0.0, 400.0),
             rotational_stiffness_range: (0.0, 30.0),
             gripper_width_range: (0.0, 0.08),
+            max_grasp_force: 70.0,
         }
     }
 }
@@ -109,6 +112,14 @@ pub enum CommandRefused {
     NotSupported {
         /// What is missing.
         what: &'static str,
+    },
+    /// The grasp force is not in `(0, max]`.
+    #[error("grasp force {force:.1} N is outside (0, {max:.1}]")]
+    GraspForce {
+        /// The refused force.
+        force: f64,
+        /// Largest force.
+        max: f64,
     },
     /// The gripper width is outside the finger stroke.
     #[error("gripper width {width:.4} m is outside [{min:.4}, {max:.4}]")]
@@ -262,6 +273,20 @@ impl SafetyLimits {
     }
 }
 
+impl SafetyLimits {
+    /// Refuses a grasp force that is not positive or exceeds the limit.
+    pub fn check_grasp_force(&self, force: f64) -> Result<(), CommandRefused> {
+        if force > 0.0 && force <= self.max_grasp_force {
+            Ok(())
+        } else {
+            Err(CommandRefused::GraspForce {
+                force,
+                max: self.max_grasp_force,
+            })
+        }
+    }
+}
+
 /// Refuses a posture with any joint outside its limits, naming the first such joint.
 pub fn check_joint_limits(
     kinematics: &PandaKinematics,
@@ -386,5 +411,18 @@ mod tests {
             Err(CommandRefused::GripperWidth { .. })
         ));
         assert!(limits.check_gripper_width(0.04).is_ok());
+        assert!(limits.check_grasp_force(20.0).is_ok());
+        assert!(matches!(
+            limits.check_grasp_force(0.0),
+            Err(CommandRefused::GraspForce { .. })
+        ));
+        assert!(matches!(
+            limits.check_grasp_force(f64::NAN),
+            Err(CommandRefused::GraspForce { .. })
+        ));
+        assert!(matches!(
+            limits.check_grasp_force(100.0),
+            Err(CommandRefused::GraspForce { .. })
+        ));
     }
 }

@@ -8,7 +8,10 @@
 //! Nothing here knows about behavior trees.
 
 pub mod convert;
+pub mod gripper;
+pub mod objects;
 pub mod panda_model;
 pub mod world;
 
+pub use objects::CylinderSpec;
 pub use world::{SIM_DT, SimConfig, SimWorld};

@@ -19,7 +19,9 @@ use hoi_robot::{
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::*;
 
-use crate::convert::{from_glam, pose_from_rapier, to_glam};
+use crate::convert::{from_glam, pose_from_rapier, pose_to_rapier, to_glam};
+use crate::gripper::{GRASP_WIDTH_TOLERANCE, GRIPPER_MAX_WIDTH, GRIPPER_SPEED, encloses};
+use crate::objects::{CylinderSpec, SimObject, body_pose, insert_cylinder, insert_table};
 use crate::panda_model::{PandaHandles, build_panda};
 
 /// Control and physics step (s): 1 kHz, the Franka's control rate.
@@ -39,6 +41,8 @@ pub struct SimConfig {
     pub controller: ImpedanceParams,
     /// Limits the robot enforces.
     pub limits: SafetyLimits,
+    /// Whether a grasped object's weight is fed forward (the arm is told its mass).
+    pub payload_feed_forward: bool,
 }
 
 impl Default for SimConfig {
@@ -48,6 +52,7 @@ impl Default for SimConfig {
             initial_q: panda_home(),
             controller: ImpedanceParams::default(),
             limits: SafetyLimits::default(),
+            payload_feed_forward: true,
         }
     }
 }
@@ -66,6 +71,11 @@ pub struct SimWorld {
     seed: u64,
     external_force: Vector3<f64>,
     last_output: Option<ImpedanceOutput>,
+    objects: Vec<SimObject>,
+    gripper_width: f64,
+    /// Index into `objects` and the joint holding it.
+    grasp: Option<(usize, ImpulseJointHandle)>,
+    payload_feed_forward: bool,
 }
 
 impl SimWorld {
@@ -96,6 +106,10 @@ impl SimWorld {
             seed: config.seed,
             external_force: Vector3::zeros(),
             last_output: None,
+            objects: Vec::new(),
+            gripper_width: GRIPPER_MAX_WIDTH,
+            grasp: None,
+            payload_feed_forward: config.payload_feed_forward,
         }
     }
 
@@ -138,6 +152,27 @@ impl SimWorld {
     /// the hand; zero removes it.
     pub fn set_external_tcp_force(&mut self, force: Vector3<f64>) {
         self.external_force = force;
+    }
+
+    /// Adds a fixed table: a box centred at `center` with half extents `half_extents` (m).
+    pub fn add_table(&mut self, center: Vector3<f64>, half_extents: Vector3<f64>) {
+        insert_table(&mut self.physics, &center, &half_extents);
+    }
+
+    /// Adds an upright cylinder named `name` standing with its bottom centre at `bottom`.
+    pub fn add_cylinder(&mut self, name: &str, bottom: Vector3<f64>, spec: CylinderSpec) {
+        let body = insert_cylinder(&mut self.physics, &bottom, &spec);
+        self.objects.push(SimObject {
+            name: name.to_owned(),
+            body,
+            spec,
+        });
+    }
+
+    /// World pose of the object named `name` (its centre, z along its axis).
+    pub fn object_pose(&self, name: &str) -> Option<Pose> {
+        let object = self.objects.iter().find(|o| o.name == name)?;
+        body_pose(&self.physics, object.body).map(|iso| Pose::from_isometry(&iso))
     }
 
     /// Joint positions and velocities as rapier has them.
@@ -244,6 +279,7 @@ impl SimWorld {
                 rb.add_torque(-torque, true);
             }
         }
+        self.step_gripper();
         if self.external_force != Vector3::zeros() {
             let tcp = to_glam(&self.tcp_pose().position);
             if let Some(rb) = self.physics.bodies.get_mut(self.arm.tool_link()) {
@@ -259,6 +295,74 @@ impl SimWorld {
         let ticks = (seconds / SIM_DT).round().max(0.0) as u64;
         for _ in 0..ticks {
             self.step();
+        }
+    }
+
+    fn step_gripper(&mut self) {
+        let dt = SIM_DT;
+        match self.book.active_gripper().map(|(_, c)| *c) {
+            Some(GripperCommand::Open { width }) => {
+                self.release();
+                let step =
+                    (width - self.gripper_width).clamp(-GRIPPER_SPEED * dt, GRIPPER_SPEED * dt);
+                self.gripper_width += step;
+            }
+            Some(command @ (GripperCommand::Close | GripperCommand::Grasp { .. })) => {
+                if self.grasp.is_some() {
+                    return;
+                }
+                let next = (self.gripper_width - GRIPPER_SPEED * dt).max(0.0);
+                let tcp = self.tcp_pose().to_isometry();
+                let enclosed = self.objects.iter().enumerate().find_map(|(i, o)| {
+                    let pose = body_pose(&self.physics, o.body)?;
+                    encloses(&tcp, self.gripper_width, o, &pose).then_some((i, 2.0 * o.spec.radius))
+                });
+                match enclosed {
+                    Some((index, diameter)) if next <= diameter => {
+                        self.gripper_width = diameter;
+                        let fits = match command {
+                            GripperCommand::Grasp { width, .. } => {
+                                (width - diameter).abs() <= GRASP_WIDTH_TOLERANCE
+                            }
+                            _ => true,
+                        };
+                        if fits {
+                            self.attach(index, &tcp);
+                        }
+                    }
+                    _ => self.gripper_width = next,
+                }
+            }
+            None => {}
+        }
+    }
+
+    fn attach(&mut self, index: usize, tcp: &Isometry3<f64>) {
+        let object = &self.objects[index];
+        let Some(object_pose) = body_pose(&self.physics, object.body) else {
+            return;
+        };
+        let link7 = pose_from_rapier(self.physics.bodies[self.arm.tool_link()].position());
+        let joint = FixedJointBuilder::new()
+            .local_frame1(pose_to_rapier(&(link7.inverse() * object_pose)))
+            .contacts_enabled(false);
+        let handle = self
+            .physics
+            .insert_impulse_joint(self.arm.tool_link(), object.body, joint);
+        if self.payload_feed_forward {
+            let com_in_tcp = (tcp.inverse() * object_pose).translation.vector;
+            self.controller.set_payload(Some(Payload {
+                mass: object.spec.mass,
+                com_in_tcp,
+            }));
+        }
+        self.grasp = Some((index, handle));
+    }
+
+    fn release(&mut self) {
+        if let Some((_, joint)) = self.grasp.take() {
+            self.physics.impulse_joints.remove(joint, true);
+            self.controller.set_payload(None);
         }
     }
 
@@ -294,8 +398,8 @@ impl Robot for SimWorld {
             tau: *self.controller.last_torque(),
             tcp: self.tcp_pose(),
             tcp_twist: self.kinematics.jacobian(&q) * dq,
-            gripper_width: 0.0,
-            grasped: None,
+            gripper_width: self.gripper_width,
+            grasped: self.grasp.map(|(i, _)| self.objects[i].name.clone()),
             active_arm_command: self.book.active_arm().map(|(h, _)| *h),
         }
     }
@@ -329,12 +433,23 @@ impl Robot for SimWorld {
 
     fn command_gripper(
         &mut self,
-        _owner: CommandOwner,
-        _command: GripperCommand,
+        owner: CommandOwner,
+        command: GripperCommand,
     ) -> Result<CommandHandle, CommandRefused> {
-        Err(self.refuse(CommandRefused::NotSupported {
-            what: "gripper (not simulated yet)",
-        }))
+        let width_check = match command {
+            GripperCommand::Open { width } | GripperCommand::Grasp { width, .. } => {
+                self.limits.check_gripper_width(width)
+            }
+            GripperCommand::Close => Ok(()),
+        };
+        let force_check = match command {
+            GripperCommand::Grasp { force, .. } => self.limits.check_grasp_force(force),
+            _ => Ok(()),
+        };
+        if let Err(reason) = width_check.and(force_check) {
+            return Err(self.refuse(reason));
+        }
+        Ok(self.book.issue_gripper(owner, command))
     }
 
     fn stop(&mut self, handle: CommandHandle) -> StopOutcome {
