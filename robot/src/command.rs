@@ -67,6 +67,11 @@ pub struct ImpedanceTarget {
     pub stiffness: Option<CartesianStiffness>,
     /// Joint posture the nullspace term pulls toward; `None` keeps the current one.
     pub nullspace_posture: Option<JointVector>,
+    /// `false`: an equilibrium the controller's target filter moves to (≈ 0.2 s time constant),
+    /// which smooths jumps. `true`: a point of a smooth trajectory (e.g. a DMP's next step, with
+    /// its velocity) used as it is; robots refuse direct setpoints that jump (see
+    /// [`SafetyLimits::check_setpoint_jump`](crate::SafetyLimits::check_setpoint_jump)).
+    pub direct: bool,
 }
 
 impl ImpedanceTarget {
@@ -77,7 +82,14 @@ impl ImpedanceTarget {
             velocity: None,
             stiffness: None,
             nullspace_posture: None,
+            direct: false,
         }
+    }
+
+    /// The same target as a direct trajectory setpoint, bypassing the target filter.
+    pub fn direct(mut self) -> Self {
+        self.direct = true;
+        self
     }
 
     /// The same target with a desired TCP twist.

@@ -164,8 +164,9 @@ impl ImpedanceController {
         &self.params
     }
 
-    /// Sets the target the filter moves toward; stiffness and nullspace posture change only when
-    /// given. The desired velocity is used unfiltered.
+    /// Sets the target the filter moves toward (or, for a direct setpoint, the desired pose
+    /// itself); stiffness and nullspace posture change only when given. The desired velocity is
+    /// used unfiltered.
     pub fn set_target(&mut self, target: &ImpedanceTarget) {
         self.position_target = target.pose.position;
         // Keep the target in the hemisphere of the previous one so slerp takes the short way.
@@ -181,14 +182,16 @@ impl ImpedanceController {
         if let Some(q_ns) = target.nullspace_posture {
             self.q_nullspace = q_ns;
         }
+        if target.direct {
+            self.position_d = self.position_target;
+            self.orientation_d = self.orientation_target;
+        }
     }
 
     /// Holds `pose` with zero desired velocity, also resetting the filtered target to it (used
     /// when a command is stopped: the arm must not drift on toward the old target).
     pub fn hold(&mut self, pose: &Pose) {
-        self.set_target(&ImpedanceTarget::pose(*pose));
-        self.position_d = self.position_target;
-        self.orientation_d = self.orientation_target;
+        self.set_target(&ImpedanceTarget::pose(*pose).direct());
     }
 
     /// Sets or clears the payload whose weight is fed forward.
@@ -465,6 +468,17 @@ mod tests {
         let frac = (ctrl.filtered_target().position.x - start.x) / 0.1;
         assert!((frac - (1.0 - 0.995f64.powi(200))).abs() < 1e-9);
         assert!((frac - 0.633).abs() < 0.01, "{frac}");
+    }
+
+    #[test]
+    fn a_direct_setpoint_bypasses_the_target_filter() {
+        let mut ctrl = settled(ImpedanceParams::default());
+        let mut goal = ctrl.kinematics().forward(&panda_home());
+        goal.position.x += 0.01;
+        ctrl.set_target(&ImpedanceTarget::pose(goal).direct());
+        assert_eq!(ctrl.filtered_target().position, goal.position);
+        ctrl.update(&panda_home(), &zeros(), &zeros());
+        assert!((ctrl.filtered_target().position - goal.position).norm() < 1e-15);
     }
 
     #[test]

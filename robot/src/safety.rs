@@ -11,6 +11,7 @@ use thiserror::Error;
 
 use crate::command::{CartesianStiffness, ImpedanceTarget};
 use crate::kinematics::{IkError, JointVector, PandaKinematics};
+use crate::pose::Pose;
 
 /// An axis-aligned box the TCP target must lie in (world frame, metres).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,6 +62,10 @@ pub struct SafetyLimits {
     pub gripper_width_range: (f64, f64),
     /// Largest grasp force (N); the Franka hand's continuous force is 70 N.
     pub max_grasp_force: f64,
+    /// Largest distance (m) of a direct setpoint from the desired pose it replaces.
+    pub max_setpoint_jump_m: f64,
+    /// Largest angle (rad) of a direct setpoint from the desired orientation it replaces.
+    pub max_setpoint_jump_rad: f64,
 }
 
 impl Default for SafetyLimits {
@@ -76,6 +81,8 @@ impl Default for SafetyLimits {
             rotational_stiffness_range: (0.0, 30.0),
             gripper_width_range: (0.0, 0.08),
             max_grasp_force: 70.0,
+            max_setpoint_jump_m: 0.02,
+            max_setpoint_jump_rad: 0.1,
         }
     }
 }
@@ -112,6 +119,16 @@ pub enum CommandRefused {
     NotSupported {
         /// What is missing.
         what: &'static str,
+    },
+    /// A direct setpoint is too far from the desired pose it replaces.
+    #[error(
+        "direct setpoint jumps {distance_m:.4} m / {angle_rad:.4} rad from the current desired pose"
+    )]
+    SetpointJump {
+        /// Position jump (m).
+        distance_m: f64,
+        /// Orientation jump (rad).
+        angle_rad: f64,
     },
     /// The grasp force is not in `(0, max]`.
     #[error("grasp force {force:.1} N is outside (0, {max:.1}]")]
@@ -274,6 +291,27 @@ impl SafetyLimits {
 }
 
 impl SafetyLimits {
+    /// Refuses a direct setpoint that lies too far from `desired`, the pose the controller acts
+    /// on now (a filtered target is never refused for its distance: the filter smooths it).
+    pub fn check_setpoint_jump(
+        &self,
+        desired: &Pose,
+        target: &ImpedanceTarget,
+    ) -> Result<(), CommandRefused> {
+        if !target.direct {
+            return Ok(());
+        }
+        let distance_m = (target.pose.position - desired.position).norm();
+        let angle_rad = target.pose.angle_to(desired);
+        if distance_m > self.max_setpoint_jump_m || angle_rad > self.max_setpoint_jump_rad {
+            return Err(CommandRefused::SetpointJump {
+                distance_m,
+                angle_rad,
+            });
+        }
+        Ok(())
+    }
+
     /// Refuses a grasp force that is not positive or exceeds the limit.
     pub fn check_grasp_force(&self, force: f64) -> Result<(), CommandRefused> {
         if force > 0.0 && force <= self.max_grasp_force {
@@ -392,6 +430,24 @@ mod tests {
             .unwrap();
         assert_eq!(checked.stiffness.unwrap().translational, 400.0);
         assert_eq!(events.len(), 1);
+    }
+
+    #[test]
+    fn a_direct_setpoint_may_not_jump() {
+        let limits = SafetyLimits::default();
+        let desired = home_target().pose;
+        let mut near = home_target().direct();
+        near.pose.position.x += 0.005;
+        assert!(limits.check_setpoint_jump(&desired, &near).is_ok());
+        let mut far = near;
+        far.pose.position.x += 0.1;
+        assert!(matches!(
+            limits.check_setpoint_jump(&desired, &far),
+            Err(CommandRefused::SetpointJump { .. })
+        ));
+        // The same distance as a filtered equilibrium is fine.
+        far.direct = false;
+        assert!(limits.check_setpoint_jump(&desired, &far).is_ok());
     }
 
     #[test]

@@ -372,6 +372,12 @@ impl SimWorld {
     }
 
     fn checked(&mut self, target: &ImpedanceTarget) -> Result<ImpedanceTarget, CommandRefused> {
+        if let Err(reason) = self
+            .limits
+            .check_setpoint_jump(&self.controller.filtered_target(), target)
+        {
+            return Err(self.refuse(reason));
+        }
         let (q, _) = self.joint_state();
         match self.limits.check_target(&self.kinematics, target, &q) {
             Ok((checked, clamps)) => {

@@ -260,3 +260,28 @@ fn a_refused_command_is_reported_and_never_executed() {
     assert!((world.tcp_pose().position - start.position).norm() < 1e-4);
     assert!(world.state().active_arm_command.is_none());
 }
+
+#[test]
+fn a_jumping_direct_setpoint_is_refused_and_the_arm_keeps_its_command() {
+    let mut world = SimWorld::new(SimConfig::default());
+    world.run_for(0.5);
+    let start = world.tcp_pose();
+    let handle = world
+        .command_arm(OWNER, ImpedanceTarget::pose(start).direct())
+        .unwrap();
+    let mut far = start;
+    far.position.x += 0.1;
+    let err = world
+        .update_arm(handle, ImpedanceTarget::pose(far).direct())
+        .unwrap_err();
+    assert!(
+        matches!(err, hoi_robot::CommandRefused::SetpointJump { .. }),
+        "{err}"
+    );
+    assert_eq!(
+        world.command_status(handle),
+        hoi_robot::CommandStatus::Active
+    );
+    world.run_for(0.5);
+    assert!((world.tcp_pose().position - start.position).norm() < 1e-4);
+}
