@@ -7,6 +7,7 @@
 //!
 //! Nothing here knows about behavior trees.
 
+pub mod bench;
 pub mod convert;
 pub mod gripper;
 pub mod objects;
