@@ -22,4 +22,4 @@ pub use impedance::{ImpedanceController, ImpedanceOutput, ImpedanceParams, Paylo
 pub use kinematics::{JointVector, PANDA_DOF, PandaKinematics, panda_home};
 pub use pose::Pose;
 pub use robot::{Reachability, Robot, RobotState};
-pub use safety::{CommandRefused, SafetyEvent, SafetyLimits, WorkspaceBox};
+pub use safety::{CommandRefused, SafetyEvent, SafetyLimits, SafetyStopReason, WorkspaceBox};

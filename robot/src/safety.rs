@@ -9,7 +9,7 @@
 use nalgebra::Vector3;
 use thiserror::Error;
 
-use crate::command::{CartesianStiffness, ImpedanceTarget};
+use crate::command::{CartesianStiffness, CommandHandle, ImpedanceTarget};
 use crate::kinematics::{IkError, JointVector, PandaKinematics};
 use crate::pose::Pose;
 
@@ -183,6 +183,30 @@ pub enum SafetyEvent {
         /// The value used.
         applied: f64,
     },
+    /// The robot stopped every active command by itself and holds its pose.
+    SafetyStop {
+        /// Why.
+        reason: SafetyStopReason,
+        /// The commands it stopped.
+        stopped: Vec<CommandHandle>,
+    },
+}
+
+/// Why a robot stopped by itself: measured motion beyond the limits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SafetyStopReason {
+    /// The TCP moved faster than [`SafetyLimits::max_tcp_speed`].
+    TcpSpeed {
+        /// Measured speed (m/s).
+        speed: f64,
+    },
+    /// A joint moved faster than its velocity limit.
+    JointSpeed {
+        /// Zero-based joint index.
+        joint: usize,
+        /// Measured speed (rad/s).
+        speed: f64,
+    },
 }
 
 impl SafetyLimits {
@@ -291,6 +315,28 @@ impl SafetyLimits {
 }
 
 impl SafetyLimits {
+    /// Checks measured motion: the first limit exceeded, if any (TCP speed, then joint speeds).
+    pub fn check_motion(
+        &self,
+        kinematics: &PandaKinematics,
+        q: &JointVector,
+        dq: &JointVector,
+    ) -> Option<SafetyStopReason> {
+        let speed = (kinematics.jacobian(q) * dq).fixed_rows::<3>(0).norm();
+        if speed > self.max_tcp_speed {
+            return Some(SafetyStopReason::TcpSpeed { speed });
+        }
+        kinematics
+            .joints
+            .iter()
+            .zip(dq.iter())
+            .position(|(j, v)| v.abs() > j.dq_max)
+            .map(|joint| SafetyStopReason::JointSpeed {
+                joint,
+                speed: dq[joint].abs(),
+            })
+    }
+
     /// Refuses a direct setpoint that lies too far from `desired`, the pose the controller acts
     /// on now (a filtered target is never refused for its distance: the filter smooths it).
     pub fn check_setpoint_jump(
@@ -430,6 +476,39 @@ mod tests {
             .unwrap();
         assert_eq!(checked.stiffness.unwrap().translational, 400.0);
         assert_eq!(events.len(), 1);
+    }
+
+    #[test]
+    fn motion_beyond_the_speed_limits_is_detected() {
+        let kin = PandaKinematics::new();
+        let limits = SafetyLimits::default();
+        let q = panda_home();
+        assert_eq!(limits.check_motion(&kin, &q, &JointVector::zeros()), None);
+        // Joint 7 spins the hand about the TCP axis: no TCP speed, but beyond 2.61 rad/s.
+        let mut dq = JointVector::zeros();
+        dq[6] = 3.0;
+        assert_eq!(
+            limits.check_motion(&kin, &q, &dq),
+            Some(SafetyStopReason::JointSpeed {
+                joint: 6,
+                speed: 3.0
+            })
+        );
+        // Joint 1 at 2 rad/s swings the TCP (0.307 m out) at ≈ 0.61 m/s: fine at 1.7 m/s …
+        let mut dq = JointVector::zeros();
+        dq[0] = 2.0;
+        assert_eq!(limits.check_motion(&kin, &q, &dq), None);
+        // … but not under a 0.5 m/s limit.
+        let slow = SafetyLimits {
+            max_tcp_speed: 0.5,
+            ..SafetyLimits::default()
+        };
+        match slow.check_motion(&kin, &q, &dq) {
+            Some(SafetyStopReason::TcpSpeed { speed }) => {
+                assert!((speed - 0.6138).abs() < 1e-3, "{speed}")
+            }
+            other => panic!("expected a TCP speed stop, got {other:?}"),
+        }
     }
 
     #[test]

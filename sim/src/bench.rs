@@ -19,7 +19,11 @@ pub struct RtfMeasurement {
 impl RtfMeasurement {
     /// Simulated seconds per wall second.
     pub fn rtf(&self) -> f64 {
-        if self.wall_s > 0.0 { self.sim_s / self.wall_s } else { f64::INFINITY }
+        if self.wall_s > 0.0 {
+            self.sim_s / self.wall_s
+        } else {
+            f64::INFINITY
+        }
     }
 }
 
@@ -40,5 +44,8 @@ pub fn arm_rtf(sim_s: f64) -> RtfMeasurement {
         let _ = world.command_arm(owner, ImpedanceTarget::pose(goal));
         world.run_for(1.0);
     }
-    RtfMeasurement { sim_s: world.time_s(), wall_s: start.elapsed().as_secs_f64() }
+    RtfMeasurement {
+        sim_s: world.time_s(),
+        wall_s: start.elapsed().as_secs_f64(),
+    }
 }

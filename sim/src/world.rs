@@ -76,6 +76,8 @@ pub struct SimWorld {
     /// Index into `objects` and the joint holding it.
     grasp: Option<(usize, ImpulseJointHandle)>,
     payload_feed_forward: bool,
+    /// Whether the last tick's motion exceeded a speed limit (a stop is raised once per excursion).
+    overspeed: bool,
 }
 
 impl SimWorld {
@@ -110,6 +112,7 @@ impl SimWorld {
             gripper_width: GRIPPER_MAX_WIDTH,
             grasp: None,
             payload_feed_forward: config.payload_feed_forward,
+            overspeed: false,
         }
     }
 
@@ -250,9 +253,17 @@ impl SimWorld {
         self.dropped_events
     }
 
-    /// Advances the world by one 1 kHz tick.
+    /// Advances the world by one 1 kHz tick. Motion beyond the speed limits stops every active
+    /// command and holds the current pose (a [`SafetyEvent::SafetyStop`]).
     pub fn step(&mut self) {
         let (q, dq) = self.joint_state();
+        let overspeed = self.limits.check_motion(&self.kinematics, &q, &dq);
+        if let (Some(reason), false) = (overspeed, self.overspeed) {
+            let stopped = self.book.stop_all();
+            self.hold_current_pose();
+            self.push_events([SafetyEvent::SafetyStop { reason, stopped }]);
+        }
+        self.overspeed = overspeed.is_some();
         // rapier simulates the Coriolis forces of the multibody but offers no model term to cancel
         // them with, so none is fed forward (slow motions make them small).
         let output = self.controller.update(&q, &dq, &JointVector::zeros());

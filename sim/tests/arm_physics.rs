@@ -285,3 +285,51 @@ fn a_jumping_direct_setpoint_is_refused_and_the_arm_keeps_its_command() {
     world.run_for(0.5);
     assert!((world.tcp_pose().position - start.position).norm() < 1e-4);
 }
+
+#[test]
+fn moving_faster_than_the_tcp_speed_limit_stops_the_arm() {
+    let limits = hoi_robot::SafetyLimits {
+        max_tcp_speed: 0.1,
+        ..hoi_robot::SafetyLimits::default()
+    };
+    // Without the target filter a 10 cm step moves the TCP at well over 0.1 m/s.
+    let controller = ImpedanceParams {
+        filter_factor: 1.0,
+        ..ImpedanceParams::default()
+    };
+    let mut world = SimWorld::new(SimConfig {
+        limits,
+        controller,
+        ..SimConfig::default()
+    });
+    world.run_for(RAMP_S);
+    let mut goal = world.tcp_pose();
+    goal.position.x += 0.1;
+    let handle = world
+        .command_arm(OWNER, ImpedanceTarget::pose(goal))
+        .unwrap();
+    world.run_for(1.0);
+    let events = world.drain_safety_events();
+    let stops: Vec<_> = events
+        .iter()
+        .filter_map(|e| match e {
+            hoi_robot::SafetyEvent::SafetyStop { reason, stopped } => {
+                Some((*reason, stopped.clone()))
+            }
+            _ => None,
+        })
+        .collect();
+    assert!(!stops.is_empty(), "no safety stop");
+    let (reason, stopped) = &stops[0];
+    assert!(
+        matches!(reason, hoi_robot::SafetyStopReason::TcpSpeed { speed } if *speed > 0.1),
+        "{reason:?}"
+    );
+    assert_eq!(stopped, &vec![handle]);
+    assert_eq!(
+        world.command_status(handle),
+        hoi_robot::CommandStatus::Stopped
+    );
+    // Held where it was stopped, short of the goal.
+    assert!(goal.position.x - world.tcp_pose().position.x > 0.05);
+}
