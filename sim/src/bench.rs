@@ -5,6 +5,8 @@ use std::time::Instant;
 
 use hoi_robot::{CommandOwner, ImpedanceTarget, Robot};
 
+use crate::error::SimError;
+use crate::pour::{PourOutcome, PourSetup, run_pour};
 use crate::world::{SimConfig, SimWorld};
 
 /// Result of a real-time-factor measurement.
@@ -48,4 +50,12 @@ pub fn arm_rtf(sim_s: f64) -> RtfMeasurement {
         sim_s: world.time_s(),
         wall_s: start.elapsed().as_secs_f64(),
     }
+}
+
+/// `pour_s`: wall seconds of the notes' 120° pour of 400 balls (0.5 s settle, 1.5 s tilt, 2 s
+/// hold: 4 simulated seconds, scene set-up included), with its outcome.
+pub fn pour_s() -> Result<(f64, PourOutcome), SimError> {
+    let start = Instant::now();
+    let outcome = run_pour(&PourSetup::default())?;
+    Ok((start.elapsed().as_secs_f64(), outcome))
 }

@@ -9,10 +9,15 @@
 
 pub mod bench;
 pub mod convert;
+pub mod error;
 pub mod gripper;
+pub mod liquid;
 pub mod objects;
 pub mod panda_model;
+pub mod pour;
 pub mod world;
 
-pub use objects::CylinderSpec;
+pub use error::SimError;
+pub use liquid::LiquidSpec;
+pub use objects::{CylinderSpec, HollowSpec, ObjectMotion};
 pub use world::{SIM_DT, SimConfig, SimWorld};

@@ -20,8 +20,12 @@ use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::*;
 
 use crate::convert::{from_glam, pose_from_rapier, pose_to_rapier, to_glam};
+use crate::error::SimError;
 use crate::gripper::{GRASP_WIDTH_TOLERANCE, GRIPPER_MAX_WIDTH, GRIPPER_SPEED, encloses};
-use crate::objects::{CylinderSpec, SimObject, body_pose, insert_cylinder, insert_table};
+use crate::liquid::{Liquid, LiquidSpec, grid_positions, insert_particles, particle_positions};
+use crate::objects::{
+    CylinderSpec, ObjectMotion, SimObject, body_pose, insert_cylinder, insert_table,
+};
 use crate::panda_model::{PandaHandles, build_panda};
 
 /// Control and physics step (s): 1 kHz, the Franka's control rate.
@@ -76,6 +80,7 @@ pub struct SimWorld {
     /// Index into `objects` and the joint holding it.
     grasp: Option<(usize, ImpulseJointHandle)>,
     payload_feed_forward: bool,
+    liquids: Vec<Liquid>,
     /// Whether the last tick's motion exceeded a speed limit (a stop is raised once per excursion).
     overspeed: bool,
 }
@@ -113,6 +118,7 @@ impl SimWorld {
             grasp: None,
             payload_feed_forward: config.payload_feed_forward,
             overspeed: false,
+            liquids: Vec::new(),
         }
     }
 
@@ -162,20 +168,187 @@ impl SimWorld {
         insert_table(&mut self.physics, &center, &half_extents);
     }
 
+    /// Adds an upright dynamic cylinder named `name` standing with its bottom centre at `bottom`.
+    pub fn add_cylinder(
+        &mut self,
+        name: &str,
+        bottom: Vector3<f64>,
+        spec: CylinderSpec,
+    ) -> Result<(), SimError> {
+        self.add_object(name, bottom, spec, ObjectMotion::Dynamic)
+    }
+
     /// Adds an upright cylinder named `name` standing with its bottom centre at `bottom`.
-    pub fn add_cylinder(&mut self, name: &str, bottom: Vector3<f64>, spec: CylinderSpec) {
-        let body = insert_cylinder(&mut self.physics, &bottom, &spec);
+    pub fn add_object(
+        &mut self,
+        name: &str,
+        bottom: Vector3<f64>,
+        spec: CylinderSpec,
+        motion: ObjectMotion,
+    ) -> Result<(), SimError> {
+        if self.objects.iter().any(|o| o.name == name) {
+            return Err(SimError::DuplicateObject(name.to_owned()));
+        }
+        let body = insert_cylinder(&mut self.physics, &bottom, &spec, motion);
         self.objects.push(SimObject {
             name: name.to_owned(),
             body,
             spec,
         });
+        Ok(())
+    }
+
+    fn object_index(&self, name: &str) -> Result<usize, SimError> {
+        self.objects
+            .iter()
+            .position(|o| o.name == name)
+            .ok_or_else(|| SimError::UnknownObject(name.to_owned()))
     }
 
     /// World pose of the object named `name` (its centre, z along its axis).
     pub fn object_pose(&self, name: &str) -> Option<Pose> {
         let object = self.objects.iter().find(|o| o.name == name)?;
         body_pose(&self.physics, object.body).map(|iso| Pose::from_isometry(&iso))
+    }
+
+    /// Moves an object's centre to `pose`: a kinematic object gets there during the next step
+    /// (with the matching velocity, so it pushes what it touches); others are placed there at rest.
+    pub fn set_object_pose(&mut self, name: &str, pose: &Pose) -> Result<(), SimError> {
+        let index = self.object_index(name)?;
+        let target = pose_to_rapier(&pose.to_isometry());
+        if let Some(rb) = self.physics.bodies.get_mut(self.objects[index].body) {
+            if rb.is_kinematic() {
+                rb.set_next_kinematic_position(target);
+            } else {
+                rb.set_position(target, true);
+                rb.set_linvel(Vector::ZERO, true);
+                rb.set_angvel(Vector::ZERO, true);
+            }
+        }
+        Ok(())
+    }
+
+    /// Fills the container `name` with a particle liquid, lets it settle for `settle_s` simulated
+    /// seconds (the whole world steps, the clock advances) and puts the balls to sleep — frozen
+    /// as fixed bodies — until the container moves by more than 0.5 mm or 0.3°. Switches the world to `length_unit = 0.05`, which millimetre balls need
+    /// (notes §4: at 1 they interpenetrate and jam).
+    pub fn fill_with_liquid(
+        &mut self,
+        name: &str,
+        spec: LiquidSpec,
+        settle_s: f64,
+    ) -> Result<(), SimError> {
+        let index = self.object_index(name)?;
+        if self.liquids.iter().any(|l| l.container == index) {
+            return Err(SimError::AlreadyFilled(name.to_owned()));
+        }
+        let object = &self.objects[index];
+        if object.spec.hollow.is_none() {
+            return Err(SimError::NotAContainer(name.to_owned()));
+        }
+        let positions =
+            grid_positions(&object.spec, &spec).ok_or_else(|| SimError::LiquidDoesNotFit {
+                name: name.to_owned(),
+                count: spec.count,
+            })?;
+        let pose = body_pose(&self.physics, object.body)
+            .ok_or_else(|| SimError::UnknownObject(name.to_owned()))?;
+        self.physics.integration_parameters.length_unit = 0.05;
+        let particles = insert_particles(&mut self.physics, &pose, &positions, &spec);
+        self.liquids.push(Liquid {
+            particles,
+            spec,
+            container: index,
+            asleep: false,
+            rest_pose: pose,
+        });
+        self.run_for(settle_s);
+        let body = self.objects[index].body;
+        let rest_pose = body_pose(&self.physics, body).unwrap_or(pose);
+        if let Some(liquid) = self.liquids.last_mut() {
+            // Fixed rather than rapier-asleep: rapier wakes a force-slept pile ball by ball within
+            // ~50 ticks, while fixed balls cost no contact work until they are made dynamic.
+            for h in &liquid.particles {
+                if let Some(rb) = self.physics.bodies.get_mut(*h) {
+                    rb.set_body_type(RigidBodyType::Fixed, false);
+                }
+            }
+            liquid.asleep = true;
+            liquid.rest_pose = rest_pose;
+        }
+        Ok(())
+    }
+
+    /// Number of liquid balls whose centre lies in the interior of the container `name`,
+    /// counting every liquid in the world.
+    pub fn particles_inside(&self, name: &str) -> Result<usize, SimError> {
+        let object = &self.objects[self.object_index(name)?];
+        let pose = body_pose(&self.physics, object.body)
+            .ok_or_else(|| SimError::UnknownObject(name.to_owned()))?;
+        let inverse = pose.inverse();
+        Ok(self
+            .liquids
+            .iter()
+            .flat_map(|l| particle_positions(&self.physics, l))
+            .filter(|p| {
+                object
+                    .spec
+                    .interior_contains(&(inverse * nalgebra::Point3::from(*p)).coords)
+            })
+            .count())
+    }
+
+    /// Whether every liquid still sleeps since it settled.
+    pub fn liquid_asleep(&self) -> bool {
+        self.liquids.iter().all(|l| l.asleep)
+    }
+
+    /// World positions of every liquid ball.
+    pub fn particle_positions(&self) -> Vec<Vector3<f64>> {
+        self.liquids
+            .iter()
+            .flat_map(|l| particle_positions(&self.physics, l))
+            .collect()
+    }
+
+    /// Number of liquid balls in the world and how many of them sleep (are frozen in place until
+    /// their container moves).
+    pub fn particle_counts(&self) -> (usize, usize) {
+        let handles = self.liquids.iter().flat_map(|l| l.particles.iter());
+        let total = handles.clone().count();
+        let sleeping = handles
+            .filter(|h| {
+                self.physics
+                    .bodies
+                    .get(**h)
+                    .is_some_and(|rb| rb.is_fixed() || rb.is_sleeping())
+            })
+            .count();
+        (total, sleeping)
+    }
+
+    /// Wakes a sleeping liquid once its container has left the pose it settled in.
+    fn wake_moved_liquids(&mut self) {
+        for liquid in self.liquids.iter_mut().filter(|l| l.asleep) {
+            let Some(pose) = body_pose(&self.physics, self.objects[liquid.container].body) else {
+                continue;
+            };
+            let moved = (pose.translation.vector - liquid.rest_pose.translation.vector).norm()
+                > 5e-4
+                || pose.rotation.angle_to(&liquid.rest_pose.rotation) > 5e-3;
+            let kinematic_moving = self.physics.bodies[self.objects[liquid.container].body]
+                .next_position()
+                != self.physics.bodies[self.objects[liquid.container].body].position();
+            if moved || kinematic_moving {
+                for h in &liquid.particles {
+                    if let Some(rb) = self.physics.bodies.get_mut(*h) {
+                        rb.set_body_type(RigidBodyType::Dynamic, true);
+                        rb.wake_up(true);
+                    }
+                }
+                liquid.asleep = false;
+            }
+        }
     }
 
     /// Joint positions and velocities as rapier has them.
@@ -291,6 +464,7 @@ impl SimWorld {
             }
         }
         self.step_gripper();
+        self.wake_moved_liquids();
         if self.external_force != Vector3::zeros() {
             let tcp = to_glam(&self.tcp_pose().position);
             if let Some(rb) = self.physics.bodies.get_mut(self.arm.tool_link()) {

@@ -18,7 +18,9 @@ fn scene(payload_feed_forward: bool) -> SimWorld {
         ..SimConfig::default()
     });
     world.add_table(Vector3::new(0.6, 0.0, 0.1), Vector3::new(0.3, 0.5, 0.1));
-    world.add_cylinder("bottle", BOTTLE_BOTTOM, CylinderSpec::bottle());
+    world
+        .add_cylinder("bottle", BOTTLE_BOTTOM, CylinderSpec::bottle())
+        .unwrap();
     world.run_for(1.0);
     world
 }

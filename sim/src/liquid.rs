@@ -1,0 +1,121 @@
+//! A particle liquid: small frictionless balls (notes §5: 400 balls of radius 4 mm, density
+//! 1000, μ = 0, with `length_unit = 0.05`). The balls are laid out on a staggered grid inside a
+//! container, settled, then put to sleep; they wake when the container first moves, so a scene
+//! pays for the liquid only once the bottle is picked up.
+
+use nalgebra::{Isometry3, Point3, Vector3};
+use rapier3d::prelude::*;
+
+use crate::convert::{from_glam, to_glam};
+use crate::objects::CylinderSpec;
+
+/// The particle liquid's parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiquidSpec {
+    /// Number of balls.
+    pub count: usize,
+    /// Ball radius (m).
+    pub radius: f64,
+    /// Density (kg/m³).
+    pub density: f64,
+    /// Friction coefficient (combined with the `Min` rule, so it is the contact's friction).
+    pub friction: f64,
+}
+
+impl Default for LiquidSpec {
+    fn default() -> Self {
+        Self {
+            count: 400,
+            radius: 0.004,
+            density: 1000.0,
+            friction: 0.0,
+        }
+    }
+}
+
+impl LiquidSpec {
+    /// Total mass of the balls (kg).
+    pub fn mass(&self) -> f64 {
+        self.count as f64 * self.density * 4.0 / 3.0 * std::f64::consts::PI * self.radius.powi(3)
+    }
+}
+
+/// Ball centres (container body frame) on a staggered grid filling the interior from the
+/// bottom; `None` if `spec.count` balls do not fit.
+pub fn grid_positions(container: &CylinderSpec, spec: &LiquidSpec) -> Option<Vec<Vector3<f64>>> {
+    let hollow = container.hollow?;
+    let gap = 0.0006;
+    let d = 2.0 * spec.radius + gap;
+    let max_r = container.inner_radius() - spec.radius - gap;
+    let half = container.height / 2.0;
+    let top = half - hollow.wall - spec.radius - gap;
+    let n = (max_r / d).floor() as i32 + 1;
+    let mut out = Vec::with_capacity(spec.count);
+    let mut z = -half + hollow.bottom + spec.radius + gap;
+    let mut layer = 0;
+    while out.len() < spec.count {
+        if z > top {
+            return None;
+        }
+        let shift = if layer % 2 == 0 { 0.0 } else { d / 2.0 };
+        for i in -n..=n {
+            for j in -n..=n {
+                let (x, y) = (f64::from(i) * d + shift, f64::from(j) * d + shift);
+                if (x * x + y * y).sqrt() <= max_r && out.len() < spec.count {
+                    out.push(Vector3::new(x, y, z));
+                }
+            }
+        }
+        z += d;
+        layer += 1;
+    }
+    Some(out)
+}
+
+/// The balls of one container's liquid.
+#[derive(Debug, Clone)]
+pub struct Liquid {
+    /// The balls' bodies.
+    pub particles: Vec<RigidBodyHandle>,
+    /// Their parameters.
+    pub spec: LiquidSpec,
+    /// Index of the container in the world's objects.
+    pub container: usize,
+    /// Whether the balls were put to sleep and have not been woken since.
+    pub asleep: bool,
+    /// Container pose when the balls were put to sleep.
+    pub rest_pose: Isometry3<f64>,
+}
+
+/// Inserts the balls at `positions` (container frame) of a container at `container_pose`.
+pub fn insert_particles(
+    world: &mut PhysicsWorld,
+    container_pose: &Isometry3<f64>,
+    positions: &[Vector3<f64>],
+    spec: &LiquidSpec,
+) -> Vec<RigidBodyHandle> {
+    positions
+        .iter()
+        .map(|p| {
+            let world_p = container_pose * Point3::from(*p);
+            let body = world
+                .insert_body(RigidBodyBuilder::dynamic().translation(to_glam(&world_p.coords)));
+            let collider = ColliderBuilder::ball(spec.radius as f32)
+                .density(spec.density as f32)
+                .friction(spec.friction as f32)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .restitution(0.0);
+            world.insert_collider(collider, Some(body));
+            body
+        })
+        .collect()
+}
+
+/// World positions of the balls.
+pub fn particle_positions(world: &PhysicsWorld, liquid: &Liquid) -> Vec<Vector3<f64>> {
+    liquid
+        .particles
+        .iter()
+        .filter_map(|h| world.bodies.get(*h).map(|rb| from_glam(rb.translation())))
+        .collect()
+}
