@@ -8,6 +8,7 @@
 //! Nothing here knows about behavior trees.
 
 pub mod bench;
+pub mod camera;
 pub mod convert;
 pub mod error;
 pub mod gripper;

@@ -19,6 +19,9 @@ use hoi_robot::{
 use nalgebra::{Isometry3, Vector3};
 use rapier3d::prelude::*;
 
+use crate::camera::{
+    EntityObservation, Observation, PinholeCamera, appearance_id, class_of, cylinder_outline,
+};
 use crate::convert::{from_glam, pose_from_rapier, pose_to_rapier, to_glam};
 use crate::error::SimError;
 use crate::gripper::{GRASP_WIDTH_TOLERANCE, GRIPPER_MAX_WIDTH, GRIPPER_SPEED, encloses};
@@ -301,6 +304,95 @@ impl SimWorld {
     /// Whether every liquid still sleeps since it settled.
     pub fn liquid_asleep(&self) -> bool {
         self.liquids.iter().all(|l| l.asleep)
+    }
+
+    /// What `camera` sees now: every object in view with its box (see [`crate::camera`] for the
+    /// rules). Object `i` (in the order added) has track id `i + 1`.
+    pub fn observe(&self, camera: &PinholeCamera) -> Observation {
+        let mut entities = Vec::new();
+        for (i, object) in self.objects.iter().enumerate() {
+            let Some(pose) = body_pose(&self.physics, object.body) else {
+                continue;
+            };
+            let outline = cylinder_outline(&pose, object.spec.radius, object.spec.height);
+            let Some(bbox) = camera.bounding_box(&outline) else {
+                continue;
+            };
+            if !self.line_of_sight(
+                camera,
+                object.body,
+                &pose,
+                object.spec.radius,
+                object.spec.height,
+            ) {
+                continue;
+            }
+            entities.push(EntityObservation {
+                track_id: i as u32 + 1,
+                class: class_of(&object.name).to_owned(),
+                appearance_id: appearance_id(&object.name),
+                bbox,
+            });
+        }
+        Observation {
+            time_s: self.time_s(),
+            entities,
+        }
+    }
+
+    /// Whether a ray from the camera reaches the body first at its centre, its top centre or one
+    /// of 4 points on its side facing the camera (at mid-height and near the top).
+    fn line_of_sight(
+        &self,
+        camera: &PinholeCamera,
+        body: RigidBodyHandle,
+        pose: &Isometry3<f64>,
+        radius: f64,
+        height: f64,
+    ) -> bool {
+        let eye = camera.centre();
+        let centre = pose.translation.vector;
+        let up = pose.rotation * Vector3::z();
+        let toward = {
+            let v = eye - centre;
+            let side = v - up * v.dot(&up);
+            if side.norm() > 1e-9 {
+                side.normalize()
+            } else {
+                pose.rotation * Vector3::x()
+            }
+        };
+        let across = up.cross(&toward);
+        let r = radius * 0.9;
+        let samples = [
+            centre,
+            centre + up * (height * 0.45),
+            centre + toward * r,
+            centre + toward * r + up * (height * 0.4),
+            centre + (toward + across).normalize() * r,
+            centre + (toward - across).normalize() * r,
+        ];
+        samples.iter().any(|target| {
+            let d = target - eye;
+            let dist = d.norm();
+            if dist < 1e-9 {
+                return true;
+            }
+            let ray = Ray::new(to_glam(&eye), to_glam(&(d / dist)));
+            match self
+                .physics
+                .cast_ray(&ray, (dist + 1e-3) as f32, true, QueryFilter::default())
+            {
+                Some((collider, _)) => {
+                    self.physics
+                        .colliders
+                        .get(collider)
+                        .and_then(|c| c.parent())
+                        == Some(body)
+                }
+                None => true,
+            }
+        })
     }
 
     /// World positions of every liquid ball.
