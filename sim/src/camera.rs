@@ -9,6 +9,7 @@
 //! so they are the same in every frame, also after an occlusion.
 
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, UnitQuaternion, Vector2, Vector3};
+use serde::Serialize;
 
 /// Pinhole intrinsics in pixels.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,11 +29,11 @@ pub struct PinholeIntrinsics {
 }
 
 impl Default for PinholeIntrinsics {
-    /// A 640×480 camera with a 62° horizontal field of view.
+    /// A 640×480 camera with a 77° horizontal (62° vertical) field of view.
     fn default() -> Self {
         Self {
-            fx: 525.0,
-            fy: 525.0,
+            fx: 400.0,
+            fy: 400.0,
             cx: 319.5,
             cy: 239.5,
             width: 640,
@@ -42,7 +43,7 @@ impl Default for PinholeIntrinsics {
 }
 
 /// An axis-aligned box in pixels.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PixelBox {
     /// Left edge (px).
     pub x_min: f64,
@@ -94,12 +95,13 @@ impl PinholeCamera {
         }
     }
 
-    /// The default view of the table: from 1.6 m in front of the robot, 1.2 m high.
+    /// The robot's view: 0.6 m behind and 1.6 m above its base, looking over the table toward
+    /// where people come from.
     pub fn default_view() -> Self {
         Self::look_at(
             PinholeIntrinsics::default(),
-            Vector3::new(1.6, 0.0, 1.2),
-            Vector3::new(0.5, 0.0, 0.3),
+            Vector3::new(-0.6, 0.0, 1.6),
+            Vector3::new(1.8, 0.0, 0.5),
         )
     }
 
@@ -167,7 +169,7 @@ pub fn cylinder_outline(pose: &Isometry3<f64>, radius: f64, height: f64) -> Vec<
 }
 
 /// What the camera reports about one thing in view.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EntityObservation {
     /// Stable id of the thing, the same in every frame.
     pub track_id: u32,
@@ -178,10 +180,12 @@ pub struct EntityObservation {
     pub appearance_id: u32,
     /// Its box in the image.
     pub bbox: PixelBox,
+    /// Pose features, for persons.
+    pub pose: Option<crate::labels::PoseFeatures>,
 }
 
 /// One camera frame.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Observation {
     /// Simulated time of the frame (s).
     pub time_s: f64,
@@ -219,9 +223,9 @@ mod tests {
         // the optical axis.
         let p = Vector3::new(0.5, 0.3, 0.3);
         let px = cam.project(&p).unwrap();
-        let expected = Vector2::new(525.0 * 0.3 / 1.5 + 319.5, 525.0 * 0.2 / 1.5 + 239.5);
+        let expected = Vector2::new(400.0 * 0.3 / 1.5 + 319.5, 400.0 * 0.2 / 1.5 + 239.5);
         assert!((px - expected).norm() < 0.5, "{px} vs {expected}");
-        assert!((px - Vector2::new(424.5, 309.5)).norm() < 1e-9);
+        assert!((px - Vector2::new(399.5, 292.8333333333333)).norm() < 1e-9);
     }
 
     #[test]
@@ -239,13 +243,13 @@ mod tests {
         );
         // From the centre past the right edge: clipped at the image width.
         let b = cam
-            .bounding_box(&[Vector3::new(0.0, 0.0, 0.5), Vector3::new(0.0, 1.5, 0.6)])
+            .bounding_box(&[Vector3::new(0.0, 0.0, 0.5), Vector3::new(0.0, 2.5, 0.6)])
             .unwrap();
         assert_eq!(b.x_max, 640.0);
         assert!((b.x_min - 319.5).abs() < 1e-9);
         // And past the left edge: clipped at 0.
         let b = cam
-            .bounding_box(&[Vector3::new(0.0, 0.0, 0.5), Vector3::new(0.0, -1.5, 0.6)])
+            .bounding_box(&[Vector3::new(0.0, 0.0, 0.5), Vector3::new(0.0, -2.5, 0.6)])
             .unwrap();
         assert_eq!(b.x_min, 0.0);
     }

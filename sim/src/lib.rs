@@ -12,10 +12,13 @@ pub mod camera;
 pub mod convert;
 pub mod error;
 pub mod gripper;
+pub mod human;
+pub mod labels;
 pub mod liquid;
 pub mod objects;
 pub mod panda_model;
 pub mod pour;
+pub mod scenario;
 pub mod world;
 
 pub use error::SimError;

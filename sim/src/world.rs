@@ -25,11 +25,17 @@ use crate::camera::{
 use crate::convert::{from_glam, pose_from_rapier, pose_to_rapier, to_glam};
 use crate::error::SimError;
 use crate::gripper::{GRASP_WIDTH_TOLERANCE, GRIPPER_MAX_WIDTH, GRIPPER_SPEED, encloses};
+use crate::human::{
+    Activity, ActivityInterval, ActivityLog, GRAB_REACH, HAND_RADIUS, Human, HumanAction,
+    TORSO_HEIGHT, TORSO_RADIUS,
+};
+use crate::labels::{HoiLabel, NEXT_TO_DISTANCE, PoseFeatures};
 use crate::liquid::{Liquid, LiquidSpec, grid_positions, insert_particles, particle_positions};
 use crate::objects::{
     CylinderSpec, ObjectMotion, SimObject, body_pose, insert_cylinder, insert_table,
 };
 use crate::panda_model::{PandaHandles, build_panda};
+use crate::scenario::Scenario;
 
 /// Control and physics step (s): 1 kHz, the Franka's control rate.
 pub const SIM_DT: f64 = 0.001;
@@ -64,6 +70,31 @@ impl Default for SimConfig {
     }
 }
 
+/// Freezes a liquid ball (fixed body, collider disabled: no broad-phase or contact work) or
+/// releases it (dynamic, collider enabled, awake).
+fn set_particle_frozen(physics: &mut PhysicsWorld, body: RigidBodyHandle, frozen: bool) {
+    let Some(rb) = physics.bodies.get_mut(body) else {
+        return;
+    };
+    if frozen {
+        rb.set_body_type(RigidBodyType::Fixed, false);
+    } else {
+        rb.set_body_type(RigidBodyType::Dynamic, true);
+        rb.wake_up(true);
+    }
+    let colliders: Vec<ColliderHandle> = rb.colliders().to_vec();
+    for c in colliders {
+        if let Some(collider) = physics.colliders.get_mut(c) {
+            collider.set_enabled(!frozen);
+        }
+    }
+}
+
+/// Track id of a human: `100 +` the scenario's id (objects count from 1 in the order added).
+pub fn human_track_id(id: u32) -> u32 {
+    100 + id
+}
+
 /// The simulated world with a torque-controlled Panda.
 pub struct SimWorld {
     physics: PhysicsWorld,
@@ -84,6 +115,10 @@ pub struct SimWorld {
     grasp: Option<(usize, ImpulseJointHandle)>,
     payload_feed_forward: bool,
     liquids: Vec<Liquid>,
+    humans: Vec<Human>,
+    /// Torso and hand bodies of each human.
+    human_bodies: Vec<(RigidBodyHandle, RigidBodyHandle)>,
+    robot_log: ActivityLog,
     /// Whether the last tick's motion exceeded a speed limit (a stop is raised once per excursion).
     overspeed: bool,
 }
@@ -122,6 +157,9 @@ impl SimWorld {
             payload_feed_forward: config.payload_feed_forward,
             overspeed: false,
             liquids: Vec::new(),
+            humans: Vec::new(),
+            human_bodies: Vec::new(),
+            robot_log: ActivityLog::default(),
         }
     }
 
@@ -269,12 +307,10 @@ impl SimWorld {
         let body = self.objects[index].body;
         let rest_pose = body_pose(&self.physics, body).unwrap_or(pose);
         if let Some(liquid) = self.liquids.last_mut() {
-            // Fixed rather than rapier-asleep: rapier wakes a force-slept pile ball by ball within
-            // ~50 ticks, while fixed balls cost no contact work until they are made dynamic.
+            // Frozen rather than rapier-asleep: rapier wakes a force-slept pile ball by ball within
+            // ~50 ticks; fixed balls with disabled colliders cost nothing until the bottle moves.
             for h in &liquid.particles {
-                if let Some(rb) = self.physics.bodies.get_mut(*h) {
-                    rb.set_body_type(RigidBodyType::Fixed, false);
-                }
+                set_particle_frozen(&mut self.physics, *h, true);
             }
             liquid.asleep = true;
             liquid.rest_pose = rest_pose;
@@ -332,6 +368,28 @@ impl SimWorld {
                 class: class_of(&object.name).to_owned(),
                 appearance_id: appearance_id(&object.name),
                 bbox,
+                pose: None,
+            });
+        }
+        for (human, (torso, _)) in self.humans.iter().zip(&self.human_bodies) {
+            let pose = human.torso_pose();
+            let outline = cylinder_outline(&pose, TORSO_RADIUS, TORSO_HEIGHT);
+            let Some(bbox) = camera.bounding_box(&outline) else {
+                continue;
+            };
+            if !self.line_of_sight(camera, *torso, &pose, TORSO_RADIUS, TORSO_HEIGHT) {
+                continue;
+            }
+            let (hand_height_m, reach_m) = human.pose_features();
+            entities.push(EntityObservation {
+                track_id: human_track_id(human.id),
+                class: "person".to_owned(),
+                appearance_id: appearance_id(&format!("person#{}", human.id)),
+                bbox,
+                pose: Some(PoseFeatures {
+                    hand_height_m,
+                    reach_m,
+                }),
             });
         }
         Observation {
@@ -433,12 +491,262 @@ impl SimWorld {
                 != self.physics.bodies[self.objects[liquid.container].body].position();
             if moved || kinematic_moving {
                 for h in &liquid.particles {
-                    if let Some(rb) = self.physics.bodies.get_mut(*h) {
-                        rb.set_body_type(RigidBodyType::Dynamic, true);
-                        rb.wake_up(true);
-                    }
+                    set_particle_frozen(&mut self.physics, *h, false);
                 }
                 liquid.asleep = false;
+            }
+        }
+    }
+
+    /// Builds a scenario's world for one trial: floor, table, the objects at their seeded
+    /// placements (`config.seed`), liquids settled (0.5 s) and asleep, then the humans at their
+    /// start. The clock starts at 0 once the liquid has settled.
+    pub fn from_scenario(scenario: &Scenario, config: SimConfig) -> Result<Self, SimError> {
+        let seed = config.seed;
+        let mut world = Self::new(config);
+        world.add_table(Vector3::new(0.0, 0.0, -0.05), Vector3::new(5.0, 5.0, 0.05));
+        let top = scenario.table_top_z;
+        world.add_table(
+            Vector3::new(0.6, 0.0, top / 2.0),
+            Vector3::new(0.3, 0.5, top / 2.0),
+        );
+        for (placement, bottom) in scenario.objects.iter().zip(scenario.placements(seed)) {
+            world.add_cylinder(&placement.name, bottom, placement.kind.spec())?;
+        }
+        for placement in scenario.objects.iter().filter(|o| o.liquid > 0) {
+            let liquid = LiquidSpec {
+                count: placement.liquid,
+                ..LiquidSpec::default()
+            };
+            world.fill_with_liquid(&placement.name, liquid, 0.5)?;
+        }
+        world.tick = 0;
+        for (script, start) in scenario.humans.iter().zip(scenario.human_starts()) {
+            // Face the table (−x) at the start.
+            world.add_human(Human::new(
+                script.id,
+                start,
+                std::f64::consts::PI,
+                script.script.clone(),
+            ));
+        }
+        Ok(world)
+    }
+
+    /// Adds a scripted human: a kinematic solid torso and a sensor hand.
+    pub fn add_human(&mut self, human: Human) {
+        let torso = self.physics.insert_body(
+            RigidBodyBuilder::kinematic_position_based().pose(pose_to_rapier(&human.torso_pose())),
+        );
+        let half = (TORSO_HEIGHT / 2.0 - TORSO_RADIUS) as f32;
+        self.physics.insert_collider(
+            ColliderBuilder::capsule_z(half, TORSO_RADIUS as f32),
+            Some(torso),
+        );
+        let hand = self.physics.insert_body(
+            RigidBodyBuilder::kinematic_position_based().pose(pose_to_rapier(&human.hand_pose())),
+        );
+        self.physics.insert_collider(
+            ColliderBuilder::ball(HAND_RADIUS as f32).sensor(true),
+            Some(hand),
+        );
+        self.humans.push(human);
+        self.human_bodies.push((torso, hand));
+    }
+
+    /// The humans.
+    pub fn humans(&self) -> &[Human] {
+        &self.humans
+    }
+
+    /// The activity intervals of each human (by id) and of the robot, each covering the episode
+    /// so far without gaps.
+    pub fn activity_intervals(&self) -> (Vec<(u32, Vec<ActivityInterval>)>, Vec<ActivityInterval>) {
+        let now = self.time_s();
+        (
+            self.humans
+                .iter()
+                .map(|h| (h.id, h.log.intervals(now)))
+                .collect(),
+            self.robot_log.intervals(now),
+        )
+    }
+
+    /// Ground-truth HOI labels now, for every human–object pair (see [`crate::labels`]).
+    pub fn labels(&self) -> Vec<HoiLabel> {
+        let mut out = Vec::new();
+        for human in &self.humans {
+            for (i, object) in self.objects.iter().enumerate() {
+                let Some(pose) = body_pose(&self.physics, object.body) else {
+                    continue;
+                };
+                let c = pose.translation.vector;
+                let distance = (nalgebra::Vector2::new(c.x, c.y) - human.position).norm();
+                let label = |interaction: &str| HoiLabel {
+                    human: human_track_id(human.id),
+                    object: i as u32 + 1,
+                    object_class: class_of(&object.name).to_owned(),
+                    interaction: interaction.to_owned(),
+                };
+                if distance <= NEXT_TO_DISTANCE {
+                    out.push(label("next_to"));
+                }
+                if human.held.is_some_and(|(held, _)| held == i) {
+                    out.push(label("hold"));
+                }
+            }
+        }
+        out
+    }
+
+    fn grasp_point(&self, index: usize, human: &Human) -> Option<Vector3<f64>> {
+        let object = &self.objects[index];
+        let c = body_pose(&self.physics, object.body)?.translation.vector;
+        let toward = nalgebra::Vector2::new(human.position.x - c.x, human.position.y - c.y);
+        let dir = if toward.norm() > 1e-9 {
+            toward.normalize()
+        } else {
+            nalgebra::Vector2::x()
+        };
+        let r = object.spec.radius + HAND_RADIUS;
+        Some(Vector3::new(c.x + dir.x * r, c.y + dir.y * r, c.z))
+    }
+
+    /// Runs each human's script for one tick and moves their bodies (and what they hold).
+    fn step_humans(&mut self) {
+        let dt = SIM_DT;
+        let now = self.time_s();
+        for h in 0..self.humans.len() {
+            // Instant actions (grab, release) run in the same tick as the next one.
+            let mut activity = Activity::Done;
+            for _ in 0..8 {
+                let Some(action) = self.humans[h].action().cloned() else {
+                    activity = Activity::Done;
+                    break;
+                };
+                let elapsed = now - self.humans[h].step_started_s;
+                let (done, act) = self.run_action(h, &action, elapsed, dt);
+                activity = act;
+                if !done {
+                    break;
+                }
+                let human = &mut self.humans[h];
+                human.step += 1;
+                human.step_started_s = now;
+                if act != Activity::Idle
+                    || !matches!(action, HumanAction::Grab { .. } | HumanAction::Release)
+                {
+                    break;
+                }
+            }
+            self.humans[h].log.record(now, activity);
+            let human = &self.humans[h];
+            let (torso, hand) = self.human_bodies[h];
+            let torso_pose = pose_to_rapier(&human.torso_pose());
+            let hand_pose = human.hand_pose();
+            if let Some(rb) = self.physics.bodies.get_mut(torso) {
+                rb.set_next_kinematic_position(torso_pose);
+            }
+            if let Some(rb) = self.physics.bodies.get_mut(hand) {
+                rb.set_next_kinematic_position(pose_to_rapier(&hand_pose));
+            }
+            if let Some((index, in_hand)) = human.held {
+                let body = self.objects[index].body;
+                if let Some(rb) = self.physics.bodies.get_mut(body) {
+                    rb.set_next_kinematic_position(pose_to_rapier(&(hand_pose * in_hand)));
+                }
+            }
+        }
+    }
+
+    /// One tick of one action: whether it finished, and what the human was doing.
+    fn run_action(
+        &mut self,
+        h: usize,
+        action: &HumanAction,
+        elapsed: f64,
+        dt: f64,
+    ) -> (bool, Activity) {
+        match action {
+            HumanAction::WalkTo { x, y, speed } => {
+                let done = self.humans[h].walk_toward(&nalgebra::Vector2::new(*x, *y), *speed, dt);
+                (done, Activity::Walking)
+            }
+            HumanAction::Approach {
+                object,
+                distance,
+                speed,
+            } => {
+                let Ok(index) = self.object_index(object) else {
+                    return (true, Activity::Idle);
+                };
+                let Some(pose) = body_pose(&self.physics, self.objects[index].body) else {
+                    return (true, Activity::Idle);
+                };
+                let c = pose.translation.vector;
+                let target = nalgebra::Vector2::new(c.x + distance, c.y);
+                let done = self.humans[h].walk_toward(&target, *speed, dt);
+                if done {
+                    // Arrived: face the object.
+                    let human = &mut self.humans[h];
+                    human.heading = (c.y - human.position.y).atan2(c.x - human.position.x);
+                }
+                (done, Activity::Walking)
+            }
+            HumanAction::Wait { seconds } => (elapsed + dt > *seconds, Activity::Idle),
+            HumanAction::Reach { object } => {
+                let target = self
+                    .object_index(object)
+                    .ok()
+                    .and_then(|i| self.grasp_point(i, &self.humans[h]));
+                match target {
+                    Some(target) => (
+                        self.humans[h].move_hand_toward(&target, dt),
+                        Activity::Reaching,
+                    ),
+                    None => (true, Activity::Idle),
+                }
+            }
+            HumanAction::Grab { object } => {
+                if let Ok(index) = self.object_index(object) {
+                    let within = self
+                        .grasp_point(index, &self.humans[h])
+                        .is_some_and(|p| (p - self.humans[h].hand).norm() <= GRAB_REACH);
+                    if within && self.humans[h].held.is_none() {
+                        if let Some(pose) = body_pose(&self.physics, self.objects[index].body) {
+                            let in_hand = self.humans[h].hand_pose().inverse() * pose;
+                            if let Some(rb) = self.physics.bodies.get_mut(self.objects[index].body)
+                            {
+                                rb.set_body_type(RigidBodyType::KinematicPositionBased, true);
+                            }
+                            self.humans[h].held = Some((index, in_hand));
+                        }
+                    }
+                }
+                (true, Activity::Idle)
+            }
+            HumanAction::Release => {
+                if let Some((index, _)) = self.humans[h].held.take() {
+                    if let Some(rb) = self.physics.bodies.get_mut(self.objects[index].body) {
+                        rb.set_body_type(RigidBodyType::Dynamic, true);
+                    }
+                }
+                (true, Activity::Idle)
+            }
+            HumanAction::Retract => {
+                let rest = self.humans[h].hand_rest();
+                (
+                    self.humans[h].move_hand_toward(&rest, dt),
+                    Activity::Reaching,
+                )
+            }
+            HumanAction::WaitUntilFilled {
+                object,
+                particles,
+                timeout_s,
+            } => {
+                let filled = self.particles_inside(object).is_ok_and(|n| n >= *particles);
+                (filled || elapsed + dt > *timeout_s, Activity::Waiting)
             }
         }
     }
@@ -556,6 +864,20 @@ impl SimWorld {
             }
         }
         self.step_gripper();
+        self.step_humans();
+        let moving = (self.kinematics.jacobian(&q) * dq)
+            .fixed_rows::<3>(0)
+            .norm()
+            > 0.01;
+        let now = self.time_s();
+        self.robot_log.record(
+            now,
+            if moving {
+                Activity::Moving
+            } else {
+                Activity::Idle
+            },
+        );
         self.wake_moved_liquids();
         if self.external_force != Vector3::zeros() {
             let tcp = to_glam(&self.tcp_pose().position);

@@ -67,7 +67,7 @@ fn an_object_out_of_view_is_absent() {
     world
         .add_object(
             "cup#2",
-            Vector3::new(2.5, 0.0, 0.0),
+            Vector3::new(-1.5, 0.0, 0.0),
             CylinderSpec::cup(),
             ObjectMotion::Fixed,
         )
@@ -86,17 +86,17 @@ fn an_object_out_of_view_is_absent() {
 fn an_occluded_object_disappears_and_returns_with_its_track_id() {
     let mut world = scene();
     let camera = PinholeCamera::default_view();
-    // A wide kinematic screen right in front of the camera, over the cup's line of sight.
+    // A kinematic screen close in front of the camera, across the cup's line of sight, above the arm.
     let screen = CylinderSpec {
-        radius: 0.25,
-        height: 1.0,
+        radius: 0.2,
+        height: 0.5,
         mass: 1.0,
         hollow: None,
     };
     world
         .add_object(
             "screen",
-            Vector3::new(1.2, -0.05, 0.4),
+            Vector3::new(-0.3, -0.04, 1.0),
             screen,
             ObjectMotion::Kinematic,
         )
@@ -111,7 +111,7 @@ fn an_occluded_object_disappears_and_returns_with_its_track_id() {
     assert!(!occluded.contains(&"cup".to_owned()), "{occluded:?}");
     assert!(occluded.contains(&"screen".to_owned()));
     let away = Pose::new(
-        Vector3::new(1.2, 3.0, 0.9),
+        Vector3::new(-0.3, 3.0, 1.25),
         nalgebra::UnitQuaternion::identity(),
     );
     world.set_object_pose("screen", &away).unwrap();

@@ -1,0 +1,300 @@
+//! Scripted humans: a kinematic torso (capsule, solid: the arm can bump into it) and a kinematic
+//! hand (a sensor ball: it never pushes objects), following a list of [`HumanAction`]s one after
+//! the other.
+//!
+//! The torso walks at the scripted speed, facing where it goes; the hand rests 0.25 m in front
+//! of the torso at 1.0 m height and moves at 0.5 m/s when reaching. A grabbed object becomes
+//! kinematic and follows the hand rigidly until released.
+
+use nalgebra::{Isometry3, Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+
+/// Torso capsule radius (m).
+pub const TORSO_RADIUS: f64 = 0.18;
+/// Torso height (m), from the floor.
+pub const TORSO_HEIGHT: f64 = 1.7;
+/// Hand ball radius (m).
+pub const HAND_RADIUS: f64 = 0.04;
+/// Hand speed when reaching or retracting (m/s).
+pub const HAND_SPEED: f64 = 0.5;
+/// Hand rest position: this far in front of the torso axis (m) …
+pub const HAND_REST_FORWARD: f64 = 0.25;
+/// … at this height (m).
+pub const HAND_REST_HEIGHT: f64 = 1.0;
+/// A hand farther than this from an object's grasp point cannot grab it (m).
+pub const GRAB_REACH: f64 = 0.03;
+
+/// One step of a human's script.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum HumanAction {
+    /// Walk straight to a floor point (m) at `speed` (m/s).
+    WalkTo {
+        /// Target x (m).
+        x: f64,
+        /// Target y (m).
+        y: f64,
+        /// Walking speed (m/s).
+        speed: f64,
+    },
+    /// Walk to `distance` m in +x from an object's axis (the human side of the table).
+    Approach {
+        /// Object name.
+        object: String,
+        /// Stand-off from the object's axis (m).
+        distance: f64,
+        /// Walking speed (m/s).
+        speed: f64,
+    },
+    /// Stand still for `seconds`.
+    Wait {
+        /// Duration (s).
+        seconds: f64,
+    },
+    /// Move the hand to an object's grasp point (its centre, on the side facing the human).
+    Reach {
+        /// Object name.
+        object: String,
+    },
+    /// Take hold of an object the hand has reached (no effect when it is out of reach).
+    Grab {
+        /// Object name.
+        object: String,
+    },
+    /// Let go of the held object where it is.
+    Release,
+    /// Bring the hand back to its rest position.
+    Retract,
+    /// Stand still until `particles` liquid balls are in `object`, or `timeout_s` passed.
+    WaitUntilFilled {
+        /// The container.
+        object: String,
+        /// Balls needed.
+        particles: usize,
+        /// Longest wait (s).
+        timeout_s: f64,
+    },
+}
+
+/// What a human is doing, for the fluency metrics.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Activity {
+    /// Standing still, hands at rest or holding still.
+    Idle,
+    /// Walking.
+    Walking,
+    /// Moving the hand.
+    Reaching,
+    /// Waiting to be served.
+    Waiting,
+    /// The script is over.
+    Done,
+    /// The robot is moving (used for the robot's own intervals).
+    Moving,
+}
+
+/// A time interval of one activity.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ActivityInterval {
+    /// Start (s).
+    pub start_s: f64,
+    /// End (s).
+    pub end_s: f64,
+    /// What was done.
+    pub activity: Activity,
+}
+
+/// Intervals of one agent, kept gap-free: each new activity closes the previous interval.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ActivityLog {
+    intervals: Vec<ActivityInterval>,
+}
+
+impl ActivityLog {
+    /// Records `activity` from `time_s` on (merging with an equal running activity).
+    pub fn record(&mut self, time_s: f64, activity: Activity) {
+        match self.intervals.last_mut() {
+            Some(last) if last.activity == activity => last.end_s = time_s,
+            Some(last) => {
+                last.end_s = time_s;
+                self.intervals.push(ActivityInterval {
+                    start_s: time_s,
+                    end_s: time_s,
+                    activity,
+                });
+            }
+            None => self.intervals.push(ActivityInterval {
+                start_s: 0.0,
+                end_s: time_s,
+                activity,
+            }),
+        }
+    }
+
+    /// The intervals so far, the last one ending at `now_s`.
+    pub fn intervals(&self, now_s: f64) -> Vec<ActivityInterval> {
+        let mut out = self.intervals.clone();
+        if let Some(last) = out.last_mut() {
+            last.end_s = now_s;
+        }
+        out
+    }
+}
+
+/// The state of one scripted human.
+#[derive(Debug, Clone)]
+pub struct Human {
+    /// Id from the scenario (track id `100 + id`).
+    pub id: u32,
+    /// Floor position of the torso axis (m).
+    pub position: Vector2<f64>,
+    /// Facing direction (rad about +z, 0 = +x).
+    pub heading: f64,
+    /// Hand centre in the world (m).
+    pub hand: Vector3<f64>,
+    /// The script.
+    pub script: Vec<HumanAction>,
+    /// Index of the running action.
+    pub step: usize,
+    /// When the running action began (s).
+    pub step_started_s: f64,
+    /// Index of the held object and its pose in the hand frame (hand position, heading).
+    pub held: Option<(usize, Isometry3<f64>)>,
+    /// Activity history.
+    pub log: ActivityLog,
+}
+
+impl Human {
+    /// A human standing at `position` facing `heading`, hand at rest.
+    pub fn new(id: u32, position: Vector2<f64>, heading: f64, script: Vec<HumanAction>) -> Self {
+        let mut h = Self {
+            id,
+            position,
+            heading,
+            hand: Vector3::zeros(),
+            script,
+            step: 0,
+            step_started_s: 0.0,
+            held: None,
+            log: ActivityLog::default(),
+        };
+        h.hand = h.hand_rest();
+        h
+    }
+
+    /// Where the hand rests now.
+    pub fn hand_rest(&self) -> Vector3<f64> {
+        let f = Vector2::new(self.heading.cos(), self.heading.sin()) * HAND_REST_FORWARD;
+        Vector3::new(
+            self.position.x + f.x,
+            self.position.y + f.y,
+            HAND_REST_HEIGHT,
+        )
+    }
+
+    /// Pose of the torso body (centre of the capsule).
+    pub fn torso_pose(&self) -> Isometry3<f64> {
+        Isometry3::new(
+            Vector3::new(self.position.x, self.position.y, TORSO_HEIGHT / 2.0),
+            Vector3::z() * self.heading,
+        )
+    }
+
+    /// The hand frame: at the hand, turned with the torso.
+    pub fn hand_pose(&self) -> Isometry3<f64> {
+        Isometry3::new(self.hand, Vector3::z() * self.heading)
+    }
+
+    /// The running action, if the script is not over.
+    pub fn action(&self) -> Option<&HumanAction> {
+        self.script.get(self.step)
+    }
+
+    /// Walks toward `target`; true once there.
+    pub fn walk_toward(&mut self, target: &Vector2<f64>, speed: f64, dt: f64) -> bool {
+        let d = target - self.position;
+        let dist = d.norm();
+        let step = speed.max(0.0) * dt;
+        let before = self.position;
+        let arrived = dist <= step || dist < 1e-9;
+        if arrived {
+            self.position = *target;
+        } else {
+            self.heading = d.y.atan2(d.x);
+            self.position += d / dist * step;
+        }
+        // Walking carries the hand (and what it holds) along with the torso.
+        let moved = self.position - before;
+        self.hand += Vector3::new(moved.x, moved.y, 0.0);
+        arrived
+    }
+
+    /// Moves the hand toward `target`; true once there.
+    pub fn move_hand_toward(&mut self, target: &Vector3<f64>, dt: f64) -> bool {
+        let d = target - self.hand;
+        let dist = d.norm();
+        let step = HAND_SPEED * dt;
+        if dist <= step {
+            self.hand = *target;
+            return true;
+        }
+        self.hand += d / dist * step;
+        false
+    }
+
+    /// Hand height above the floor and horizontal reach from the torso axis (m): the pose
+    /// features the camera reports.
+    pub fn pose_features(&self) -> (f64, f64) {
+        let reach = (Vector2::new(self.hand.x, self.hand.y) - self.position).norm();
+        (self.hand.z, reach)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn activity_intervals_cover_the_whole_time_without_gaps() {
+        let mut log = ActivityLog::default();
+        for tick in 0..=3000 {
+            let t = f64::from(tick) * 1e-3;
+            let a = if t < 1.0 {
+                Activity::Walking
+            } else if t < 2.0 {
+                Activity::Reaching
+            } else {
+                Activity::Idle
+            };
+            log.record(t, a);
+        }
+        let iv = log.intervals(3.0);
+        assert_eq!(iv.len(), 3);
+        assert_eq!(iv[0].start_s, 0.0);
+        for pair in iv.windows(2) {
+            assert_eq!(pair[0].end_s, pair[1].start_s);
+        }
+        let total: f64 = iv.iter().map(|i| i.end_s - i.start_s).sum();
+        assert!((total - 3.0).abs() < 1e-12);
+        assert!((iv[1].start_s - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn walking_keeps_speed_and_faces_the_goal() {
+        let mut h = Human::new(1, Vector2::new(3.0, 0.0), 0.0, vec![]);
+        let mut ticks = 0;
+        while !h.walk_toward(&Vector2::new(1.0, 0.0), 0.5, 1e-3) {
+            ticks += 1;
+        }
+        // 2 m at 0.5 m/s: 4 s.
+        assert!((ticks as f64 * 1e-3 - 4.0).abs() < 2e-3, "{ticks}");
+        assert!((h.heading - std::f64::consts::PI).abs() < 1e-12);
+        // The hand, at rest in front (+x) at the start, was carried along by the 2 m walk.
+        assert!(
+            (h.hand - Vector3::new(1.25, 0.0, 1.0)).norm() < 1e-9,
+            "{}",
+            h.hand
+        );
+    }
+}
