@@ -52,8 +52,9 @@ pub fn arm_rtf(sim_s: f64) -> RtfMeasurement {
     }
 }
 
-/// `pour_s`: wall seconds of the notes' 120° pour of 400 balls (0.5 s settle, 1.5 s tilt, 2 s
-/// hold: 4 simulated seconds, scene set-up included), with its outcome.
+/// `pour_s`: wall seconds of the notes' 120° pour of 400 balls (1.5 s tilt, 2 s hold; scene
+/// set-up included, and the liquid's settling too unless an earlier call in this process already
+/// settled the same liquid), with its outcome.
 pub fn pour_s() -> Result<(f64, PourOutcome), SimError> {
     let start = Instant::now();
     let outcome = run_pour(&PourSetup::default())?;

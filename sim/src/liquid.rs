@@ -1,13 +1,17 @@
 //! A particle liquid: small frictionless balls (notes §5: 400 balls of radius 4 mm, density
-//! 1000, μ = 0, with `length_unit = 0.05`). The balls are laid out on a staggered grid inside a
-//! container, settled, then put to sleep; they wake when the container first moves, so a scene
-//! pays for the liquid only once the bottle is picked up.
+//! 1000, μ = 0, with `length_unit = 0.05`). The balls are laid out on a staggered grid inside an
+//! upright container and settled in a world of their own; the settled layout (in the container's
+//! frame) is computed once per process for each container, liquid and settling time, so every
+//! trial starts from the same, already settled liquid. In a scene the balls sleep until the
+//! container first moves, so a scene pays for the liquid only once the bottle is picked up.
+
+use std::sync::Mutex;
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use rapier3d::prelude::*;
 
 use crate::convert::{from_glam, to_glam};
-use crate::objects::CylinderSpec;
+use crate::objects::{CylinderSpec, ObjectMotion, insert_cylinder};
 
 /// The particle liquid's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,4 +122,76 @@ pub fn particle_positions(world: &PhysicsWorld, liquid: &Liquid) -> Vec<Vector3<
         .iter()
         .filter_map(|h| world.bodies.get(*h).map(|rb| from_glam(rb.translation())))
         .collect()
+}
+
+/// Settled layouts computed so far, keyed by the bits of their inputs.
+type LayoutCache = Vec<(Vec<u64>, Vec<Vector3<f64>>)>;
+static SETTLED_LAYOUTS: Mutex<LayoutCache> = Mutex::new(Vec::new());
+
+fn layout_key(container: &CylinderSpec, spec: &LiquidSpec, settle_s: f64) -> Vec<u64> {
+    let hollow = container
+        .hollow
+        .map_or([0.0; 3], |h| [h.wall, h.bottom, h.mouth_radius]);
+    [
+        container.radius,
+        container.height,
+        hollow[0],
+        hollow[1],
+        hollow[2],
+        spec.radius,
+        spec.density,
+        spec.friction,
+        settle_s,
+    ]
+    .iter()
+    .map(|v| v.to_bits())
+    .chain([spec.count as u64])
+    .collect()
+}
+
+/// Ball centres (container body frame) after settling for `settle_s` in an upright, fixed
+/// container at 1 kHz; `None` if the balls do not fit. Computed once per process and input.
+pub fn settled_layout(
+    container: &CylinderSpec,
+    spec: &LiquidSpec,
+    settle_s: f64,
+) -> Option<Vec<Vector3<f64>>> {
+    let key = layout_key(container, spec, settle_s);
+    let cached = SETTLED_LAYOUTS
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+        .iter()
+        .find(|(k, _)| *k == key)
+        .map(|(_, layout)| layout.clone());
+    if let Some(layout) = cached {
+        return Some(layout);
+    }
+    let grid = grid_positions(container, spec)?;
+    let mut world = PhysicsWorld::new();
+    world.gravity = Vector::new(0.0, 0.0, -9.81);
+    world.integration_parameters.dt = 0.001;
+    world.integration_parameters.length_unit = 0.05;
+    let body = insert_cylinder(
+        &mut world,
+        &Vector3::zeros(),
+        container,
+        ObjectMotion::Fixed,
+    );
+    let centre = world.bodies[body].translation();
+    let pose = Isometry3::translation(0.0, 0.0, f64::from(centre.z));
+    let particles = insert_particles(&mut world, &pose, &grid, spec);
+    for _ in 0..(settle_s / 0.001).round() as u64 {
+        world.step();
+    }
+    let inverse = pose.inverse();
+    let layout: Vec<Vector3<f64>> = particles
+        .iter()
+        .filter_map(|h| world.bodies.get(*h))
+        .map(|rb| (inverse * Point3::from(from_glam(rb.translation()))).coords)
+        .collect();
+    SETTLED_LAYOUTS
+        .lock()
+        .unwrap_or_else(|poisoned| poisoned.into_inner())
+        .push((key, layout.clone()));
+    Some(layout)
 }

@@ -8,7 +8,7 @@ use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
 use crate::error::SimError;
 use crate::liquid::LiquidSpec;
 use crate::objects::{CylinderSpec, ObjectMotion};
-use crate::world::{SIM_DT, SimConfig, SimWorld};
+use crate::world::{LIQUID_SETTLE_S, SIM_DT, SimConfig, SimWorld};
 
 /// Where and how far to pour.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -20,7 +20,7 @@ pub struct PourSetup {
     pub tilt_deg: f64,
     /// Mouth centre's height over the cup rim (m).
     pub mouth_above_rim_m: f64,
-    /// Settling time of the liquid before the tilt (s).
+    /// Settling time of the liquid, in a world of its own, before it is placed (s).
     pub settle_s: f64,
     /// Duration of the min-jerk tilt (s).
     pub tilt_s: f64,
@@ -31,14 +31,15 @@ pub struct PourSetup {
 }
 
 impl Default for PourSetup {
-    /// The notes' protocol at 120°: mouth 5 cm over the rim and 4 cm upstream, 0.5 s settle,
-    /// 1.5 s tilt, 2 s hold, 400 balls.
+    /// The notes' protocol at 120°: mouth 5 cm over the rim and 4 cm upstream, 1.5 s tilt, 2 s
+    /// hold, 400 balls, settled for 1 s (balls dropped from the grid are not all at rest after
+    /// 0.5 s; measured at −4 cm: 225, 212 and 244 poured after 0.3, 0.5 and 1.0 s of settling).
     fn default() -> Self {
         Self {
             offset_m: -0.04,
             tilt_deg: 120.0,
             mouth_above_rim_m: 0.05,
-            settle_s: 0.5,
+            settle_s: LIQUID_SETTLE_S,
             tilt_s: 1.5,
             hold_s: 2.0,
             liquid: LiquidSpec::default(),

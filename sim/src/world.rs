@@ -30,7 +30,7 @@ use crate::human::{
     TORSO_HEIGHT, TORSO_RADIUS,
 };
 use crate::labels::{HoiLabel, NEXT_TO_DISTANCE, PoseFeatures};
-use crate::liquid::{Liquid, LiquidSpec, grid_positions, insert_particles, particle_positions};
+use crate::liquid::{Liquid, LiquidSpec, insert_particles, particle_positions, settled_layout};
 use crate::objects::{
     CylinderSpec, ObjectMotion, SimObject, body_pose, insert_cylinder, insert_table,
 };
@@ -39,6 +39,9 @@ use crate::scenario::Scenario;
 
 /// Control and physics step (s): 1 kHz, the Franka's control rate.
 pub const SIM_DT: f64 = 0.001;
+
+/// How long a scenario's liquid settles before it is placed (s).
+pub const LIQUID_SETTLE_S: f64 = 1.0;
 
 /// Most safety events kept between two drains (older ones are counted, not kept).
 const MAX_PENDING_EVENTS: usize = 4096;
@@ -269,10 +272,11 @@ impl SimWorld {
         Ok(())
     }
 
-    /// Fills the container `name` with a particle liquid, lets it settle for `settle_s` simulated
-    /// seconds (the whole world steps, the clock advances) and puts the balls to sleep — frozen
-    /// as fixed bodies — until the container moves by more than 0.5 mm or 0.3°. Switches the world to `length_unit = 0.05`, which millimetre balls need
-    /// (notes §4: at 1 they interpenetrate and jam).
+    /// Fills the container `name` with a particle liquid settled for `settle_s` (see
+    /// [`crate::liquid`]; the clock does not advance) and puts the balls to sleep — frozen as
+    /// fixed bodies without contacts — until the container moves by more than 0.5 mm or 0.3°.
+    /// Switches the world to `length_unit = 0.05`, which millimetre balls need (notes §4: at 1
+    /// they interpenetrate and jam).
     pub fn fill_with_liquid(
         &mut self,
         name: &str,
@@ -287,34 +291,28 @@ impl SimWorld {
         if object.spec.hollow.is_none() {
             return Err(SimError::NotAContainer(name.to_owned()));
         }
-        let positions =
-            grid_positions(&object.spec, &spec).ok_or_else(|| SimError::LiquidDoesNotFit {
+        let layout = settled_layout(&object.spec, &spec, settle_s).ok_or_else(|| {
+            SimError::LiquidDoesNotFit {
                 name: name.to_owned(),
                 count: spec.count,
-            })?;
+            }
+        })?;
         let pose = body_pose(&self.physics, object.body)
             .ok_or_else(|| SimError::UnknownObject(name.to_owned()))?;
         self.physics.integration_parameters.length_unit = 0.05;
-        let particles = insert_particles(&mut self.physics, &pose, &positions, &spec);
+        let particles = insert_particles(&mut self.physics, &pose, &layout, &spec);
+        // Frozen rather than rapier-asleep: rapier wakes a force-slept pile ball by ball within
+        // ~50 ticks; fixed balls with disabled colliders cost nothing until the bottle moves.
+        for h in &particles {
+            set_particle_frozen(&mut self.physics, *h, true);
+        }
         self.liquids.push(Liquid {
             particles,
             spec,
             container: index,
-            asleep: false,
+            asleep: true,
             rest_pose: pose,
         });
-        self.run_for(settle_s);
-        let body = self.objects[index].body;
-        let rest_pose = body_pose(&self.physics, body).unwrap_or(pose);
-        if let Some(liquid) = self.liquids.last_mut() {
-            // Frozen rather than rapier-asleep: rapier wakes a force-slept pile ball by ball within
-            // ~50 ticks; fixed balls with disabled colliders cost nothing until the bottle moves.
-            for h in &liquid.particles {
-                set_particle_frozen(&mut self.physics, *h, true);
-            }
-            liquid.asleep = true;
-            liquid.rest_pose = rest_pose;
-        }
         Ok(())
     }
 
@@ -499,8 +497,8 @@ impl SimWorld {
     }
 
     /// Builds a scenario's world for one trial: floor, table, the objects at their seeded
-    /// placements (`config.seed`), liquids settled (0.5 s) and asleep, then the humans at their
-    /// start. The clock starts at 0 once the liquid has settled.
+    /// placements (`config.seed`), liquids settled ([`LIQUID_SETTLE_S`]) and asleep, then the humans at their
+    /// start.
     pub fn from_scenario(scenario: &Scenario, config: SimConfig) -> Result<Self, SimError> {
         let seed = config.seed;
         let mut world = Self::new(config);
@@ -518,9 +516,8 @@ impl SimWorld {
                 count: placement.liquid,
                 ..LiquidSpec::default()
             };
-            world.fill_with_liquid(&placement.name, liquid, 0.5)?;
+            world.fill_with_liquid(&placement.name, liquid, LIQUID_SETTLE_S)?;
         }
-        world.tick = 0;
         for (script, start) in scenario.humans.iter().zip(scenario.human_starts()) {
             // Face the table (−x) at the start.
             world.add_human(Human::new(
