@@ -1,9 +1,16 @@
 //! The notes' pouring experiment (§5) as a reusable routine: a liquid-filled bottle, moved
 //! kinematically, tilts about its mouth over a fixed cup. It measures the liquid alone (the arm
 //! is present but idle), for acceptance tests and for `pour_s` in `hoi-bt bench sim`.
+//!
+//! The mouth cannot simply start at its pouring point: upright, the 17 cm bottle hanging below a
+//! mouth 5 cm over the rim would stand inside the cup (a kinematic bottle passes through it, and
+//! the cup wall cuts through the liquid). So the bottle starts upright 8 cm further upstream and
+//! 5 cm higher, clear of the cup, and its mouth reaches the pouring point while the tilt goes
+//! from 0° to 60° — before any liquid leaves — then the tilt continues about the mouth.
+//! Every tick checks that no point of the bottle's surface enters the cup's outer envelope.
 
 use hoi_robot::Pose;
-use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use crate::error::SimError;
 use crate::liquid::LiquidSpec;
@@ -58,6 +65,8 @@ pub struct PourOutcome {
     pub in_cup: usize,
     /// Balls asleep when the tilt began.
     pub asleep_before_tilt: usize,
+    /// Whether the bottle ever entered the cup's outer envelope (a collision a real pour has).
+    pub bottle_hit_cup: bool,
 }
 
 impl PourOutcome {
@@ -93,29 +102,37 @@ pub fn run_pour(setup: &PourSetup) -> Result<PourOutcome, SimError> {
         0.0,
         CUP_BOTTOM.z + cup.height + setup.mouth_above_rim_m,
     );
+    // Upright and clear of the cup (see the module docs).
+    let mouth_start = mouth + Vector3::new(-0.08, 0.0, 0.05);
     world.add_object(
         "bottle",
-        mouth - Vector3::new(0.0, 0.0, bottle.height),
+        mouth_start - Vector3::new(0.0, 0.0, bottle.height),
         bottle,
         ObjectMotion::Kinematic,
     )?;
     world.fill_with_liquid("bottle", setup.liquid, setup.settle_s)?;
     let (total, asleep_before_tilt) = world.particle_counts();
-    let start = world
+    let upright = world
         .object_pose("bottle")
         .ok_or_else(|| SimError::UnknownObject("bottle".into()))?
-        .to_isometry();
+        .orientation;
+    let cup_axis = nalgebra::Vector2::new(CUP_BOTTOM.x, CUP_BOTTOM.y);
+    let mut bottle_hit_cup = false;
     let ticks = ((setup.tilt_s + setup.hold_s) / SIM_DT).round() as u64;
     for tick in 1..=ticks {
         let s = (tick as f64 * SIM_DT / setup.tilt_s).min(1.0);
         let frac = 10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5);
-        // Rotating about +y tips the mouth toward +x.
-        let rot =
-            UnitQuaternion::from_axis_angle(&Vector3::y_axis(), setup.tilt_deg.to_radians() * frac);
-        let pivot = Point3::from(mouth);
-        let about_mouth =
-            Translation3::from(pivot.coords) * rot * Translation3::from(-pivot.coords);
-        world.set_object_pose("bottle", &Pose::from_isometry(&(about_mouth * start)))?;
+        let angle = setup.tilt_deg.to_radians() * frac;
+        // The mouth travels from the clear start to the pouring point during the first 60°.
+        let travel = (angle / 60f64.to_radians()).min(1.0);
+        let mouth_now = mouth_start + (mouth - mouth_start) * travel;
+        // Rotating about +y tips the mouth toward +x; the body hangs from the mouth along −axis.
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), angle) * upright;
+        let axis = rot * Vector3::z();
+        let centre = mouth_now - axis * (bottle.height / 2.0);
+        let pose = Pose::new(centre, rot);
+        bottle_hit_cup |= surface_enters_cup(&pose, &bottle, &cup, &cup_axis);
+        world.set_object_pose("bottle", &pose)?;
         world.step();
     }
     Ok(PourOutcome {
@@ -123,5 +140,28 @@ pub fn run_pour(setup: &PourSetup) -> Result<PourOutcome, SimError> {
         left_in_bottle: world.particles_inside("bottle")?,
         in_cup: world.particles_inside("cup")?,
         asleep_before_tilt,
+        bottle_hit_cup,
+    })
+}
+
+/// Whether any of 24 × 12 points on the bottle's outer surface lies inside the cup's outer
+/// cylinder below its rim.
+fn surface_enters_cup(
+    pose: &Pose,
+    bottle: &CylinderSpec,
+    cup: &CylinderSpec,
+    cup_axis: &nalgebra::Vector2<f64>,
+) -> bool {
+    let iso = pose.to_isometry();
+    let rim = CUP_BOTTOM.z + cup.height;
+    (0..12).any(|k| {
+        let z = -bottle.height / 2.0 + bottle.height * f64::from(k) / 11.0;
+        (0..24).any(|j| {
+            let phi = std::f64::consts::TAU * f64::from(j) / 24.0;
+            let p = iso * Point3::new(bottle.radius * phi.cos(), bottle.radius * phi.sin(), z);
+            (nalgebra::Vector2::new(p.x, p.y) - cup_axis).norm() <= cup.radius
+                && p.z <= rim
+                && p.z >= CUP_BOTTOM.z
+        })
     })
 }
