@@ -946,9 +946,12 @@ impl SimWorld {
             .physics
             .insert_impulse_joint(self.arm.tool_link(), object.body, joint);
         if self.payload_feed_forward {
+            // The arm is told the container's mass plus its liquid's (centre of mass taken at the
+            // container's centre).
+            let liquid: f64 = self.liquids.iter().filter(|l| l.container == index).map(|l| l.spec.mass()).sum();
             let com_in_tcp = (tcp.inverse() * object_pose).translation.vector;
             self.controller.set_payload(Some(Payload {
-                mass: object.spec.mass,
+                mass: object.spec.mass + liquid,
                 com_in_tcp,
             }));
         }
