@@ -248,17 +248,64 @@ impl PandaKinematics {
         JointVector::from_fn(|i, _| q[i].clamp(self.joints[i].q_min, self.joints[i].q_max))
     }
 
-    /// Inverse kinematics by damped least squares from `seed`, keeping every iterate within the
-    /// joint limits. Tolerances: 0.1 mm and 1 mrad.
+    /// Inverse kinematics by damped least squares, keeping every iterate within the joint
+    /// limits: first from `seed` (the current posture: the nearest solution), then, since joint
+    /// clamping can trap the iteration, from a few fixed postures spread over the workspace.
+    /// Tolerances: 0.1 mm and 1 mrad.
     pub fn inverse(&self, target: &Pose, seed: &JointVector) -> Result<JointVector, IkError> {
-        const MAX_ITERATIONS: usize = 500;
+        use std::f64::consts::FRAC_PI_2;
+        if !target.is_finite() || seed.iter().any(|v| !v.is_finite()) {
+            return Err(IkError::NotFinite);
+        }
+        let mut best = match self.inverse_from(target, seed) {
+            Ok(q) => return Ok(q),
+            Err(e) => e,
+        };
+        let home = panda_home();
+        let restarts = [
+            home,
+            JointVector::from([0.0, 0.0, 0.0, -FRAC_PI_2, 0.0, FRAC_PI_2, 0.0]),
+            JointVector::from([0.0, 0.3, 0.0, -2.2, 0.0, 2.5, 0.8]),
+            JointVector::from([0.8, -0.3, 0.0, -2.0, 0.0, 1.7, 0.8]),
+            JointVector::from([-0.8, -0.3, 0.0, -2.0, 0.0, 1.7, 0.8]),
+            JointVector::from([0.0, -0.3, 0.0, -2.0, -FRAC_PI_2, 1.5, 0.0]),
+            JointVector::from([0.0, -0.3, 0.0, -2.0, FRAC_PI_2, 1.5, 0.0]),
+        ];
+        for start in &restarts {
+            match self.inverse_from(target, start) {
+                Ok(q) => return Ok(q),
+                Err(IkError::NotConverged {
+                    position_m,
+                    angle_rad,
+                }) => {
+                    if let IkError::NotConverged {
+                        position_m: p,
+                        angle_rad: a,
+                    } = best
+                    {
+                        if position_m + angle_rad < p + a {
+                            best = IkError::NotConverged {
+                                position_m,
+                                angle_rad,
+                            };
+                        }
+                    }
+                }
+                Err(e) => return Err(e),
+            }
+        }
+        Err(best)
+    }
+
+    fn inverse_from(&self, target: &Pose, seed: &JointVector) -> Result<JointVector, IkError> {
+        const MAX_ITERATIONS: usize = 300;
         const POSITION_TOLERANCE_M: f64 = 1e-4;
         const ANGLE_TOLERANCE_RAD: f64 = 1e-3;
         // Damping keeps steps bounded near singularities (λ² on the 6×6 normal matrix).
         const LAMBDA_SQ: f64 = 1e-3;
-        if !target.is_finite() || seed.iter().any(|v| !v.is_finite()) {
-            return Err(IkError::NotFinite);
-        }
+        // Gain of the nullspace pull toward mid-range, which keeps joints off their limits.
+        const MID_RANGE_GAIN: f64 = 0.05;
+        let mid = JointVector::from_fn(|i, _| 0.5 * (self.joints[i].q_min + self.joints[i].q_max));
         let mut q = self.clamp_to_limits(seed);
         let mut residual = (f64::INFINITY, f64::INFINITY);
         for _ in 0..MAX_ITERATIONS {
@@ -277,7 +324,15 @@ impl PandaKinematics {
             let Some(chol) = normal.cholesky() else {
                 break;
             };
-            let mut dq = jac.transpose() * chol.solve(&err);
+            let jt_solve = jac.transpose() * chol.solve(&jac);
+            let nullspace = SMatrix::<f64, PANDA_DOF, PANDA_DOF>::identity() - jt_solve;
+            // Near the solution the damped projector's leak would bias it: pull only while far.
+            let gain = if residual.0 > 0.01 || residual.1 > 0.05 {
+                MID_RANGE_GAIN
+            } else {
+                0.0
+            };
+            let mut dq = jac.transpose() * chol.solve(&err) + nullspace * ((mid - q) * gain);
             // Bound the step so the linearisation stays valid.
             let step = dq.amax();
             if step > 0.2 {
@@ -388,6 +443,46 @@ mod tests {
         let reached = kin.forward(&q);
         assert!((reached.position - target.position).norm() < 1e-4);
         assert!(reached.angle_to(&target) < 1e-3);
+    }
+
+    /// Poses of random postures within the limits (a fixed-seed LCG: deterministic).
+    fn random_reachable_poses(n: usize) -> Vec<Pose> {
+        let kin = PandaKinematics::new();
+        let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut unit = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        (0..n)
+            .map(|_| {
+                let q = JointVector::from_fn(|i, _| {
+                    let j = &kin.joints[i];
+                    // Stay 5 % inside the limits.
+                    let span = j.q_max - j.q_min;
+                    j.q_min + span * (0.05 + 0.9 * unit())
+                });
+                kin.forward(&q)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn ik_from_home_finds_nearly_every_reachable_pose() {
+        let kin = PandaKinematics::new();
+        let poses = random_reachable_poses(200);
+        let single = poses
+            .iter()
+            .filter(|p| kin.inverse_from(p, &panda_home()).is_ok())
+            .count();
+        let with_restarts = poses
+            .iter()
+            .filter(|p| kin.inverse(p, &panda_home()).is_ok())
+            .count();
+        eprintln!("IK from home: {single}/200 from one seed, {with_restarts}/200 with restarts");
+        assert!(with_restarts >= 190, "{with_restarts}");
+        assert!(with_restarts >= single);
     }
 
     #[test]

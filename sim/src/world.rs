@@ -948,7 +948,12 @@ impl SimWorld {
         if self.payload_feed_forward {
             // The arm is told the container's mass plus its liquid's (centre of mass taken at the
             // container's centre).
-            let liquid: f64 = self.liquids.iter().filter(|l| l.container == index).map(|l| l.spec.mass()).sum();
+            let liquid: f64 = self
+                .liquids
+                .iter()
+                .filter(|l| l.container == index)
+                .map(|l| l.spec.mass())
+                .sum();
             let com_in_tcp = (tcp.inverse() * object_pose).translation.vector;
             self.controller.set_payload(Some(Payload {
                 mass: object.spec.mass + liquid,
