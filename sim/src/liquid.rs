@@ -157,14 +157,12 @@ pub fn settled_layout(
     settle_s: f64,
 ) -> Option<Vec<Vector3<f64>>> {
     let key = layout_key(container, spec, settle_s);
-    let cached = SETTLED_LAYOUTS
+    // The lock is held while settling so that concurrent callers wait for one computation.
+    let mut cache = SETTLED_LAYOUTS
         .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner())
-        .iter()
-        .find(|(k, _)| *k == key)
-        .map(|(_, layout)| layout.clone());
-    if let Some(layout) = cached {
-        return Some(layout);
+        .unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some((_, layout)) = cache.iter().find(|(k, _)| *k == key) {
+        return Some(layout.clone());
     }
     let grid = grid_positions(container, spec)?;
     let mut world = PhysicsWorld::new();
@@ -189,9 +187,6 @@ pub fn settled_layout(
         .filter_map(|h| world.bodies.get(*h))
         .map(|rb| (inverse * Point3::from(from_glam(rb.translation()))).coords)
         .collect();
-    SETTLED_LAYOUTS
-        .lock()
-        .unwrap_or_else(|poisoned| poisoned.into_inner())
-        .push((key, layout.clone()));
+    cache.push((key, layout.clone()));
     Some(layout)
 }
