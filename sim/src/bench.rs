@@ -7,6 +7,7 @@ use hoi_robot::{CommandOwner, ImpedanceTarget, Robot};
 
 use crate::error::SimError;
 use crate::pour::{PourOutcome, PourSetup, run_pour};
+use crate::scenario::Scenario;
 use crate::world::{SimConfig, SimWorld};
 
 /// Result of a real-time-factor measurement.
@@ -59,4 +60,27 @@ pub fn pour_s() -> Result<(f64, PourOutcome), SimError> {
     let start = Instant::now();
     let outcome = run_pour(&PourSetup::default())?;
     Ok((start.elapsed().as_secs_f64(), outcome))
+}
+
+/// Simulated seconds per wall second of a whole built-in scenario episode (`duration_s`, world
+/// construction included) with the arm holding its pose: humans, objects and a liquid that
+/// sleeps because nobody moves the bottle. Not `scene_rtf`, whose episode includes the robot's
+/// pour; that needs a skill driving the arm (the tree's job).
+pub fn scenario_rtf(name: &str, seed: u64) -> Result<RtfMeasurement, SimError> {
+    let scenario = Scenario::builtin(name)
+        .and_then(Result::ok)
+        .ok_or_else(|| SimError::UnknownObject(format!("scenario {name}")))?;
+    let start = Instant::now();
+    let mut world = SimWorld::from_scenario(
+        &scenario,
+        SimConfig {
+            seed,
+            ..SimConfig::default()
+        },
+    )?;
+    world.run_for(scenario.duration_s);
+    Ok(RtfMeasurement {
+        sim_s: world.time_s(),
+        wall_s: start.elapsed().as_secs_f64(),
+    })
 }
