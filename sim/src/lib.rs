@@ -6,3 +6,22 @@
 //! `Robot` trait, so the same skills drive it and a real arm.
 //!
 //! Nothing here knows about behavior trees.
+
+pub mod bench;
+pub mod camera;
+pub mod convert;
+pub mod error;
+pub mod gripper;
+pub mod human;
+pub mod labels;
+pub mod liquid;
+pub mod objects;
+pub mod panda_model;
+pub mod pour;
+pub mod scenario;
+pub mod world;
+
+pub use error::SimError;
+pub use liquid::LiquidSpec;
+pub use objects::{CylinderSpec, HollowSpec, ObjectMotion};
+pub use world::{SIM_DT, SimConfig, SimWorld};
