@@ -1,11 +1,21 @@
 //! Registration of the built-in nodes.
 
-use crate::actions::{AlwaysFailure, AlwaysSuccess, TestAction};
+use crate::actions::{
+    AlwaysFailure, AlwaysSuccess, SetBlackboard, Sleep, TestAction, UnsetBlackboard,
+    WasEntryUpdated,
+};
 use crate::conditions::TestCondition;
-use crate::controls::{Fallback, ReactiveFallback, ReactiveSequence, Sequence};
-use crate::decorators::{Inverter, Repeat};
+use crate::controls::{
+    CASE_PORTS, Fallback, IfThenElse, Parallel, ParallelAll, ReactiveFallback, ReactiveSequence,
+    Sequence, SequenceWithMemory, Switch, TryCatch, WhileDoElse, check_parallel,
+    check_parallel_all, check_reactive_sequence,
+};
+use crate::decorators::{
+    Delay, EntryUpdated, ForceFailure, ForceSuccess, Inverter, KeepRunningUntilFailure, LoopKind,
+    LoopNode, Repeat, RetryUntilSuccessful, RunOnce, Timeout,
+};
 use crate::port::PortSpec;
-use crate::registry::{NodeConfig, NodeManifest, Registry, RegistryError};
+use crate::registry::{ChildRule, NodeConfig, NodeManifest, Registry, RegistryError};
 use crate::status::Status;
 use crate::value::Value;
 
@@ -35,9 +45,9 @@ pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
             .describe("A Fallback that yields RUNNING after each child that failed synchronously"),
     )?;
     r.register(
-        NodeManifest::control("ReactiveSequence", |_| Ok(ReactiveSequence::default())).describe(
-            "Re-ticks all children from the first every tick; fails as soon as one fails",
-        ),
+        NodeManifest::control("ReactiveSequence", |_| Ok(ReactiveSequence::default()))
+            .describe("Re-ticks all children from the first every tick; fails as soon as one fails")
+            .with_check(check_reactive_sequence),
     )?;
     r.register(
         NodeManifest::control("ReactiveFallback", |_| Ok(ReactiveFallback::default())).describe(
@@ -101,6 +111,245 @@ pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
             PortSpec::input::<Value>("value")
                 .description("The value to test (true, a non-zero number, or `true`/`1`)"),
         ),
+    )?;
+    register_library(r)
+}
+
+fn loop_manifest(tag: &str, kind: LoopKind, value: PortSpec) -> NodeManifest {
+    NodeManifest::decorator(tag, move |cfg| {
+        let fixed = match cfg.literal("queue") {
+            Some(text) => Some(
+                kind.parse_queue(text)
+                    .map_err(|e| format!("port `queue`: {e}"))?,
+            ),
+            None => None,
+        };
+        Ok(LoopNode::new(kind, fixed))
+    })
+    .describe("Pops one element of `queue` per iteration into `value` and ticks the child")
+    .port(PortSpec::inout::<Value>("queue").required().description(
+        "The elements: a literal \"1;2;3\" or a {key} holding a list or such a string",
+    ))
+    .port(
+        PortSpec::input::<Status>("if_empty")
+            .default("SUCCESS")
+            .description("Status to return if queue is empty: SUCCESS, FAILURE, SKIPPED"),
+    )
+    .port(value)
+}
+
+fn entry_port(description: &'static str) -> PortSpec {
+    PortSpec::input::<Value>("entry")
+        .required()
+        .description(description)
+}
+
+/// The rest of BehaviorTree.CPP's node library (controls, decorators and leaves beyond the
+/// core set above). Script, ScriptCondition and Precondition come with the script language.
+fn register_library(r: &mut Registry) -> Result<(), RegistryError> {
+    // ---- controls ----
+    r.register(
+        NodeManifest::control("SequenceWithMemory", |_| Ok(SequenceWithMemory::default()))
+            .describe(
+                "A Sequence that resumes at the failed or halted child instead of restarting",
+            ),
+    )?;
+    r.register(
+        NodeManifest::control("Parallel", |_| Ok(Parallel::default()))
+            .describe("Ticks all children; succeeds or fails when a threshold is reached")
+            .port(
+                PortSpec::input::<i64>("success_count")
+                    .default("-1")
+                    .description("number of children that need to succeed to trigger a SUCCESS"),
+            )
+            .port(
+                PortSpec::input::<i64>("failure_count")
+                    .default("1")
+                    .description("number of children that need to fail to trigger a FAILURE"),
+            )
+            .with_check(check_parallel),
+    )?;
+    r.register(
+        NodeManifest::control("ParallelAll", |_| Ok(ParallelAll::default()))
+            .describe("Ticks all children until all completed; fails if max_failures failed")
+            .port(
+                PortSpec::input::<i64>("max_failures")
+                    .default("1")
+                    .description(
+                        "If the number of children returning FAILURE exceeds this value, \
+                 ParallelAll returns FAILURE",
+                    ),
+            )
+            .with_check(check_parallel_all),
+    )?;
+    r.register(
+        NodeManifest::control("IfThenElse", |_| Ok(IfThenElse::default()))
+            .describe("Ticks child 1 if child 0 succeeds, else child 2 (or fails)")
+            .with_children(ChildRule::Between(2, 3)),
+    )?;
+    r.register(
+        NodeManifest::control("WhileDoElse", |_| Ok(WhileDoElse))
+            .describe("Re-checks child 0 every tick and runs child 1 while it holds, else child 2")
+            .with_children(ChildRule::Between(2, 3)),
+    )?;
+    for n in 2..=6usize {
+        let mut m = NodeManifest::control(&format!("Switch{n}"), move |_| Ok(Switch::new(n)))
+            .describe(format!(
+                "Ticks the child of the first case_i equal to `variable`, else the last of {} \
+                 children",
+                n + 1
+            ))
+            .with_children(ChildRule::Exactly(n + 1))
+            .port(PortSpec::input::<String>("variable"));
+        for port in CASE_PORTS.iter().take(n) {
+            m = m.port(PortSpec::input::<String>(*port));
+        }
+        r.register(m)?;
+    }
+    r.register(
+        NodeManifest::control("TryCatch", |_| Ok(TryCatch::default()))
+            .describe(
+                "Runs children 0..N-1 as a Sequence; on failure runs the last child and fails",
+            )
+            .with_children(ChildRule::AtLeast(2))
+            .port(
+                PortSpec::input::<bool>("catch_on_halt")
+                    .default("false")
+                    .description(
+                        "If true, execute the catch child when the node is halted during \
+                         the try-block",
+                    ),
+            ),
+    )?;
+
+    // ---- decorators ----
+    r.register(
+        NodeManifest::decorator("ForceSuccess", |_| Ok(ForceSuccess))
+            .describe("Returns SUCCESS when the child completes"),
+    )?;
+    r.register(
+        NodeManifest::decorator("ForceFailure", |_| Ok(ForceFailure))
+            .describe("Returns FAILURE when the child completes"),
+    )?;
+    r.register(
+        NodeManifest::decorator("RetryUntilSuccessful", |_| {
+            Ok(RetryUntilSuccessful::default())
+        })
+        .describe("Ticks a failing child again, up to num_attempts times")
+        .port(
+            PortSpec::input::<i64>("num_attempts").required().description(
+                "Execute again a failing child up to N times. Use -1 to create an infinite loop.",
+            ),
+        ),
+    )?;
+    r.register(
+        NodeManifest::decorator("KeepRunningUntilFailure", |_| Ok(KeepRunningUntilFailure))
+            .describe("Restarts a succeeding child and returns RUNNING until it fails"),
+    )?;
+    r.register(
+        NodeManifest::decorator("Delay", |_| Ok(Delay::default()))
+            .describe("Waits delay_msec milliseconds, then ticks the child")
+            .port(
+                PortSpec::input::<u64>("delay_msec")
+                    .required()
+                    .unit("ms")
+                    .description("Tick the child after a few milliseconds"),
+            ),
+    )?;
+    r.register(
+        NodeManifest::decorator("Timeout", |_| Ok(Timeout::default()))
+            .describe("Halts the child and fails if it runs longer than msec milliseconds")
+            .port(
+                PortSpec::input::<u64>("msec")
+                    .required()
+                    .unit("ms")
+                    .description(
+                        "After a certain amount of time, halt() the child if it is still running.",
+                    ),
+            ),
+    )?;
+    r.register(
+        NodeManifest::decorator("RunOnce", |_| Ok(RunOnce::default()))
+            .describe("Runs the child to completion once; later ticks skip or repeat its result")
+            .port(
+                PortSpec::input::<bool>("then_skip")
+                    .default("true")
+                    .description(
+                        "If true, skip after the first execution, otherwise return the same \
+                 NodeStatus returned once by the child.",
+                    ),
+            ),
+    )?;
+    r.register(loop_manifest(
+        "LoopInt",
+        LoopKind::Int,
+        PortSpec::output::<i64>("value"),
+    ))?;
+    r.register(loop_manifest(
+        "LoopBool",
+        LoopKind::Bool,
+        PortSpec::output::<bool>("value"),
+    ))?;
+    r.register(loop_manifest(
+        "LoopDouble",
+        LoopKind::Double,
+        PortSpec::output::<f64>("value"),
+    ))?;
+    r.register(loop_manifest(
+        "LoopString",
+        LoopKind::Str,
+        PortSpec::output::<String>("value"),
+    ))?;
+    r.register(
+        NodeManifest::decorator("SkipUnlessUpdated", |_| {
+            Ok(EntryUpdated::skip_unless_updated())
+        })
+        .describe("Ticks the child only if `entry` was written since the last look, else SKIPPED")
+        .port(entry_port(
+            "Skip this branch unless the blackboard value was updated",
+        )),
+    )?;
+    r.register(
+        NodeManifest::decorator("WaitValueUpdate", |_| Ok(EntryUpdated::wait_value_update()))
+            .describe("Returns RUNNING until `entry` is written, then ticks the child")
+            .port(entry_port(
+                "Sleep until the entry in the blackboard is updated",
+            )),
+    )?;
+
+    // ---- leaves ----
+    r.register(
+        NodeManifest::sync_action("SetBlackboard", |_| Ok(SetBlackboard))
+            .describe("Writes `value` into the entry named by output_key")
+            .port(
+                PortSpec::input::<Value>("value")
+                    .required()
+                    .description("Value to be written into the output_key"),
+            )
+            .port(
+                PortSpec::inout::<String>("output_key")
+                    .required()
+                    .description("Name of the blackboard entry where the value should be written"),
+            ),
+    )?;
+    r.register(
+        NodeManifest::sync_action("UnsetBlackboard", |_| Ok(UnsetBlackboard))
+            .describe("Removes a blackboard entry")
+            .port(
+                PortSpec::input::<String>("key")
+                    .required()
+                    .description("Key of the entry to remove"),
+            ),
+    )?;
+    r.register(
+        NodeManifest::stateful_action("Sleep", |_| Ok(Sleep::default()))
+            .describe("Returns RUNNING for msec milliseconds, then SUCCESS")
+            .port(PortSpec::input::<u64>("msec").required().unit("ms")),
+    )?;
+    r.register(
+        NodeManifest::sync_action("WasEntryUpdated", |_| Ok(WasEntryUpdated::default()))
+            .describe("SUCCESS if `entry` was written since the last look, else FAILURE")
+            .port(entry_port("Entry to check")),
     )?;
     Ok(())
 }

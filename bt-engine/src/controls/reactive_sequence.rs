@@ -58,3 +58,29 @@ impl Control for ReactiveSequence {
         self.running_child = Some(running_child);
     }
 }
+
+/// Load-time check: at most one `AsyncSequence` child (BehaviorTree.CPP checks this when
+/// it parses the XML).
+pub(crate) fn check_reactive_sequence(
+    def: &crate::def::NodeDef,
+) -> Vec<crate::diagnostic::Diagnostic> {
+    let asyncs: Vec<_> = def
+        .children
+        .iter()
+        .filter(|c| c.type_name == "AsyncSequence")
+        .collect();
+    if asyncs.len() <= 1 {
+        return Vec::new();
+    }
+    vec![
+        crate::diagnostic::Diagnostic::at(
+            asyncs[1].span,
+            format!(
+                "a `ReactiveSequence` may have at most one `AsyncSequence` child, found {}",
+                asyncs.len()
+            ),
+            "second AsyncSequence",
+        )
+        .with_help("two asynchronous children of a ReactiveSequence would halt each other"),
+    ]
+}

@@ -1,0 +1,21 @@
+//! `ForceFailure`.
+
+use crate::node::{Decorator, NodeError, NodeResult};
+use crate::status::Status;
+use crate::tree::Ctx;
+
+/// Returns FAILURE when the child completes (SUCCESS or FAILURE); RUNNING and SKIPPED pass
+/// through (BehaviorTree.CPP's `ForceFailureNode`).
+#[derive(Debug, Default)]
+pub struct ForceFailure;
+
+impl Decorator for ForceFailure {
+    fn tick(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
+        ctx.set_running();
+        match ctx.tick_child(0)? {
+            Status::Success | Status::Failure => Ok(Status::Failure),
+            Status::Idle => Err(NodeError::new("the child returned IDLE")),
+            s => Ok(s),
+        }
+    }
+}
