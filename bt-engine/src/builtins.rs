@@ -12,7 +12,7 @@ use crate::controls::{
 };
 use crate::decorators::{
     Delay, EntryUpdated, ForceFailure, ForceSuccess, Inverter, KeepRunningUntilFailure, LoopKind,
-    LoopNode, Repeat, RetryUntilSuccessful, RunOnce, Timeout,
+    LoopNode, Repeat, RetryUntilSuccessful, RunOnce, Timeout, check_loop,
 };
 use crate::port::PortSpec;
 use crate::registry::{ChildRule, NodeConfig, NodeManifest, Registry, RegistryError};
@@ -116,6 +116,12 @@ pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
 }
 
 fn loop_manifest(tag: &str, kind: LoopKind, value: PortSpec) -> NodeManifest {
+    let check = match kind {
+        LoopKind::Int => check_loop::<0>,
+        LoopKind::Bool => check_loop::<1>,
+        LoopKind::Double => check_loop::<2>,
+        LoopKind::Str => check_loop::<3>,
+    };
     NodeManifest::decorator(tag, move |cfg| {
         let fixed = match cfg.literal("queue") {
             Some(text) => Some(
@@ -136,6 +142,7 @@ fn loop_manifest(tag: &str, kind: LoopKind, value: PortSpec) -> NodeManifest {
             .description("Status to return if queue is empty: SUCCESS, FAILURE, SKIPPED"),
     )
     .port(value)
+    .with_check(check)
 }
 
 fn entry_port(description: &'static str) -> PortSpec {

@@ -50,6 +50,39 @@ impl LoopKind {
     }
 }
 
+/// Load-time check: a literal `queue` must convert to the loop's element type (for
+/// `LoopInt` etc., `K` is the [`LoopKind`] as `0..=3`).
+pub(crate) fn check_loop<const K: u8>(
+    def: &crate::def::NodeDef,
+) -> Vec<crate::diagnostic::Diagnostic> {
+    let kind = match K {
+        0 => LoopKind::Int,
+        1 => LoopKind::Bool,
+        2 => LoopKind::Double,
+        _ => LoopKind::Str,
+    };
+    let Some(a) = def.attributes.iter().find(|a| a.name == "queue") else {
+        return Vec::new();
+    };
+    if crate::registry::is_blackboard_ref(&a.value) {
+        return Vec::new();
+    }
+    match kind.parse_queue(&a.value) {
+        Ok(_) => Vec::new(),
+        Err(e) => vec![
+            crate::diagnostic::Diagnostic::at(
+                a.value_span,
+                format!(
+                    "the queue `{}` of `{}` does not convert: {e}",
+                    a.value, def.type_name
+                ),
+                "not a `;`-separated list of the loop's element type",
+            )
+            .with_help("write the elements separated by `;`, e.g. queue=\"1;2;3\""),
+        ],
+    }
+}
+
 /// Pops one element of `queue` per iteration into the output `value` and ticks the child;
 /// returns RUNNING after each child SUCCESS (no wake-up: one element per root tick), FAILURE
 /// as soon as the child fails, and `if_empty` (default SUCCESS) when there is nothing left to

@@ -19,6 +19,7 @@ pub use force_failure::ForceFailure;
 pub use force_success::ForceSuccess;
 pub use inverter::Inverter;
 pub use keep_running_until_failure::KeepRunningUntilFailure;
+pub(crate) use loop_node::check_loop;
 pub use loop_node::{LoopKind, LoopNode};
 pub use repeat::Repeat;
 pub use retry_until_successful::RetryUntilSuccessful;
