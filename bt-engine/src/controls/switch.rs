@@ -140,6 +140,6 @@ mod tests {
         assert!(!eq("+1", "1"));
         assert!(!eq(" 1", "1"));
         assert!(!eq("abc", "ABC"));
-        assert!(!eq("nan", "nan") || eq("nan", "nan"));
+        assert!(!eq("nan", "0"));
     }
 }

@@ -56,6 +56,12 @@ impl Decorator for Delay {
         }
     }
 
+    fn resume(&mut self) {
+        // Kept running across a hot reload: the child runs, so the delay was over.
+        self.started = true;
+        self.complete = true;
+    }
+
     fn halt(&mut self, ctx: &mut Ctx<'_>) {
         self.started = false;
         self.cancel(ctx);

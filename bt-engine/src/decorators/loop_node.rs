@@ -174,6 +174,12 @@ impl Decorator for LoopNode {
             _ => Ok(Status::Running),
         }
     }
+
+    fn resume(&mut self) {
+        // Kept running across a hot reload: finish the current element first. (The rest of
+        // the queue was in the old instance; a static queue continues empty.)
+        self.child_running = true;
+    }
 }
 
 #[cfg(test)]

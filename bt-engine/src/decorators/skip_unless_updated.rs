@@ -68,6 +68,10 @@ impl Decorator for EntryUpdated {
         Ok(s)
     }
 
+    fn resume(&mut self) {
+        self.still_running = true;
+    }
+
     fn halt(&mut self, ctx: &mut Ctx<'_>) {
         self.still_running = false;
         ctx.reset_children();
