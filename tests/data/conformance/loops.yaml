@@ -546,6 +546,52 @@ cases:
         expect_status: RUNNING
         expect_blackboard: {"v": 1}
         expect_counters: {"a_starts": 2}
+  - name: loop_static_int_queue__while_running
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree ID="Main">
+          <LoopInt queue="1;2;3;4;5" value="{val}">
+            <TestCondition id="c" value="{val}"/>
+          </LoopInt>
+        </BehaviorTree>
+      </root>
+    ticks:
+      - expect_status: SUCCESS
+        mode: while_running
+        expect_blackboard: {"val": 5}
+        expect_counters: {"c_ticks": 5}
+      - mode: halt
+        expect_status: IDLE
+      - expect_status: SUCCESS
+        mode: while_running
+        expect_counters: {"c_ticks": 10}
+  - name: loop_child_failure_stops_loop__while_running
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree ID="Main">
+          <LoopInt queue="1;1;0;1;1" value="{val}">
+            <TestCondition id="c" value="{val}"/>
+          </LoopInt>
+        </BehaviorTree>
+      </root>
+    ticks:
+      - expect_status: FAILURE
+        mode: while_running
+        expect_blackboard: {"val": 0}
+        expect_counters: {"c_ticks": 3}
+  - name: loop_empty_queue_skipped__while_running
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree ID="Main">
+          <LoopInt queue="" if_empty="SKIPPED" value="{val}">
+            <TestAction id="a"/>
+          </LoopInt>
+        </BehaviorTree>
+      </root>
+    ticks:
+      - expect_status: SKIPPED
+        mode: while_running
+        expect_counters: {"a_ticks": 0}
   - name: loop_bad_static_element_is_a_load_error
     xml: |
       <root BTCPP_format="4">

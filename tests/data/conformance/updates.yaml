@@ -580,3 +580,187 @@ cases:
         expect_status: SUCCESS
       - mode: exactly_once
         expect_status: FAILURE
+  - name: entry_updates_no_entry__once
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree ID="Main">
+          <Sequence><SubTree ID="Check" _autoremap="true"/></Sequence>
+          </BehaviorTree>
+          <BehaviorTree ID="Check">
+            <Sequence>
+              <Fallback>
+                <WasEntryUpdated entry="A"/>
+                <TestAction id="a"/>
+              </Fallback>
+              <SkipUnlessUpdated entry="A">
+                <TestAction id="b"/>
+              </SkipUnlessUpdated>
+            </Sequence>
+        </BehaviorTree>
+      </root>
+    main_tree: Main
+    ticks:
+      - mode: once
+        expect_status: SUCCESS
+        expect_counters: {"a_ticks": 1, "b_ticks": 0}
+  - name: entry_updates_no_entry__while_running
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree ID="Main">
+          <Sequence><SubTree ID="Check" _autoremap="true"/></Sequence>
+          </BehaviorTree>
+          <BehaviorTree ID="Check">
+            <Sequence>
+              <Fallback>
+                <WasEntryUpdated entry="A"/>
+                <TestAction id="a"/>
+              </Fallback>
+              <SkipUnlessUpdated entry="A">
+                <TestAction id="b"/>
+              </SkipUnlessUpdated>
+            </Sequence>
+        </BehaviorTree>
+      </root>
+    main_tree: Main
+    ticks:
+      - mode: while_running
+        expect_status: SUCCESS
+        expect_counters: {"a_ticks": 1, "b_ticks": 0}
+  - name: entry_updates_initialized__once
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree ID="Main">
+          <Sequence><SetBlackboard output_key="A" value="1"/><SubTree ID="Check" _autoremap="true"/></Sequence>
+          </BehaviorTree>
+          <BehaviorTree ID="Check">
+            <Sequence>
+              <Fallback>
+                <WasEntryUpdated entry="A"/>
+                <TestAction id="a"/>
+              </Fallback>
+              <SkipUnlessUpdated entry="A">
+                <TestAction id="b"/>
+              </SkipUnlessUpdated>
+            </Sequence>
+        </BehaviorTree>
+      </root>
+    main_tree: Main
+    ticks:
+      - mode: once
+        expect_status: SUCCESS
+        expect_counters: {"a_ticks": 0, "b_ticks": 1}
+  - name: entry_updates_initialized__while_running
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree ID="Main">
+          <Sequence><SetBlackboard output_key="A" value="1"/><SubTree ID="Check" _autoremap="true"/></Sequence>
+          </BehaviorTree>
+          <BehaviorTree ID="Check">
+            <Sequence>
+              <Fallback>
+                <WasEntryUpdated entry="A"/>
+                <TestAction id="a"/>
+              </Fallback>
+              <SkipUnlessUpdated entry="A">
+                <TestAction id="b"/>
+              </SkipUnlessUpdated>
+            </Sequence>
+        </BehaviorTree>
+      </root>
+    main_tree: Main
+    ticks:
+      - mode: while_running
+        expect_status: SUCCESS
+        expect_counters: {"a_ticks": 0, "b_ticks": 1}
+  - name: entry_updates_update_once__once
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree ID="Main">
+          <Sequence><SetBlackboard output_key="A" value="1"/><Repeat num_cycles="2"><SubTree ID="Check" _autoremap="true"/></Repeat></Sequence>
+          </BehaviorTree>
+          <BehaviorTree ID="Check">
+            <Sequence>
+              <Fallback>
+                <WasEntryUpdated entry="A"/>
+                <TestAction id="a"/>
+              </Fallback>
+              <SkipUnlessUpdated entry="A">
+                <TestAction id="b"/>
+              </SkipUnlessUpdated>
+            </Sequence>
+        </BehaviorTree>
+      </root>
+    main_tree: Main
+    ticks:
+      - mode: once
+        expect_status: SUCCESS
+        expect_counters: {"a_ticks": 1, "b_ticks": 1}
+  - name: entry_updates_update_once__while_running
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree ID="Main">
+          <Sequence><SetBlackboard output_key="A" value="1"/><Repeat num_cycles="2"><SubTree ID="Check" _autoremap="true"/></Repeat></Sequence>
+          </BehaviorTree>
+          <BehaviorTree ID="Check">
+            <Sequence>
+              <Fallback>
+                <WasEntryUpdated entry="A"/>
+                <TestAction id="a"/>
+              </Fallback>
+              <SkipUnlessUpdated entry="A">
+                <TestAction id="b"/>
+              </SkipUnlessUpdated>
+            </Sequence>
+        </BehaviorTree>
+      </root>
+    main_tree: Main
+    ticks:
+      - mode: while_running
+        expect_status: SUCCESS
+        expect_counters: {"a_ticks": 1, "b_ticks": 1}
+  - name: entry_updates_update_twice__once
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree ID="Main">
+          <Repeat num_cycles="2"><Sequence><SetBlackboard output_key="A" value="1"/><SubTree ID="Check" _autoremap="true"/></Sequence></Repeat>
+          </BehaviorTree>
+          <BehaviorTree ID="Check">
+            <Sequence>
+              <Fallback>
+                <WasEntryUpdated entry="A"/>
+                <TestAction id="a"/>
+              </Fallback>
+              <SkipUnlessUpdated entry="A">
+                <TestAction id="b"/>
+              </SkipUnlessUpdated>
+            </Sequence>
+        </BehaviorTree>
+      </root>
+    main_tree: Main
+    ticks:
+      - mode: once
+        expect_status: SUCCESS
+        expect_counters: {"a_ticks": 0, "b_ticks": 2}
+  - name: entry_updates_update_twice__while_running
+    xml: |
+      <root BTCPP_format="4">
+        <BehaviorTree ID="Main">
+          <Repeat num_cycles="2"><Sequence><SetBlackboard output_key="A" value="1"/><SubTree ID="Check" _autoremap="true"/></Sequence></Repeat>
+          </BehaviorTree>
+          <BehaviorTree ID="Check">
+            <Sequence>
+              <Fallback>
+                <WasEntryUpdated entry="A"/>
+                <TestAction id="a"/>
+              </Fallback>
+              <SkipUnlessUpdated entry="A">
+                <TestAction id="b"/>
+              </SkipUnlessUpdated>
+            </Sequence>
+        </BehaviorTree>
+      </root>
+    main_tree: Main
+    ticks:
+      - mode: while_running
+        expect_status: SUCCESS
+        expect_counters: {"a_ticks": 0, "b_ticks": 2}
