@@ -14,14 +14,26 @@ use bt_engine::tree_test::{TreeTestReport, run_file};
 /// adding cases; a new file must be listed here.
 const MIN_CASES: &[(&str, usize)] = &[
     ("async.yaml", 18),
+    ("blackboard_nodes.yaml", 26),
     ("decorators.yaml", 28),
     ("engine_fixes.yaml", 9),
     ("fallback.yaml", 10),
+    ("force_keep_running_run_once.yaml", 40),
+    ("if_then_else.yaml", 34),
+    ("load_checks.yaml", 72),
     ("load_errors.yaml", 32),
+    ("loops.yaml", 32),
+    ("parallel.yaml", 44),
     ("reactive.yaml", 20),
+    ("retry_repeat.yaml", 22),
     ("sequence.yaml", 13),
+    ("sequence_with_memory.yaml", 12),
     ("subtree.yaml", 31),
+    ("switch.yaml", 50),
     ("test_nodes.yaml", 14),
+    ("timing.yaml", 36),
+    ("try_catch.yaml", 30),
+    ("updates.yaml", 40),
 ];
 
 fn conformance_dir() -> PathBuf {
