@@ -828,6 +828,11 @@ impl<'a> Ctx<'a> {
         })
     }
 
+    /// The number of a registered scripting enum name.
+    pub fn enum_value(&self, name: &str) -> Option<i64> {
+        self.env.enums.get(name).copied()
+    }
+
     /// Asks the tree to re-tick at once (BehaviorTree.CPP's `emitWakeUpSignal`).
     pub fn emit_wake_up(&mut self) {
         self.env.wake = true;

@@ -16,7 +16,7 @@ pub(crate) const CASE_PORTS: [&str; 6] =
 ///
 /// Equality is BehaviorTree.CPP's `CheckStringEquality`: the same string, else both parse
 /// *fully* as 32-bit integers and are equal, else both parse fully as reals within
-/// `f32::EPSILON`. (Scripting enums are not resolved: hoi-bt has no enum registry yet.)
+/// `f32::EPSILON`. Registered scripting enum names count as their integers.
 #[derive(Debug)]
 pub struct Switch {
     cases: usize,
@@ -33,13 +33,16 @@ impl Switch {
     }
 }
 
-fn to_int(s: &str) -> Option<i32> {
+fn to_int(s: &str, enums: &dyn Fn(&str) -> Option<i64>) -> Option<i64> {
+    if let Some(v) = enums(s) {
+        return Some(v);
+    }
     // `std::from_chars`: an optional '-', digits, nothing else.
     let digits = s.strip_prefix('-').unwrap_or(s);
     if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
         return None;
     }
-    s.parse().ok()
+    s.parse::<i32>().ok().map(i64::from)
 }
 
 fn to_real(s: &str) -> Option<f64> {
@@ -54,12 +57,12 @@ fn to_real(s: &str) -> Option<f64> {
     s.parse().ok()
 }
 
-/// BehaviorTree.CPP's `details::CheckStringEquality` (without enums).
-pub fn check_string_equality(a: &str, b: &str) -> bool {
+/// BehaviorTree.CPP's `details::CheckStringEquality`; `enums` resolves scripting enum names.
+pub fn check_string_equality(a: &str, b: &str, enums: &dyn Fn(&str) -> Option<i64>) -> bool {
     if a == b {
         return true;
     }
-    if let (Some(x), Some(y)) = (to_int(a), to_int(b)) {
+    if let (Some(x), Some(y)) = (to_int(a, enums), to_int(b, enums)) {
         if x == y {
             return true;
         }
@@ -83,7 +86,8 @@ impl Control for Switch {
         if let Some(variable) = ctx.try_input::<String>("variable")? {
             for (i, port) in CASE_PORTS.iter().take(self.cases).enumerate() {
                 if let Some(value) = ctx.try_input::<String>(port)? {
-                    if check_string_equality(&variable, &value) {
+                    let enums = |n: &str| ctx.enum_value(n);
+                    if check_string_equality(&variable, &value, &enums) {
                         matched = i;
                         break;
                     }
@@ -126,7 +130,11 @@ impl Control for Switch {
 
 #[cfg(test)]
 mod tests {
-    use super::check_string_equality as eq;
+    use super::check_string_equality;
+
+    fn eq(a: &str, b: &str) -> bool {
+        check_string_equality(a, b, &|n| (n == "RED").then_some(2))
+    }
 
     #[test]
     fn equality_rules() {
