@@ -19,6 +19,7 @@ const MIN_CASES: &[(&str, usize)] = &[
     ("fallback.yaml", 10),
     ("load_errors.yaml", 32),
     ("reactive.yaml", 20),
+    ("scripting.yaml", 51),
     ("sequence.yaml", 13),
     ("subtree.yaml", 31),
     ("test_nodes.yaml", 14),
