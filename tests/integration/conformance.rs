@@ -18,6 +18,7 @@ const MIN_CASES: &[(&str, usize)] = &[
     ("engine_fixes.yaml", 9),
     ("fallback.yaml", 10),
     ("load_errors.yaml", 32),
+    ("pre_post_conditions.yaml", 49),
     ("reactive.yaml", 20),
     ("scripting.yaml", 51),
     ("sequence.yaml", 13),

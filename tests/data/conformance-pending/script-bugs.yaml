@@ -12,3 +12,26 @@ cases:
     ticks:
       - expect_status: SUCCESS
         expect_blackboard: { n: 7, s: "n=7.000000" }
+
+  - name: halt_tree_runs_on_halted_of_every_node
+    # BT.CPP src/bt_factory.cpp Tree::haltTree(): `rootNode()->haltNode();` then
+    # `auto visitor = [](BT::TreeNode* node) { node->haltNode(); };
+    #  BT::applyRecursiveVisitor(rootNode(), visitor);` — haltNode() is called on EVERY node,
+    # and src/tree_node.cpp TreeNode::haltNode() is `halt();` + the ON_HALTED script with no
+    # status check. So after haltTree() the `_onHalted` of the completed node `a` and of the
+    # never-ticked node `c` run as well. hoi-bt runs `_onHalted` only for RUNNING nodes
+    # (tree.rs halt_slot: `if me.status == Status::Running`), so ha/hc stay absent.
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Sequence _onHalted="hs := 1">
+          <TestAction id="a" _onHalted="ha := 1"/>
+          <TestAction id="b" running="-1" _onHalted="hb := 1"/>
+          <TestAction id="c" _onHalted="hc := 1"/>
+        </Sequence>
+      </BehaviorTree></root>
+    ticks:
+      - expect_status: RUNNING
+      - mode: halt
+        expect_status: IDLE
+        expect_blackboard: { hs: 1, ha: 1, hb: 1, hc: 1 }
+        expect_counters: { b_halts: 1, a_halts: 0, c_ticks: 0 }
