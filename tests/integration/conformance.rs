@@ -20,6 +20,7 @@ const MIN_CASES: &[(&str, usize)] = &[
     ("load_errors.yaml", 32),
     ("pre_post_conditions.yaml", 49),
     ("reactive.yaml", 20),
+    ("script_load_errors.yaml", 32),
     ("scripting.yaml", 51),
     ("sequence.yaml", 13),
     ("subtree.yaml", 31),

@@ -35,3 +35,54 @@ cases:
         expect_status: IDLE
         expect_blackboard: { hs: 1, ha: 1, hb: 1, hc: 1 }
         expect_counters: { b_halts: 1, a_halts: 0, c_ticks: 0 }
+
+  # ---- Script / ScriptCondition / Precondition read their script when constructed ----------
+  # BT.CPP actions/script_node.h, conditions/script_condition.h and
+  # decorators/script_precondition.h: the constructor calls loadExecutor(), which does
+  #   if(!getInput("code", script)) throw RuntimeError("Missing port [code] in Script");
+  #   auto executor = ParseScript(script); if(!executor) throw RuntimeError(executor.error());
+  # (Precondition: "Missing parameter [if] in Precondition"). The node is constructed inside
+  # createTree, with the blackboard that `setup:` fills, so a missing port, a `{key}` that is not
+  # on the blackboard yet, or a `{key}` holding a bad script fails the LOAD. hoi-bt loads these
+  # trees and reports the problem only when the node is ticked (a node error).
+  - name: script_without_code_fails_the_load
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main"><Script/></BehaviorTree></root>
+    expect_load_error: true
+
+  - name: script_condition_without_code_fails_the_load
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main"><ScriptCondition/></BehaviorTree></root>
+    expect_load_error: true
+
+  - name: precondition_without_if_fails_the_load
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Precondition><AlwaysSuccess/></Precondition>
+      </BehaviorTree></root>
+    expect_load_error: true
+
+  - name: script_code_key_missing_at_build_fails_the_load
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main"><Script code="{c}"/></BehaviorTree></root>
+    expect_load_error: true
+
+  - name: script_code_key_holding_a_syntax_error_at_build_fails_the_load
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main"><Script code="{c}"/></BehaviorTree></root>
+    setup: { c: "x := (1 + " }
+    expect_load_error: true
+
+  - name: script_condition_code_key_holding_a_syntax_error_at_build_fails_the_load
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main"><ScriptCondition code="{c}"/></BehaviorTree></root>
+    setup: { c: "a == " }
+    expect_load_error: true
+
+  - name: precondition_if_key_holding_a_syntax_error_at_build_fails_the_load
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Precondition if="{c}"><AlwaysSuccess/></Precondition>
+      </BehaviorTree></root>
+    setup: { c: "(a" }
+    expect_load_error: true

@@ -478,15 +478,19 @@ cases:
         expect_status: SUCCESS
         expect_blackboard: { x: 10 }
 
-  - name: script_code_from_the_blackboard_with_a_syntax_error_fails_at_tick
+  - name: script_code_changed_to_a_syntax_error_fails_at_tick
+    # script_node.h: tick() calls loadExecutor(), which re-parses a changed `code` and throws.
     xml: |
       <root BTCPP_format="4"><BehaviorTree ID="Main">
         <Script code="{c}"/>
       </BehaviorTree></root>
-    setup: { c: "x := (1 + " }
+    setup: { c: "x := 1" }
     ticks:
-      - expect_status: ERROR
-        expect_absent: [x]
+      - expect_status: SUCCESS
+        expect_blackboard: { x: 1 }
+      - set: { c: "x := (1 + " }
+        expect_status: ERROR
+        expect_blackboard: { x: 1 }
 
   - name: root_keys_with_at_from_nested_subtrees
     xml: |
