@@ -18,7 +18,7 @@ const MIN_CASES: &[(&str, usize)] = &[
     ("engine_fixes.yaml", 9),
     ("fallback.yaml", 10),
     ("load_errors.yaml", 32),
-    ("pre_post_conditions.yaml", 49),
+    ("pre_post_conditions.yaml", 51),
     ("reactive.yaml", 20),
     ("script_load_errors.yaml", 32),
     ("scripting.yaml", 51),

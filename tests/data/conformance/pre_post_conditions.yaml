@@ -781,3 +781,29 @@ cases:
       - set: { A: 0, C: 1 }
         expect_status: SUCCESS
         expect_counters: { a_ticks: 2 }
+
+  - name: precondition_script_runtime_error_is_a_node_error
+    # checkPreConditions runs the executor inside executeTick; its RuntimeError propagates.
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Sequence>
+          <TestAction id="a" _skipIf="ghost == 1"/>
+        </Sequence>
+      </BehaviorTree></root>
+    ticks:
+      - expect_status: ERROR
+        expect_counters: { a_ticks: 0 }
+      - set: { ghost: 1 }
+        expect_status: SKIPPED
+        expect_counters: { a_ticks: 0 }
+
+  - name: post_condition_script_runtime_error_is_a_node_error
+    # checkPostConditions: `ghost = 1` on a missing entry throws "doesn't exist, yet".
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <TestAction id="a" _onSuccess="ghost = 1"/>
+      </BehaviorTree></root>
+    ticks:
+      - expect_status: ERROR
+        expect_counters: { a_ticks: 1 }
+        expect_absent: [ghost]
