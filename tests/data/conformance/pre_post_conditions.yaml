@@ -568,7 +568,9 @@ cases:
         expect_blackboard: { h: seq, hb: b }
         expect_counters: { a_ticks: 1, b_halts: 1 }
 
-  - name: on_halted_not_post_when_a_reactive_parent_halts_issue601
+  - name: doc_vs_code_on_halted_not_post_when_a_reactive_parent_halts_issue601
+    # doc-vs-code: docs/pre_postconditions.md says _post runs on HALTED too; TreeNode::haltNode
+    # runs only _onHalted, and PostConditions.Issue601 asserts test == "halted".
     xml: |
       <root BTCPP_format="4"><BehaviorTree ID="Main">
         <Sequence>
@@ -713,7 +715,9 @@ cases:
       - expect_status: SKIPPED
         expect_counters: { a_ticks: 0 }
 
-  - name: precondition_checks_condition_once
+  - name: doc_vs_code_precondition_checks_condition_once
+    # doc-vs-code: the docs say `if` is re-checked every tick while the child runs;
+    # script_precondition.h (`_children_running || ...`) and the BT.CPP test check it once.
     xml: |
       <root BTCPP_format="4"><BehaviorTree ID="Main">
         <Sequence>
