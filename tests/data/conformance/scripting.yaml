@@ -429,7 +429,7 @@ cases:
       - expect_status: SUCCESS
       - set: { x: 1 }
         expect_status: FAILURE
-      - set: { x: 2.5 }
+      - set: { x: 4 }
         expect_status: SUCCESS
 
   - name: script_condition_uses_the_last_statement
