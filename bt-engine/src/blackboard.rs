@@ -348,6 +348,30 @@ impl Blackboard {
         value: Value,
         stamp: WriteStamp,
     ) -> Result<(ScopeId, String), BlackboardError> {
+        self.write(scope, key, value, stamp, true)
+    }
+
+    /// [`Blackboard::set`] for script assignments: the script language applied its own type
+    /// lock already, so an untyped entry stores the value exactly as given (BT.CPP's scripts
+    /// write into the entry directly).
+    pub fn set_from_script(
+        &mut self,
+        scope: ScopeId,
+        key: &str,
+        value: Value,
+        stamp: WriteStamp,
+    ) -> Result<(ScopeId, String), BlackboardError> {
+        self.write(scope, key, value, stamp, false)
+    }
+
+    fn write(
+        &mut self,
+        scope: ScopeId,
+        key: &str,
+        value: Value,
+        stamp: WriteStamp,
+        lock_untyped: bool,
+    ) -> Result<(ScopeId, String), BlackboardError> {
         let (id, k) = if self
             .scope(scope)
             .is_some_and(|s| s.entries.contains_key(key))
@@ -367,7 +391,7 @@ impl Blackboard {
         });
         let stored = match (&entry.ty, &entry.value) {
             (Some(ty), _) if !ty.is_universal() => convert(&value, ty),
-            (_, Some(previous)) => lock_to_previous(previous, value.clone()),
+            (_, Some(previous)) if lock_untyped => lock_to_previous(previous, value.clone()),
             _ => Ok(value.clone()),
         }
         .map_err(|reason| BlackboardError::TypeMismatch {

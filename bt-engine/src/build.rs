@@ -752,6 +752,45 @@ pub(crate) fn script_error_at(a: &Attribute, e: &ScriptError) -> Diagnostic {
 /// Whether a port takes a script (its syntax is checked at load time).
 pub(crate) const SCRIPT_TYPE: &str = "script";
 
+/// Script-valued ports are read and parsed when the tree is built, as BT.CPP's script nodes
+/// do in their constructors (`loadExecutor`): a missing script, a `{key}` that holds nothing
+/// yet, or one that holds a bad script fails the load.
+fn check_script_ports(layout: &Layout, bb: &Blackboard) -> Vec<Diagnostic> {
+    let mut diags = Vec::new();
+    for (slot, info) in layout.slots.iter().zip(&layout.infos) {
+        for p in slot
+            .ports
+            .iter()
+            .filter(|p| p.spec.ty.name() == SCRIPT_TYPE)
+        {
+            let problem = match &p.source {
+                PortSource::Literal(_) => None,
+                PortSource::Missing => Some(format!(
+                    "Missing port [{}] in {}: the script is not set",
+                    p.spec.name, info.type_name
+                )),
+                PortSource::Entry(key) => match bb.get(slot.scope, key) {
+                    None => Some(format!(
+                        "Missing port [{}] in {}: blackboard entry `{key}` holds no script when \
+                         the tree is built",
+                        p.spec.name, info.type_name
+                    )),
+                    Some(v) => Script::parse(&v.to_literal()).err().map(|e| {
+                        format!(
+                            "bad script in `{}` (from blackboard entry `{key}`): {}",
+                            p.spec.name, e.message
+                        )
+                    }),
+                },
+            };
+            if let Some(message) = problem {
+                diags.push(Diagnostic::at(info.span, message, "here"));
+            }
+        }
+    }
+    diags
+}
+
 /// Installs a layout's scopes, literals and entry declarations on `bb`; type conflicts are
 /// reported with the span of the port that declared the entry.
 pub(crate) fn install(layout: &Layout, bb: &mut Blackboard) -> Result<(), Vec<Diagnostic>> {
@@ -768,5 +807,6 @@ pub(crate) fn install(layout: &Layout, bb: &mut Blackboard) -> Result<(), Vec<Di
             );
         }
     }
+    diags.extend(check_script_ports(layout, bb));
     if diags.is_empty() { Ok(()) } else { Err(diags) }
 }

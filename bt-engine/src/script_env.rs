@@ -32,7 +32,7 @@ impl ScriptEnv for NodeScriptEnv<'_> {
         let (scope, k) = self
             .env
             .blackboard
-            .set(self.scope, key, value, stamp)
+            .set_from_script(self.scope, key, value, stamp)
             .map_err(|e| e.to_string())?;
         self.env.emit_blackboard(scope, &k, self.uid);
         Ok(())

@@ -528,10 +528,16 @@ fn resolve_hooks(env: &mut Env) {
 
 /// Halts (if RUNNING) and resets the node at `slots[0]` (BehaviorTree.CPP's `haltChild`).
 pub(crate) fn halt_slot(slots: &mut [Slot], env: &mut Env) {
+    halt_node(slots, env, false);
+}
+
+/// BehaviorTree.CPP's `haltNode` (`halt()` then `_onHalted`) when `always`, else its
+/// `haltChild` (only a RUNNING node is halted; any node is reset).
+fn halt_node(slots: &mut [Slot], env: &mut Env, always: bool) {
     let Some((me, rest)) = slots.split_first_mut() else {
         return;
     };
-    if me.status == Status::Running {
+    if always || me.status == Status::Running {
         let Slot {
             behavior,
             status,
@@ -551,11 +557,13 @@ pub(crate) fn halt_slot(slots: &mut [Slot], env: &mut Env) {
             children: rest,
             offsets: children,
         };
+        let running = *ctx.status == Status::Running;
         let r = catch_unwind(AssertUnwindSafe(|| match behavior {
             Behavior::Control(b) => b.halt(&mut ctx),
             Behavior::Decorator(b) => b.halt(&mut ctx),
-            Behavior::Stateful(b) => b.on_halted(&mut ctx),
-            Behavior::SubTree | Behavior::Sync(_) | Behavior::Condition(_) => {}
+            // `StatefulActionNode::halt` calls `onHalted` only while RUNNING.
+            Behavior::Stateful(b) if running => b.on_halted(&mut ctx),
+            _ => {}
         }));
         if let Err(p) = r {
             let msg = panic_message(p.as_ref());
@@ -1100,9 +1108,16 @@ impl Tree {
         }
     }
 
-    /// Halts the whole tree: every RUNNING node is halted, every node reset to IDLE.
+    /// Halts the whole tree (BehaviorTree.CPP's `haltTree`): the root is halted — every
+    /// RUNNING node with it — and then every node gets its `halt()` and `_onHalted`, so all
+    /// nodes end IDLE with their internal state reset.
     pub fn halt(&mut self) {
-        halt_slot(&mut self.slots, &mut self.env);
+        halt_node(&mut self.slots, &mut self.env, true);
+        for u in 0..self.slots.len() {
+            if let Some(range) = self.slots.get_mut(u..) {
+                halt_node(range, &mut self.env, true);
+            }
+        }
     }
 
     /// The root's current status.

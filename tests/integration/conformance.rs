@@ -27,6 +27,7 @@ const MIN_CASES: &[(&str, usize)] = &[
     ("pre_post_conditions.yaml", 51),
     ("reactive.yaml", 20),
     ("retry_repeat.yaml", 22),
+    ("script_fixes.yaml", 9),
     ("script_load_errors.yaml", 32),
     ("scripting.yaml", 51),
     ("sequence.yaml", 13),

@@ -474,15 +474,10 @@ fn assign_value(
     );
     match (&value, &destination) {
         (Value::Str(_), Value::Str(_)) => Ok(value),
-        (Value::Str(text), d) if is_number(d) => {
-            let number = string_to_double(text, env)?;
-            copy_into(&Value::Double(number), d).map_err(|_| {
-                format!(
-                    "{prefix}\nThe right operand has type [double] and can't be converted to [{}]",
-                    d.type_name()
-                )
-            })
-        }
+        // BT.CPP's ExprAssignment: a string into a number entry without a converter stores
+        // `Any(StringToDouble(..))` — a double. (An entry a typed port declared has a
+        // converter; the environment's `set` parses into the port's type then.)
+        (Value::Str(text), d) if is_number(d) => Ok(Value::Double(string_to_double(text, env)?)),
         // A custom-typed entry: BT.CPP parses the string with the entry's converter; the
         // environment's `set` does that here.
         (Value::Str(_), Value::Custom(_)) => Ok(value),

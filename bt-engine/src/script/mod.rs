@@ -28,8 +28,9 @@
 //!   `'a'..(1+2)` is `"a3.000000"`). `1..2` (two numbers) is an *empty* value.
 //! - Assigning to an entry that already has a value converts into its type (type lock):
 //!   `b:=5; b*=2` leaves `Int(10)`; `b:=5; b/=2` fails (2.5 is not an integer);
-//!   `s:='hi'; s=1` fails; `n:=1; n='7'` stores `Int(7)` (the string is converted, with
-//!   `true`/`false` and enum names accepted).
+//!   `s:='hi'; s=1` fails; `n:=1; n='7'` stores `Double(7.0)` (BT.CPP's `StringToDouble`,
+//!   with `true`/`false` and enum names accepted; an entry a typed port declared parses the
+//!   string into the port's type instead).
 //! - A [`Value::Bool`] read from the blackboard is a number (0/1), as in BT.CPP.
 //!
 //! Runtime error messages are BT.CPP's inner messages; BT.CPP prefixes them with

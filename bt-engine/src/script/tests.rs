@@ -416,9 +416,10 @@ fn enums() {
     assert_eq!(num(&ok(&mut env, "RED")), 1.0);
     assert!(is_double(&ok(&mut env, "'BLUE' == 3"), 1.0));
     assert!(is_double(&ok(&mut env, "C == 'BLUE'"), 1.0));
-    // Assigning an enum name as a string to a numeric entry converts it.
+    // Assigning an enum name as a string to a numeric entry converts it (to a double:
+    // BT.CPP's ExprAssignment stores `Any(StringToDouble(..))`).
     ok(&mut env, "n := 0; n = 'GREEN'");
-    assert!(matches!(env.value("n"), Some(Value::Int(5))));
+    assert!(matches!(env.value("n"), Some(Value::Double(5.0))));
     // `Enums_Issue_523`: `deviceA:=BATT; deviceB:=CONTROLLER; battery_level:=30`.
     let mut env = MapEnv::with_enums(&[("BATT", 1), ("CONTROLLER", 2)]);
     ok(
@@ -728,9 +729,10 @@ fn create_vs_existing_assignment() {
     // Doubles stay doubles.
     ok(&mut env, "d := 1.5; d = 2");
     assert!(matches!(env.value("d"), Some(Value::Double(2.0))));
-    // Strings assigned to numbers are converted.
+    // Strings assigned to numbers are converted, to doubles (ExprAssignment's
+    // `Any(StringToDouble(value, env))` when the entry has no converter).
     ok(&mut env, "x = '7'");
-    assert!(matches!(env.value("x"), Some(Value::Int(7))));
+    assert!(matches!(env.value("x"), Some(Value::Double(7.0))));
     ok(&mut env, "d = 'true'");
     assert!(matches!(env.value("d"), Some(Value::Double(1.0))));
     // What a script stores.
