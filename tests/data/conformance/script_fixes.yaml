@@ -1,8 +1,6 @@
 # Cases that first failed against hoi-bt's engine and are fixed now (regression guards).
 # The comments describe what hoi-bt did before each fix.
-# Pending: script/pre-post-condition cases where hoi-bt differs from BehaviorTree.CPP 4.10.
-# Not run by `cargo test` (only tests/data/conformance/ is). Each case names the BT.CPP source
-# that fixes the expectation; move it back into tests/data/conformance/ once the engine is fixed.
+# Script and pre/post-condition cases; each names the BT.CPP source that fixes the expectation.
 cases:
   - name: numeric_string_into_an_integer_entry_stores_a_double
     # operators.hpp ExprAssignment: string into a number entry without a converter ->
