@@ -10,5 +10,8 @@
 pub mod app;
 pub mod commands;
 pub mod diagnostics;
+pub mod inspector;
+pub mod reload;
+pub mod run_loop;
 
 pub use app::App;

@@ -22,6 +22,9 @@ pub struct Args {
 pub enum Bench {
     /// Tick cost of a tree: `{"ticks","nodes","visited","seconds","ns_per_tick","ns_per_node_tick"}`.
     Tree(TreeArgs),
+    /// Hot-reload latency, save to swap, over repeated edits:
+    /// `{"edits","median_ms","max_ms","min_ms","debounce_ms","tick_ms"}`.
+    Reload(super::bench_reload::ReloadArgs),
 }
 
 /// Arguments of `hoi-bt bench tree`.
@@ -38,6 +41,7 @@ pub struct TreeArgs {
 pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
     match args.what {
         Bench::Tree(a) => bench_tree(a, app),
+        Bench::Reload(a) => super::bench_reload::run(a, app),
     }
 }
 

@@ -1,6 +1,7 @@
 //! One module per `hoi-bt` subcommand; each has an `Args` (clap) and a `run`.
 
 pub mod bench;
+pub mod bench_reload;
 pub mod eval;
 pub mod fluency;
 pub mod run;
@@ -26,7 +27,7 @@ pub struct Cli {
 /// Every subcommand of `hoi-bt`.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a tree (headless for now).
+    /// Run a tree in the terminal inspector (`--headless` for none).
     Run(run::Args),
     /// Check tree files against the node registry; exit 2 on any problem.
     Validate(validate::Args),

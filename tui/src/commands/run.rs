@@ -1,16 +1,18 @@
-//! `hoi-bt run TREE`: tick a tree on the simulated clock until it finishes or a limit is hit.
+//! `hoi-bt run TREE`: tick a tree on the simulated clock until it finishes or a limit is hit
+//! (`--headless`), or open the terminal inspector over it. `--watch` hot-reloads the tree when
+//! it or one of its includes is saved.
 
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-use bt_engine::event::LogLevel;
-use bt_engine::{SimClock, Speed, Status, TickMode, TraceWriter, Tree, Value};
+use bt_engine::{SimClock, Speed, TraceWriter, Tree, Value};
 
 use crate::app::App;
 use crate::diagnostics::eprint_diagnostics;
+use crate::run_loop::{RunConfig, RunLoop};
 
 /// Arguments of `hoi-bt run`.
 #[derive(Debug, clap::Args)]
@@ -29,9 +31,10 @@ pub struct Args {
     /// Simulated milliseconds between ticks.
     #[arg(long, default_value_t = 20.0)]
     pub tick_ms: f64,
-    /// Simulated seconds per wall second, or `max` (the default headless).
-    #[arg(long, default_value = "max")]
-    pub speed: Speed,
+    /// Simulated seconds per wall second, or `max`; the default is `max` headless, `1.0` in
+    /// the inspector and with `--watch`.
+    #[arg(long)]
+    pub speed: Option<Speed>,
     /// A root blackboard entry, `KEY=VALUE`; values parse as JSON when they can, else as strings.
     #[arg(long = "bb", value_name = "KEY=VALUE")]
     pub bb: Vec<String>,
@@ -41,6 +44,13 @@ pub struct Args {
     /// Run this tree instead of `main_tree_to_execute`.
     #[arg(long)]
     pub main_tree: Option<String>,
+    /// Hot-reload: re-load the tree when it or an include is saved (always on in the inspector).
+    #[arg(long)]
+    pub watch: bool,
+    /// The inspector's log file (it owns the terminal meanwhile); default
+    /// `hoi-bt-inspector.log` in the system's temporary directory.
+    #[arg(long, value_name = "FILE")]
+    pub log: Option<PathBuf>,
 }
 
 fn parse_bb(item: &str) -> miette::Result<(String, Value)> {
@@ -53,23 +63,9 @@ fn parse_bb(item: &str) -> miette::Result<(String, Value)> {
     }
 }
 
-/// Why the run stopped.
-enum End {
-    Finished(Status),
-    TickLimit,
-    TimeLimit,
-    NodeError(String),
-}
-
-/// Runs the tree headless and prints a summary. Exit 0 on SUCCESS or a limit, 1 on FAILURE
-/// or a node error, 2 on invalid input.
+/// Runs the tree, headless or in the inspector, and prints a summary. Exit 0 on SUCCESS, a
+/// limit or quit, 1 on FAILURE or a node error, 2 on invalid input.
 pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
-    if !args.headless {
-        return Err(miette::miette!(
-            help = "pass --headless; the inspector arrives with the terminal-inspector issue",
-            "the terminal inspector is not built yet"
-        ));
-    }
     if !(args.tick_ms.is_finite() && args.tick_ms > 0.0) {
         return Err(miette::miette!(
             "--tick-ms must be a positive number of milliseconds"
@@ -109,6 +105,12 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
         }
     };
     let trace_to_stdout = args.trace.as_deref() == Some(std::path::Path::new("-"));
+    if trace_to_stdout && !args.headless {
+        return Err(miette::miette!(
+            help = "write the trace to a file, or add --headless",
+            "`--trace -` needs --headless: the inspector owns the terminal"
+        ));
+    }
     match &args.trace {
         Some(_) if trace_to_stdout => {
             tree.add_sink(Box::new(TraceWriter::new(
@@ -123,52 +125,42 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
         }
         None => {}
     }
-
-    let dt = Duration::from_secs_f64(args.tick_ms / 1000.0);
-    let limit = args.seconds.map(Duration::from_secs_f64);
-    let wall_start = Instant::now();
-    let end = loop {
-        if let Some(max) = args.ticks {
-            if tree.tick_number() >= max {
-                break End::TickLimit;
-            }
-        }
-        if let Some(l) = limit {
-            if clock.now_duration() >= l {
-                break End::TimeLimit;
-            }
-        }
-        match tree.tick(TickMode::Once) {
-            Ok(s) if s.is_completed() => break End::Finished(s),
-            Ok(_) => {}
-            Err(e) => break End::NodeError(e.to_string()),
-        }
-        clock.advance(dt);
-        if let Some(wall) = args.speed.wall_time_for(clock.now_duration()) {
-            let elapsed = wall_start.elapsed();
-            if wall > elapsed {
-                std::thread::sleep(wall - elapsed);
-            }
-        }
+    let paced = args.watch || !args.headless;
+    let config = RunConfig {
+        tick: Duration::from_secs_f64(args.tick_ms / 1000.0),
+        speed: args.speed.unwrap_or(if paced {
+            Speed::Factor(1.0)
+        } else {
+            Speed::Max
+        }),
+        max_ticks: args.ticks,
+        max_time: args.seconds.map(Duration::from_secs_f64),
+        start_paused: false,
+        stay_after_finish: !args.headless,
     };
-    // Whatever ended the run, nothing is left running.
-    if tree.root_status() == Status::Running {
-        tree.log(LogLevel::Info, "run ended; halting the tree");
-        tree.halt();
-    }
+    let run_loop = RunLoop::new(tree, clock, config)
+        .with_reload(args.file.clone(), args.watch || !args.headless)
+        .map_err(|e| miette::miette!("{e}"))?;
+
+    let (end, mut run_loop) = if args.headless {
+        let mut run_loop = run_loop;
+        let end = run_loop.run(&mut |_, _| {});
+        (end, run_loop)
+    } else {
+        let log = args
+            .log
+            .clone()
+            .unwrap_or_else(|| std::env::temp_dir().join("hoi-bt-inspector.log"));
+        crate::inspector::run(run_loop, &log).map_err(|e| miette::miette!("{e}"))?
+    };
+    let tree = run_loop.tree_mut();
     let errors = tree.finish_sinks();
     let ticks = tree.tick_number();
-    let sim = clock.now_duration().as_secs_f64();
-    let (what, code) = match &end {
-        End::Finished(Status::Success) => ("returned SUCCESS".to_string(), ExitCode::SUCCESS),
-        End::Finished(s) => (format!("returned {s}"), ExitCode::FAILURE),
-        End::TickLimit => ("reached the tick limit".to_string(), ExitCode::SUCCESS),
-        End::TimeLimit => ("reached the time limit".to_string(), ExitCode::SUCCESS),
-        End::NodeError(e) => (format!("stopped on a node error: {e}"), ExitCode::FAILURE),
-    };
+    let sim = run_loop.clock().now_duration().as_secs_f64();
     let summary = format!(
-        "hoi-bt: tree `{}` {what} after {ticks} ticks ({sim:.3} s simulated)",
-        tree.main_tree()
+        "hoi-bt: tree `{}` {} after {ticks} ticks ({sim:.3} s simulated)",
+        run_loop.tree().main_tree(),
+        end.describe()
     );
     if trace_to_stdout {
         eprintln!("{summary}");
@@ -179,5 +171,5 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
     for e in errors {
         eprintln!("hoi-bt: {e}");
     }
-    Ok(code)
+    Ok(ExitCode::from(end.exit_code()))
 }

@@ -1,0 +1,372 @@
+//! The terminal inspector (`hoi-bt run TREE`): the run loop ticks the tree on its own thread;
+//! this thread owns the terminal and draws snapshots and events at a fixed frame rate, and
+//! steers the loop through its control channel. Breakpoints block the tree's thread in the
+//! break handler until the user continues.
+//!
+//! While the inspector owns the terminal, `log` and `reload` events go to a log file.
+
+pub mod state;
+pub mod view;
+
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, Sender, channel};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use bt_engine::event::NodeInfo;
+use bt_engine::hooks::{BreakHandler, Resume};
+use bt_engine::{Event, EventSink, Speed, Status, Tree, TreeSnapshot};
+use ratatui::crossterm::event::{self, Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
+
+use crate::run_loop::{Control, End, LoopState, RunLoop};
+use state::{Feed, FeedSink, InspectorState, RunView, Tab};
+
+/// How often the inspector redraws.
+pub const FRAME: Duration = Duration::from_millis(50);
+
+/// The speeds `+` and `-` step through.
+pub const SPEEDS: [Speed; 7] = [
+    Speed::Factor(0.25),
+    Speed::Factor(0.5),
+    Speed::Factor(1.0),
+    Speed::Factor(2.0),
+    Speed::Factor(4.0),
+    Speed::Factor(8.0),
+    Speed::Max,
+];
+
+/// Why the inspector could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum InspectorError {
+    /// The terminal could not be set up or drawn to.
+    #[error("the terminal failed: {0}")]
+    Terminal(#[from] std::io::Error),
+    /// The log file could not be created.
+    #[error("cannot create the inspector's log file `{path}`: {source}")]
+    LogFile {
+        /// The path.
+        path: PathBuf,
+        /// The error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The thread running the tree panicked.
+    #[error("the thread running the tree stopped unexpectedly")]
+    RunThread,
+}
+
+/// What the tree's thread publishes for the terminal's thread.
+#[derive(Debug, Default)]
+struct Shared {
+    snapshot: Option<TreeSnapshot>,
+    run: RunView,
+}
+
+/// Pauses the tree's thread at a breakpoint until the inspector sends a [`Resume`].
+struct InspectorBreaks {
+    shared: Arc<Mutex<Shared>>,
+    resume: Receiver<Resume>,
+}
+
+impl BreakHandler for InspectorBreaks {
+    fn on_break(&mut self, node: &NodeInfo, tick: u64) -> Resume {
+        if let Ok(mut s) = self.shared.lock() {
+            s.run.at_breakpoint = Some((node.path.clone(), tick));
+        }
+        let answer = self.resume.recv().unwrap_or(Resume::Continue);
+        if let Ok(mut s) = self.shared.lock() {
+            s.run.at_breakpoint = None;
+        }
+        answer
+    }
+}
+
+/// Writes `log` and `reload` events to the log file as JSON lines.
+struct LogFileSink {
+    out: BufWriter<std::fs::File>,
+}
+
+impl EventSink for LogFileSink {
+    fn event(&mut self, event: &Event<'_>) {
+        if matches!(event, Event::Log { .. } | Event::Reload { .. }) {
+            let _ = writeln!(self.out, "{}", event.to_json());
+            let _ = self.out.flush();
+        }
+    }
+    fn finish(&mut self) -> Result<(), String> {
+        self.out.flush().map_err(|e| e.to_string())
+    }
+}
+
+/// Whether colours are wanted (`NO_COLOR` unset or empty).
+pub fn color_wanted() -> bool {
+    std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+}
+
+/// Runs `run_loop` under the inspector until the user quits; returns how the run ended and
+/// the loop (for the summary).
+pub fn run(mut run_loop: RunLoop, log: &Path) -> Result<(End, RunLoop), InspectorError> {
+    let file = std::fs::File::create(log).map_err(|source| InspectorError::LogFile {
+        path: log.to_path_buf(),
+        source,
+    })?;
+    let shared = Arc::new(Mutex::new(Shared::default()));
+    let feed = FeedSink::default();
+    let feed_handle = feed.feed.clone();
+    let (resume_tx, resume_rx) = channel::<Resume>();
+    {
+        let tree = run_loop.tree_mut();
+        tree.add_sink(Box::new(LogFileSink {
+            out: BufWriter::new(file),
+        }));
+        tree.add_sink(Box::new(feed));
+        tree.set_break_handler(Box::new(InspectorBreaks {
+            shared: shared.clone(),
+            resume: resume_rx,
+        }));
+    }
+    let controls = run_loop.controls();
+    let name = run_loop
+        .tree()
+        .definition()
+        .main_doc()
+        .and_then(|d| run_loop.tree().definition().sources.get(d.file))
+        .map(|f| f.name.clone())
+        .unwrap_or_default();
+    let publish = shared.clone();
+    let runner = std::thread::Builder::new()
+        .name("hoi-bt-tree".into())
+        .spawn(move || {
+            let mut last = Instant::now() - FRAME;
+            let mut last_state: Option<LoopState> = None;
+            let end = run_loop.run(&mut |tree: &Tree, ls: LoopState| {
+                let changed = last_state != Some(ls);
+                if changed || last.elapsed() >= FRAME / 2 || ls.paused {
+                    last = Instant::now();
+                    last_state = Some(ls);
+                    let snap = tree.snapshot();
+                    if let Ok(mut s) = publish.lock() {
+                        s.snapshot = Some(snap);
+                        s.run.paused = ls.paused;
+                        s.run.speed = ls.speed;
+                        s.run.finished = ls.finished;
+                    }
+                }
+            });
+            if let Ok(mut s) = publish.lock() {
+                s.snapshot = Some(run_loop.tree().snapshot());
+                s.run.ended = Some(end.describe());
+            }
+            (end, run_loop)
+        })
+        .map_err(InspectorError::Terminal)?;
+
+    let mut terminal = ratatui::try_init()?;
+    let mut ui = InspectorState::new(name, color_wanted());
+    let result = ui_loop(
+        &mut terminal,
+        &mut ui,
+        &shared,
+        &feed_handle,
+        &controls,
+        &resume_tx,
+    );
+    ratatui::restore();
+    // Quit whatever happened to the terminal, and let a waiting breakpoint go.
+    let _ = controls.send(Control::Quit);
+    let _ = resume_tx.send(Resume::Continue);
+    drop(resume_tx);
+    let joined = runner.join().map_err(|_| InspectorError::RunThread)?;
+    result?;
+    Ok(joined)
+}
+
+fn ui_loop(
+    terminal: &mut ratatui::DefaultTerminal,
+    ui: &mut InspectorState,
+    shared: &Arc<Mutex<Shared>>,
+    feed: &Arc<Mutex<Feed>>,
+    controls: &Sender<Control>,
+    resume: &Sender<Resume>,
+) -> Result<(), InspectorError> {
+    loop {
+        if let Ok(mut s) = shared.lock() {
+            if let Some(snap) = s.snapshot.take() {
+                ui.set_snapshot(snap);
+            }
+            ui.run = RunView {
+                paused: s.run.paused,
+                speed: s.run.speed,
+                finished: s.run.finished,
+                at_breakpoint: s.run.at_breakpoint.clone(),
+                ended: s.run.ended.clone(),
+            };
+        }
+        if let Ok(f) = feed.lock() {
+            ui.set_feed(&f);
+        }
+        terminal.draw(|frame| view::draw(frame, ui))?;
+        let deadline = Instant::now() + FRAME;
+        while let Some(left) = deadline.checked_duration_since(Instant::now()) {
+            if !event::poll(left)? {
+                break;
+            }
+            if let TermEvent::Key(key) = event::read()? {
+                if key.kind != KeyEventKind::Press {
+                    continue;
+                }
+                let ctrl_c =
+                    key.modifiers.contains(KeyModifiers::CONTROL) && key.code == KeyCode::Char('c');
+                if ctrl_c {
+                    return Ok(());
+                }
+                if handle_key(ui, key.code, controls, resume) == KeyResult::Quit {
+                    return Ok(());
+                }
+            }
+        }
+    }
+}
+
+/// What a key asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeyResult {
+    /// Keep going.
+    Continue,
+    /// Leave the inspector.
+    Quit,
+}
+
+/// Applies one key to the view state and the run loop.
+pub fn handle_key(
+    ui: &mut InspectorState,
+    code: KeyCode,
+    controls: &Sender<Control>,
+    resume: &Sender<Resume>,
+) -> KeyResult {
+    if let Some(input) = &mut ui.search_input {
+        match code {
+            KeyCode::Esc => ui.search_input = None,
+            KeyCode::Enter => {
+                ui.search = input.clone();
+                ui.search_input = None;
+                let q = ui.search.clone();
+                ui.message = Some(if ui.find_next() {
+                    format!("found `{q}` (n: next)")
+                } else {
+                    format!("no node matches `{q}`")
+                });
+            }
+            KeyCode::Backspace => {
+                input.pop();
+            }
+            KeyCode::Char(c) => input.push(c),
+            _ => {}
+        }
+        return KeyResult::Continue;
+    }
+    let at_break = ui.run.at_breakpoint.is_some();
+    let send = |c: Control| {
+        let _ = controls.send(c);
+    };
+    ui.message = None;
+    match code {
+        KeyCode::Char('q') => return KeyResult::Quit,
+        KeyCode::Char('?') => ui.show_help = !ui.show_help,
+        KeyCode::Esc => ui.show_help = false,
+        KeyCode::Char(' ') | KeyCode::Char('p') => {
+            if at_break {
+                let _ = resume.send(Resume::Continue);
+            }
+            send(Control::TogglePause);
+        }
+        KeyCode::Char('s') => {
+            if at_break {
+                send(Control::Pause);
+                let _ = resume.send(Resume::Continue);
+            } else {
+                send(Control::Step);
+            }
+        }
+        KeyCode::Char('c') => {
+            if at_break {
+                let _ = resume.send(Resume::Continue);
+            }
+        }
+        KeyCode::Char('+') | KeyCode::Char('=') => {
+            let i = speed_index(ui.run.speed);
+            let next = SPEEDS[(i + 1).min(SPEEDS.len() - 1)];
+            ui.run.speed = next;
+            send(Control::SetSpeed(next));
+        }
+        KeyCode::Char('-') => {
+            let i = speed_index(ui.run.speed);
+            let next = SPEEDS[i.saturating_sub(1)];
+            ui.run.speed = next;
+            send(Control::SetSpeed(next));
+        }
+        KeyCode::Char('r') => {
+            send(Control::ReloadNow);
+            ui.message = Some("reloading the tree file".to_string());
+        }
+        KeyCode::Char('b') => {
+            if let Some(p) = ui.selected_path().map(str::to_string) {
+                send(Control::AddBreakpoint(ui.selected));
+                ui.message = Some(format!("breakpoint before {p}"));
+                ui.breakpoints.insert(p);
+            }
+        }
+        KeyCode::Char('B') => {
+            send(Control::ClearBreakpoints);
+            ui.breakpoints.clear();
+            ui.message = Some("breakpoints cleared".to_string());
+        }
+        KeyCode::Char('f') | KeyCode::Char('F') => {
+            let status = if code == KeyCode::Char('f') {
+                Status::Success
+            } else {
+                Status::Failure
+            };
+            if let Some(p) = ui.selected_path().map(str::to_string) {
+                send(Control::ForceNext(ui.selected, status));
+                ui.message = Some(format!("next tick of {p} forced to {status}"));
+            }
+        }
+        KeyCode::Char('/') => ui.search_input = Some(String::new()),
+        KeyCode::Char('n') => {
+            if !ui.find_next() {
+                ui.message = Some("no match".to_string());
+            }
+        }
+        KeyCode::Up | KeyCode::Char('k') => ui.move_selection(-1),
+        KeyCode::Down | KeyCode::Char('j') => ui.move_selection(1),
+        KeyCode::Left | KeyCode::Char('h') => ui.set_collapsed(true),
+        KeyCode::Right | KeyCode::Char('l') | KeyCode::Enter => ui.set_collapsed(false),
+        KeyCode::Char('a') => {
+            ui.follow = !ui.follow;
+            if ui.follow {
+                ui.follow_running();
+            }
+        }
+        KeyCode::Tab => ui.tab = ui.tab.next(),
+        KeyCode::Char('1') => ui.tab = Tab::Blackboard,
+        KeyCode::Char('2') => ui.tab = Tab::Events,
+        KeyCode::Char('3') => ui.tab = Tab::World,
+        _ => {}
+    }
+    KeyResult::Continue
+}
+
+fn speed_index(s: Speed) -> usize {
+    match s {
+        Speed::Max => SPEEDS.len() - 1,
+        Speed::Factor(x) => SPEEDS
+            .iter()
+            .position(|p| matches!(p, Speed::Factor(y) if *y >= x))
+            .unwrap_or(SPEEDS.len() - 1),
+    }
+}
+
+#[cfg(test)]
+mod tests;

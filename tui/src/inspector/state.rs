@@ -1,0 +1,404 @@
+//! What the inspector draws: the latest [`TreeSnapshot`], a bounded feed of events (it may
+//! drop some and resyncs from the next snapshot), and the view's own state (selection,
+//! collapsed nodes, tab, search).
+
+use std::collections::{BTreeSet, VecDeque};
+use std::sync::{Arc, Mutex};
+
+use bt_engine::event::LogLevel;
+use bt_engine::{Event, EventSink, Speed, Status, TreeSnapshot};
+
+/// How many event lines the inspector keeps.
+pub const FEED_CAPACITY: usize = 500;
+
+/// The kind of an event line (it picks the colour).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EventKind {
+    /// A status change.
+    Status(Status),
+    /// A successful reload.
+    Reloaded,
+    /// A rejected reload (the line holds the diagnostic).
+    ReloadFailed,
+    /// A `log` event.
+    Log(LogLevel),
+}
+
+/// One line of the events view.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventLine {
+    /// The tick it happened in.
+    pub tick: u64,
+    /// What it is.
+    pub kind: EventKind,
+    /// The text (may span several lines: a diagnostic).
+    pub text: String,
+}
+
+/// Events from the running tree, bounded: the oldest are dropped first.
+#[derive(Debug, Default)]
+pub struct Feed {
+    /// The lines, oldest first.
+    pub lines: VecDeque<EventLine>,
+    /// How many lines were dropped.
+    pub dropped: u64,
+    /// The diagnostic of the last rejected reload, until a reload succeeds.
+    pub reload_error: Option<String>,
+}
+
+impl Feed {
+    /// Adds a line, dropping the oldest when full.
+    pub fn push(&mut self, line: EventLine) {
+        if self.lines.len() >= FEED_CAPACITY {
+            self.lines.pop_front();
+            self.dropped += 1;
+        }
+        self.lines.push_back(line);
+    }
+
+    /// Turns an engine event into a line (status changes, reloads, logs; not blackboard
+    /// writes or tick ends, which the snapshot shows).
+    pub fn record(&mut self, event: &Event<'_>) {
+        match event {
+            Event::Status {
+                tick,
+                node,
+                status,
+                prev,
+                ..
+            } => self.push(EventLine {
+                tick: *tick,
+                kind: EventKind::Status(*status),
+                text: format!("{} {prev} → {status}", node.path),
+            }),
+            Event::Reload {
+                tick,
+                ok,
+                file,
+                diagnostic,
+            } => {
+                if *ok {
+                    self.reload_error = None;
+                    self.push(EventLine {
+                        tick: *tick,
+                        kind: EventKind::Reloaded,
+                        text: format!("reloaded {file}"),
+                    });
+                } else {
+                    let d = diagnostic.unwrap_or("invalid tree").to_string();
+                    self.reload_error = Some(d.clone());
+                    self.push(EventLine {
+                        tick: *tick,
+                        kind: EventKind::ReloadFailed,
+                        text: format!("reload of {file} rejected; the old tree runs on\n{d}"),
+                    });
+                }
+            }
+            Event::Log {
+                tick,
+                level,
+                message,
+                path,
+                ..
+            } => self.push(EventLine {
+                tick: *tick,
+                kind: EventKind::Log(*level),
+                text: match path {
+                    Some(p) => format!("{p}: {message}"),
+                    None => message.to_string(),
+                },
+            }),
+            _ => {}
+        }
+    }
+}
+
+/// An [`EventSink`] that fills a shared [`Feed`].
+#[derive(Debug, Clone, Default)]
+pub struct FeedSink {
+    /// The feed the inspector reads.
+    pub feed: Arc<Mutex<Feed>>,
+}
+
+impl EventSink for FeedSink {
+    fn event(&mut self, event: &Event<'_>) {
+        if matches!(
+            event,
+            Event::Status { .. } | Event::Reload { .. } | Event::Log { .. }
+        ) {
+            if let Ok(mut f) = self.feed.lock() {
+                f.record(event);
+            }
+        }
+    }
+}
+
+/// The run loop's state as the inspector shows it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunView {
+    /// Ticking is paused.
+    pub paused: bool,
+    /// The speed.
+    pub speed: Speed,
+    /// The root completed with this status (the inspector waits for `q`).
+    pub finished: Option<Status>,
+    /// Paused at a breakpoint before this node (path) in this tick.
+    pub at_breakpoint: Option<(String, u64)>,
+    /// The run ended (limit, node error) with this description.
+    pub ended: Option<String>,
+}
+
+impl Default for RunView {
+    fn default() -> Self {
+        RunView {
+            paused: false,
+            speed: Speed::Factor(1.0),
+            finished: None,
+            at_breakpoint: None,
+            ended: None,
+        }
+    }
+}
+
+/// The inspector's tabs (at 80×24 one of them shows beside the tree).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Tab {
+    /// Blackboard entries.
+    #[default]
+    Blackboard,
+    /// Event lines.
+    Events,
+    /// Robot, HOI predictions and scene.
+    World,
+}
+
+impl Tab {
+    /// Every tab, in order.
+    pub const ALL: [Tab; 3] = [Tab::Blackboard, Tab::Events, Tab::World];
+
+    /// The tab's title.
+    pub fn title(self) -> &'static str {
+        match self {
+            Tab::Blackboard => "Blackboard",
+            Tab::Events => "Events",
+            Tab::World => "Robot · HOI · Scene",
+        }
+    }
+
+    /// The next tab.
+    pub fn next(self) -> Tab {
+        match self {
+            Tab::Blackboard => Tab::Events,
+            Tab::Events => Tab::World,
+            Tab::World => Tab::Blackboard,
+        }
+    }
+}
+
+/// Everything the inspector draws, in one value (the snapshot tests build it by hand).
+#[derive(Debug, Clone)]
+pub struct InspectorState {
+    /// The tree file's name.
+    pub file: String,
+    /// The latest snapshot.
+    pub snapshot: Option<TreeSnapshot>,
+    /// The event lines, oldest first.
+    pub events: Vec<EventLine>,
+    /// Event lines dropped so far.
+    pub dropped: u64,
+    /// The diagnostic of the last rejected reload, until fixed.
+    pub reload_error: Option<String>,
+    /// The run loop's state.
+    pub run: RunView,
+    /// The selected node's uid.
+    pub selected: u32,
+    /// Nodes whose children are hidden.
+    pub collapsed: BTreeSet<u32>,
+    /// Keep the selection on the deepest running node.
+    pub follow: bool,
+    /// The tab beside the tree at small sizes.
+    pub tab: Tab,
+    /// The search being typed (`Some` while the prompt is open).
+    pub search_input: Option<String>,
+    /// The last search.
+    pub search: String,
+    /// Show the keys.
+    pub show_help: bool,
+    /// Colours on (`NO_COLOR` unset).
+    pub color: bool,
+    /// Breakpoints set, by path.
+    pub breakpoints: BTreeSet<String>,
+    /// A one-line message for the footer.
+    pub message: Option<String>,
+}
+
+impl InspectorState {
+    /// An empty state for `file`.
+    pub fn new(file: impl Into<String>, color: bool) -> Self {
+        InspectorState {
+            file: file.into(),
+            snapshot: None,
+            events: Vec::new(),
+            dropped: 0,
+            reload_error: None,
+            run: RunView::default(),
+            selected: 0,
+            collapsed: BTreeSet::new(),
+            follow: true,
+            tab: Tab::default(),
+            search_input: None,
+            search: String::new(),
+            show_help: false,
+            color,
+            breakpoints: BTreeSet::new(),
+            message: None,
+        }
+    }
+
+    /// Takes a new snapshot (the structure may have changed after a reload).
+    pub fn set_snapshot(&mut self, snapshot: TreeSnapshot) {
+        let n = snapshot.nodes.len() as u32;
+        if self.selected >= n {
+            self.selected = 0;
+        }
+        self.collapsed.retain(|u| *u < n);
+        self.snapshot = Some(snapshot);
+        if self.follow {
+            self.follow_running();
+        }
+    }
+
+    /// Copies the feed's lines.
+    pub fn set_feed(&mut self, feed: &Feed) {
+        self.events = feed.lines.iter().cloned().collect();
+        self.dropped = feed.dropped;
+        self.reload_error = feed.reload_error.clone();
+    }
+
+    /// The status of node `uid`.
+    pub fn status(&self, uid: u32) -> Status {
+        self.snapshot
+            .as_ref()
+            .and_then(|s| s.stats.get(uid as usize))
+            .map(|s| s.status)
+            .unwrap_or(Status::Idle)
+    }
+
+    /// The visible rows: uids in pre-order, children of collapsed nodes hidden, with depth.
+    pub fn visible_rows(&self) -> Vec<(u32, usize)> {
+        let mut rows = Vec::new();
+        let Some(snap) = &self.snapshot else {
+            return rows;
+        };
+        // Roots: nodes without a parent (normally uid 0).
+        let mut stack: Vec<(u32, usize)> = snap
+            .nodes
+            .iter()
+            .filter(|n| n.parent.is_none())
+            .map(|n| (n.uid, 0))
+            .rev()
+            .collect();
+        while let Some((uid, depth)) = stack.pop() {
+            rows.push((uid, depth));
+            if self.collapsed.contains(&uid) {
+                continue;
+            }
+            if let Some(n) = snap.nodes.get(uid as usize) {
+                for c in n.children.iter().rev() {
+                    stack.push((*c, depth + 1));
+                }
+            }
+        }
+        rows
+    }
+
+    /// Selects the deepest running node and expands its ancestors.
+    pub fn follow_running(&mut self) {
+        let Some(snap) = &self.snapshot else { return };
+        let deepest = snap
+            .nodes
+            .iter()
+            .filter(|n| snap.stats.get(n.uid as usize).map(|s| s.status) == Some(Status::Running))
+            .filter(|n| {
+                !n.children
+                    .iter()
+                    .any(|c| snap.stats.get(*c as usize).map(|s| s.status) == Some(Status::Running))
+            })
+            .map(|n| n.uid)
+            .last();
+        if let Some(uid) = deepest {
+            self.selected = uid;
+            let mut p = snap.nodes.get(uid as usize).and_then(|n| n.parent);
+            while let Some(x) = p {
+                self.collapsed.remove(&x);
+                p = snap.nodes.get(x as usize).and_then(|n| n.parent);
+            }
+        }
+    }
+
+    /// Moves the selection by `delta` visible rows (and stops following).
+    pub fn move_selection(&mut self, delta: i64) {
+        let rows = self.visible_rows();
+        if rows.is_empty() {
+            return;
+        }
+        let at = rows
+            .iter()
+            .position(|(u, _)| *u == self.selected)
+            .unwrap_or(0) as i64;
+        let to = (at + delta).clamp(0, rows.len() as i64 - 1) as usize;
+        self.selected = rows[to].0;
+        self.follow = false;
+    }
+
+    /// Collapses (`true`) or expands the selected node.
+    pub fn set_collapsed(&mut self, collapse: bool) {
+        if collapse {
+            self.collapsed.insert(self.selected);
+        } else {
+            self.collapsed.remove(&self.selected);
+        }
+    }
+
+    /// Selects the next node after the selection whose name, type or path contains the
+    /// search (case-insensitive), expanding its ancestors; `false` if none matches.
+    pub fn find_next(&mut self) -> bool {
+        let Some(snap) = &self.snapshot else {
+            return false;
+        };
+        let q = self.search.to_lowercase();
+        if q.is_empty() {
+            return false;
+        }
+        let n = snap.nodes.len();
+        let start = self.selected as usize;
+        let hit = (1..=n)
+            .map(|k| (start + k) % n)
+            .find(|&i| {
+                let node = &snap.nodes[i];
+                node.name.to_lowercase().contains(&q) || node.type_name.to_lowercase().contains(&q)
+            })
+            .map(|i| i as u32);
+        match hit {
+            Some(uid) => {
+                self.selected = uid;
+                self.follow = false;
+                let mut p = snap.nodes.get(uid as usize).and_then(|x| x.parent);
+                while let Some(x) = p {
+                    self.collapsed.remove(&x);
+                    p = snap.nodes.get(x as usize).and_then(|y| y.parent);
+                }
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// The selected node's path.
+    pub fn selected_path(&self) -> Option<&str> {
+        self.snapshot
+            .as_ref()
+            .and_then(|s| s.nodes.get(self.selected as usize))
+            .map(|n| n.path.as_str())
+    }
+}

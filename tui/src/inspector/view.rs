@@ -1,0 +1,460 @@
+//! Drawing the inspector from an [`InspectorState`]: the header, the tree (always visible),
+//! the blackboard, events and robot/HOI/scene panels — tiled on large terminals, tabs beside
+//! the tree at 80×24 — the footer, the search prompt and the keys (`?`).
+
+use bt_engine::def::NodeKind;
+use bt_engine::{Speed, Status, Value};
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::style::{Color, Modifier, Style};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Cell, Clear, Paragraph, Row, Table, Tabs, Wrap};
+
+use super::state::{EventKind, InspectorState, Tab};
+
+/// Terminals at least this wide and tall tile every view; smaller ones use tabs.
+pub const TILE_MIN: (u16, u16) = (120, 32);
+
+/// The keys, as `?` shows them.
+pub const KEYS: &[(&str, &str)] = &[
+    ("space / p", "pause / resume"),
+    ("s", "step one tick (continue at a breakpoint)"),
+    ("+ / -", "speed ×0.25 … ×8 … max"),
+    ("r", "reload the tree file now"),
+    ("b / B", "breakpoint on the selected node / clear all"),
+    ("c", "continue from a breakpoint"),
+    (
+        "f / F",
+        "force the selected node's next result SUCCESS / FAILURE",
+    ),
+    ("/ , n", "search by name / next match"),
+    ("↑ ↓ / j k", "select"),
+    ("← → / h l", "collapse / expand"),
+    ("a", "follow the running node"),
+    ("tab / 1 2 3", "switch the side view"),
+    ("?", "show / hide these keys"),
+    ("q", "quit (halts the tree safely)"),
+];
+
+fn fg(state: &InspectorState, c: Color) -> Style {
+    if state.color {
+        Style::default().fg(c)
+    } else {
+        Style::default()
+    }
+}
+
+/// The colour of a status word.
+fn status_style(state: &InspectorState, s: Status) -> Style {
+    let c = match s {
+        Status::Running => Color::Yellow,
+        Status::Success => Color::Green,
+        Status::Failure => Color::Red,
+        Status::Skipped => Color::Blue,
+        Status::Idle => Color::DarkGray,
+    };
+    fg(state, c).add_modifier(if s == Status::Idle {
+        Modifier::empty()
+    } else {
+        Modifier::BOLD
+    })
+}
+
+/// The glyph of a node's kind.
+fn glyph(kind: NodeKind, type_name: &str) -> &'static str {
+    match kind {
+        NodeKind::Control => match type_name {
+            t if t.contains("Sequence") => "→",
+            t if t.contains("Fallback") => "?",
+            t if t.contains("Parallel") => "⇉",
+            _ => "◇",
+        },
+        NodeKind::Decorator => "◈",
+        NodeKind::Action => "●",
+        NodeKind::Condition => "◆",
+        NodeKind::SubTree => "⎘",
+    }
+}
+
+fn speed_text(s: Speed) -> String {
+    match s {
+        Speed::Max => "max".to_string(),
+        Speed::Factor(x) => format!("×{x}"),
+    }
+}
+
+/// Draws the whole inspector.
+pub fn draw(frame: &mut Frame<'_>, state: &InspectorState) {
+    let area = frame.area();
+    let [header, body, footer] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Min(3),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    draw_header(frame, header, state);
+    if area.width >= TILE_MIN.0 && area.height >= TILE_MIN.1 {
+        let [left, right] =
+            Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)])
+                .areas(body);
+        draw_tree_column(frame, left, state);
+        let [bb, ev, world] = Layout::vertical([
+            Constraint::Percentage(35),
+            Constraint::Percentage(40),
+            Constraint::Percentage(25),
+        ])
+        .areas(right);
+        draw_blackboard(frame, bb, state);
+        draw_events(frame, ev, state);
+        draw_world(frame, world, state);
+    } else {
+        let [left, right] =
+            Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)])
+                .areas(body);
+        draw_tree_column(frame, left, state);
+        let [tabs, content] =
+            Layout::vertical([Constraint::Length(1), Constraint::Min(1)]).areas(right);
+        let titles: Vec<String> = Tab::ALL
+            .iter()
+            .enumerate()
+            .map(|(i, t)| format!("{} {}", i + 1, t.title()))
+            .collect();
+        let selected = Tab::ALL.iter().position(|t| *t == state.tab).unwrap_or(0);
+        frame.render_widget(
+            Tabs::new(titles)
+                .select(selected)
+                .highlight_style(Style::default().add_modifier(Modifier::REVERSED)),
+            tabs,
+        );
+        match state.tab {
+            Tab::Blackboard => draw_blackboard(frame, content, state),
+            Tab::Events => draw_events(frame, content, state),
+            Tab::World => draw_world(frame, content, state),
+        }
+    }
+    draw_footer(frame, footer, state);
+    if state.show_help {
+        draw_help(frame, area, state);
+    }
+}
+
+fn draw_header(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
+    let (tick, time, root) = match &state.snapshot {
+        Some(s) => (
+            s.tick,
+            s.time.as_secs_f64(),
+            s.stats.first().map(|x| x.status).unwrap_or(Status::Idle),
+        ),
+        None => (0, 0.0, Status::Idle),
+    };
+    let root_shown = match (root, state.run.finished) {
+        (Status::Idle, Some(done)) => done,
+        _ => root,
+    };
+    let mode = if let Some((path, _)) = &state.run.at_breakpoint {
+        Span::styled(
+            format!(" BREAK before {path} "),
+            fg(state, Color::Magenta).add_modifier(Modifier::BOLD | Modifier::REVERSED),
+        )
+    } else if let Some(e) = &state.run.ended {
+        Span::styled(
+            format!(" ENDED: {e} "),
+            Style::default().add_modifier(Modifier::BOLD),
+        )
+    } else if state.run.paused {
+        Span::styled(
+            " PAUSED ",
+            Style::default().add_modifier(Modifier::REVERSED),
+        )
+    } else {
+        Span::raw(" ▶ ")
+    };
+    let line = Line::from(vec![
+        Span::styled(" hoi-bt ", Style::default().add_modifier(Modifier::BOLD)),
+        Span::raw(format!("{} ", state.file)),
+        Span::raw("root "),
+        Span::styled(root_shown.as_str(), status_style(state, root_shown)),
+        Span::raw(format!(
+            "  tick {tick}  t {time:.3} s  {}",
+            speed_text(state.run.speed)
+        )),
+        mode,
+    ]);
+    frame.render_widget(Paragraph::new(line), area);
+}
+
+fn draw_tree_column(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
+    match &state.reload_error {
+        Some(d) => {
+            let lines = d.lines().count() as u16 + 3;
+            let [tree, diag] = Layout::vertical([
+                Constraint::Min(3),
+                Constraint::Length(lines.min(area.height / 2)),
+            ])
+            .areas(area);
+            draw_tree(frame, tree, state);
+            let block = Block::bordered()
+                .title(" reload rejected — the old tree runs on ")
+                .border_style(fg(state, Color::Red));
+            frame.render_widget(
+                Paragraph::new(d.as_str())
+                    .block(block)
+                    .wrap(Wrap { trim: false }),
+                diag,
+            );
+        }
+        None => draw_tree(frame, area, state),
+    }
+}
+
+/// The tree view.
+pub fn draw_tree(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
+    let title = format!(" Tree{} ", if state.follow { " · following" } else { "" });
+    let block = Block::bordered().title(title);
+    let inner_height = area.height.saturating_sub(2) as usize;
+    let Some(snap) = &state.snapshot else {
+        frame.render_widget(
+            Paragraph::new("waiting for the first tick…").block(block),
+            area,
+        );
+        return;
+    };
+    let rows = state.visible_rows();
+    let sel_at = rows
+        .iter()
+        .position(|(u, _)| *u == state.selected)
+        .unwrap_or(0);
+    // Keep the selection on screen.
+    let first = if inner_height == 0 {
+        0
+    } else {
+        sel_at.saturating_sub(inner_height.saturating_sub(1).min(inner_height / 2 + 1))
+    };
+    let first = first.min(rows.len().saturating_sub(inner_height));
+    let mut lines = Vec::new();
+    for (uid, depth) in rows.iter().skip(first).take(inner_height.max(1)) {
+        let Some(node) = snap.nodes.get(*uid as usize) else {
+            continue;
+        };
+        let stats = snap.stats.get(*uid as usize).copied().unwrap_or_default();
+        let fold = if node.children.is_empty() {
+            "  "
+        } else if state.collapsed.contains(uid) {
+            "▸ "
+        } else {
+            "▾ "
+        };
+        let bp = if state.breakpoints.contains(&node.path) {
+            "●"
+        } else {
+            " "
+        };
+        let mut spans = vec![
+            Span::styled(bp, fg(state, Color::Magenta)),
+            Span::raw("  ".repeat(*depth)),
+            Span::raw(fold),
+            Span::raw(format!("{} ", glyph(node.kind, &node.type_name))),
+            Span::styled(
+                node.type_name.clone(),
+                Style::default().add_modifier(Modifier::BOLD),
+            ),
+        ];
+        if node.name != node.type_name {
+            spans.push(Span::raw(format!(" {}", node.name)));
+        }
+        spans.push(Span::raw(" "));
+        spans.push(Span::styled(
+            stats.status.as_str(),
+            status_style(state, stats.status),
+        ));
+        if stats.status == Status::Idle && stats.last_status != Status::Idle {
+            spans.push(Span::styled(
+                format!(" (was {})", stats.last_status),
+                Style::default().add_modifier(Modifier::DIM),
+            ));
+        }
+        spans.push(Span::styled(
+            format!(" ×{}", stats.ticks),
+            Style::default().add_modifier(Modifier::DIM),
+        ));
+        let mut style = Style::default();
+        if stats.status == Status::Running {
+            style = style.add_modifier(Modifier::BOLD);
+            if state.color {
+                style = style.bg(Color::Rgb(40, 40, 0));
+            }
+        }
+        if *uid == state.selected {
+            style = style.add_modifier(Modifier::REVERSED);
+        }
+        lines.push(Line::from(spans).style(style));
+    }
+    frame.render_widget(Paragraph::new(lines).block(block), area);
+}
+
+fn value_text(v: &Option<Value>) -> String {
+    match v {
+        Some(v) => v.to_string(),
+        None => "—".to_string(),
+    }
+}
+
+/// The blackboard view: key, type, value, last writer and tick; keys written in the last
+/// tick highlighted.
+pub fn draw_blackboard(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
+    let block = Block::bordered().title(" Blackboard ");
+    let Some(snap) = &state.snapshot else {
+        frame.render_widget(Paragraph::new("no snapshot yet").block(block), area);
+        return;
+    };
+    if snap.blackboard.is_empty() {
+        frame.render_widget(Paragraph::new("the blackboard is empty").block(block), area);
+        return;
+    }
+    let rows: Vec<Row> = snap
+        .blackboard
+        .iter()
+        .map(|e| {
+            let key = if e.scope.is_empty() {
+                e.key.clone()
+            } else {
+                format!("{}/{}", e.scope, e.key)
+            };
+            let writer = e.writer.clone().unwrap_or_else(|| "(outside)".to_string());
+            let touched = e.tick == snap.tick && snap.tick > 0;
+            let style = if touched {
+                fg(state, Color::Yellow).add_modifier(Modifier::BOLD)
+            } else {
+                Style::default()
+            };
+            Row::new(vec![
+                Cell::from(key),
+                Cell::from(e.type_name.clone()),
+                Cell::from(value_text(&e.value)),
+                Cell::from(writer),
+                Cell::from(e.tick.to_string()),
+            ])
+            .style(style)
+        })
+        .collect();
+    let table = Table::new(
+        rows,
+        [
+            Constraint::Percentage(22),
+            Constraint::Percentage(12),
+            Constraint::Percentage(24),
+            Constraint::Percentage(32),
+            Constraint::Percentage(10),
+        ],
+    )
+    .header(
+        Row::new(vec!["key", "type", "value", "writer", "tick"])
+            .style(Style::default().add_modifier(Modifier::UNDERLINED)),
+    )
+    .block(block);
+    frame.render_widget(table, area);
+}
+
+/// The events view: the newest lines at the bottom; a rejected reload shows its diagnostic.
+pub fn draw_events(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
+    let title = if state.dropped > 0 {
+        format!(" Events ({} older dropped) ", state.dropped)
+    } else {
+        " Events ".to_string()
+    };
+    let block = Block::bordered().title(title);
+    let height = area.height.saturating_sub(2) as usize;
+    let mut lines: Vec<Line> = Vec::new();
+    for e in state.events.iter().rev() {
+        let style = match e.kind {
+            EventKind::Status(s) => status_style(state, s).remove_modifier(Modifier::BOLD),
+            EventKind::Reloaded => fg(state, Color::Cyan),
+            EventKind::ReloadFailed => fg(state, Color::Red).add_modifier(Modifier::BOLD),
+            EventKind::Log(bt_engine::event::LogLevel::Error) => fg(state, Color::Red),
+            EventKind::Log(bt_engine::event::LogLevel::Warn) => fg(state, Color::Magenta),
+            EventKind::Log(bt_engine::event::LogLevel::Info) => Style::default(),
+        };
+        let mut block_lines: Vec<Line> = e
+            .text
+            .lines()
+            .enumerate()
+            .map(|(i, t)| {
+                if i == 0 {
+                    Line::from(format!("{:>5} {t}", e.tick)).style(style)
+                } else {
+                    Line::from(format!("      {t}")).style(style)
+                }
+            })
+            .collect();
+        block_lines.reverse();
+        lines.extend(block_lines);
+        if lines.len() >= height {
+            break;
+        }
+    }
+    lines.truncate(height);
+    lines.reverse();
+    if lines.is_empty() {
+        lines.push(Line::from("no events yet"));
+    }
+    frame.render_widget(Paragraph::new(lines).block(block), area);
+}
+
+/// The robot, HOI-prediction and scene panel. Nothing feeds it until the simulator is
+/// connected; it says so instead of showing made-up data.
+pub fn draw_world(frame: &mut Frame<'_>, area: Rect, _state: &InspectorState) {
+    let block = Block::bordered().title(" Robot · HOI predictions · Scene ");
+    let text = vec![
+        Line::from("no robot/perception source connected"),
+        Line::from(""),
+        Line::from("This run has no simulated world: the arm,"),
+        Line::from("the HOI predictions and the scene appear"),
+        Line::from("here when a robot and a perception source"),
+        Line::from("are attached to the run."),
+    ];
+    frame.render_widget(
+        Paragraph::new(text).block(block).wrap(Wrap { trim: true }),
+        area,
+    );
+}
+
+fn draw_footer(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
+    let line = if let Some(q) = &state.search_input {
+        Line::from(format!("/{q}▏  (enter: find, esc: cancel)"))
+    } else if let Some(m) = &state.message {
+        Line::from(format!(" {m}"))
+    } else {
+        Line::from(
+            " ? keys  space pause  s step  +/- speed  r reload  b break  f force  / search  q quit",
+        )
+    };
+    frame.render_widget(
+        Paragraph::new(line).style(Style::default().add_modifier(Modifier::DIM)),
+        area,
+    );
+}
+
+fn draw_help(frame: &mut Frame<'_>, area: Rect, _state: &InspectorState) {
+    let width = area.width.min(70);
+    let height = (KEYS.len() as u16 + 2).min(area.height);
+    let x = area.x + (area.width - width) / 2;
+    let y = area.y + (area.height - height) / 2;
+    let popup = Rect::new(x, y, width, height);
+    let lines: Vec<Line> = KEYS
+        .iter()
+        .map(|(k, what)| {
+            Line::from(vec![
+                Span::styled(
+                    format!("{k:>12}  "),
+                    Style::default().add_modifier(Modifier::BOLD),
+                ),
+                Span::raw(*what),
+            ])
+        })
+        .collect();
+    frame.render_widget(Clear, popup);
+    frame.render_widget(
+        Paragraph::new(lines).block(Block::bordered().title(" keys (? to close) ")),
+        popup,
+    );
+}

@@ -1,0 +1,197 @@
+//! Hot reload, the application's half: a file watcher (notify, debounced by
+//! notify-debouncer-full) over the *directories* of the tree file and its includes — editors
+//! save by writing a new file and renaming it over the old one — and the re-load that hands a
+//! re-parsed, re-validated definition to the engine's [`Tree::replace`].
+//!
+//! A valid edit is swapped in at the next tick boundary (the engine emits `reload` with
+//! `ok:true`, then a new `tree` event). An invalid one leaves the old tree running and is
+//! reported through [`Tree::report_reload_failure`] (a `reload` event with `ok:false` and the
+//! diagnostic).
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::Sender;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use bt_engine::{Tree, TreeSet};
+use notify_debouncer_full::notify::{RecommendedWatcher, RecursiveMode};
+use notify_debouncer_full::{DebounceEventResult, Debouncer, RecommendedCache, new_debouncer};
+
+use crate::run_loop::Control;
+
+/// How long the watcher waits for a burst of file events (an editor's save) to settle.
+pub const DEBOUNCE: Duration = Duration::from_millis(50);
+
+/// Why the file watcher could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum ReloadError {
+    /// The operating system's watcher refused.
+    #[error("cannot watch `{dir}` for changes: {source}")]
+    Watch {
+        /// The directory.
+        dir: String,
+        /// The watcher's error.
+        #[source]
+        source: notify_debouncer_full::notify::Error,
+    },
+}
+
+/// The result of one re-load.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ReloadOutcome {
+    /// Validated and built; swapped in at the next tick.
+    Accepted,
+    /// Invalid; the old tree runs on. Holds the diagnostic as plain text.
+    Rejected(String),
+}
+
+type FileSet = Arc<Mutex<BTreeSet<PathBuf>>>;
+
+/// Re-loads a tree file into a running [`Tree`], optionally whenever it changes on disk.
+pub struct Reloader {
+    file: PathBuf,
+    watched_files: FileSet,
+    watched_dirs: BTreeSet<PathBuf>,
+    debouncer: Option<Debouncer<RecommendedWatcher, RecommendedCache>>,
+}
+
+impl std::fmt::Debug for Reloader {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Reloader")
+            .field("file", &self.file)
+            .field("watched_dirs", &self.watched_dirs)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The absolute path of `p`, resolving symbolic links when the file exists.
+fn absolute(p: &Path) -> PathBuf {
+    if let Ok(c) = p.canonicalize() {
+        return c;
+    }
+    match (p.parent(), p.file_name()) {
+        (Some(dir), Some(name)) => {
+            let dir = if dir.as_os_str().is_empty() {
+                Path::new(".")
+            } else {
+                dir
+            };
+            dir.canonicalize()
+                .map(|d| d.join(name))
+                .unwrap_or_else(|_| p.to_path_buf())
+        }
+        _ => p.to_path_buf(),
+    }
+}
+
+/// Every file a definition was read from (the tree file and its includes), absolute.
+pub fn source_files(set: &TreeSet) -> BTreeSet<PathBuf> {
+    set.sources
+        .files()
+        .filter(|(_, f)| f.dir.is_some())
+        .map(|(_, f)| absolute(Path::new(&f.name)))
+        .collect()
+}
+
+impl Reloader {
+    /// A reloader for `file` (nothing watched yet).
+    pub fn new(file: PathBuf) -> Self {
+        Reloader {
+            file,
+            watched_files: Arc::new(Mutex::new(BTreeSet::new())),
+            watched_dirs: BTreeSet::new(),
+            debouncer: None,
+        }
+    }
+
+    /// The tree file.
+    pub fn file(&self) -> &Path {
+        &self.file
+    }
+
+    /// Starts watching the directories of the files `current` was read from; each settled
+    /// change to one of those files sends [`Control::FilesChanged`] on `controls`.
+    pub fn watch(
+        &mut self,
+        controls: Sender<Control>,
+        current: &TreeSet,
+    ) -> Result<(), ReloadError> {
+        let files = self.watched_files.clone();
+        let handler = move |result: DebounceEventResult| {
+            let Ok(events) = result else { return };
+            let relevant = match files.lock() {
+                Ok(watched) => events
+                    .iter()
+                    .flat_map(|e| e.paths.iter())
+                    .any(|p| watched.contains(p) || watched.contains(&absolute(p))),
+                Err(_) => false,
+            };
+            if relevant {
+                let _ = controls.send(Control::FilesChanged);
+            }
+        };
+        let debouncer =
+            new_debouncer(DEBOUNCE, None, handler).map_err(|source| ReloadError::Watch {
+                dir: self.file.display().to_string(),
+                source,
+            })?;
+        self.debouncer = Some(debouncer);
+        let mut files = source_files(current);
+        files.insert(absolute(&self.file));
+        self.set_watched(files)
+    }
+
+    /// Watches the directories of `files` (and stops watching directories no longer needed).
+    fn set_watched(&mut self, files: BTreeSet<PathBuf>) -> Result<(), ReloadError> {
+        let dirs: BTreeSet<PathBuf> = files
+            .iter()
+            .filter_map(|f| f.parent().map(Path::to_path_buf))
+            .collect();
+        if let Ok(mut w) = self.watched_files.lock() {
+            *w = files;
+        }
+        let Some(debouncer) = &mut self.debouncer else {
+            return Ok(());
+        };
+        for old in self.watched_dirs.difference(&dirs) {
+            let _ = debouncer.unwatch(old);
+        }
+        for new in dirs.difference(&self.watched_dirs) {
+            debouncer
+                .watch(new, RecursiveMode::NonRecursive)
+                .map_err(|source| ReloadError::Watch {
+                    dir: new.display().to_string(),
+                    source,
+                })?;
+        }
+        self.watched_dirs = dirs;
+        Ok(())
+    }
+
+    /// Re-loads the file into `tree`: on success the new definition is swapped in at the next
+    /// tick; on error the old tree keeps running and a `reload` event with `ok:false` carries
+    /// the diagnostic.
+    pub fn reload(&mut self, tree: &mut Tree) -> ReloadOutcome {
+        let name = self.file.display().to_string();
+        let result = bt_engine::format::load_file(&self.file).and_then(|set| {
+            let files = source_files(&set);
+            tree.replace(set).map(|()| files)
+        });
+        match result {
+            Ok(mut files) => {
+                files.insert(absolute(&self.file));
+                if let Err(e) = self.set_watched(files) {
+                    tree.log(bt_engine::event::LogLevel::Warn, &e.to_string());
+                }
+                ReloadOutcome::Accepted
+            }
+            Err(d) => {
+                let text = d.to_plain();
+                let text = text.trim_end();
+                tree.report_reload_failure(&name, text);
+                ReloadOutcome::Rejected(text.to_string())
+            }
+        }
+    }
+}

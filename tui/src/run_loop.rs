@@ -1,0 +1,395 @@
+//! The run loop shared by `hoi-bt run --headless` and the inspector: one simulated clock,
+//! ticks paced against the wall clock by a [`Speed`], tick and time limits, hot reloads, and a
+//! control channel (pause/resume, step one tick, change speed, reload now, quit).
+//!
+//! The loop owns the [`Tree`]. Whatever ends the run, the tree is halted safely before
+//! [`RunLoop::run`] returns, so nothing is left running.
+
+use std::path::PathBuf;
+use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, TryRecvError, channel};
+use std::time::{Duration, Instant};
+
+use bt_engine::event::LogLevel;
+use bt_engine::hooks::{HookAction, HookId, NodeSelector};
+use bt_engine::{SimClock, Speed, Status, TickMode, Tree};
+
+use crate::reload::{ReloadOutcome, Reloader};
+
+/// A request to the run loop, sent over its control channel.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Control {
+    /// Stop ticking until [`Control::Resume`].
+    Pause,
+    /// Tick again at the current speed.
+    Resume,
+    /// Pause if running, resume if paused.
+    TogglePause,
+    /// Tick exactly once, then stay paused.
+    Step,
+    /// Pace simulated time at this speed from now on.
+    SetSpeed(Speed),
+    /// Re-load the tree file now (as if it had been saved).
+    ReloadNow,
+    /// One of the watched files changed on disk (sent by the file watcher).
+    FilesChanged,
+    /// Pause before this node's next tick (a breakpoint hook).
+    AddBreakpoint(u32),
+    /// Remove every breakpoint installed through [`Control::AddBreakpoint`].
+    ClearBreakpoints,
+    /// Make this node's next tick return this status instead of ticking it (logged).
+    ForceNext(u32, Status),
+    /// Stop: halt the tree safely and return [`End::Quit`].
+    Quit,
+}
+
+/// Why a run stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub enum End {
+    /// The root returned SUCCESS or FAILURE.
+    Finished(Status),
+    /// `--ticks` was reached.
+    TickLimit,
+    /// `--seconds` of simulated time passed.
+    TimeLimit,
+    /// A node error stopped the tick.
+    NodeError(String),
+    /// The user quit (or the control channel closed).
+    Quit,
+}
+
+impl End {
+    /// `run`'s exit status: 0 for SUCCESS, a limit or quit; 1 for FAILURE or a node error.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            End::Finished(Status::Success) | End::TickLimit | End::TimeLimit | End::Quit => 0,
+            End::Finished(_) | End::NodeError(_) => 1,
+        }
+    }
+
+    /// A phrase for the run's summary line (`returned SUCCESS`, `reached the tick limit`).
+    pub fn describe(&self) -> String {
+        match self {
+            End::Finished(s) => format!("returned {s}"),
+            End::TickLimit => "reached the tick limit".to_string(),
+            End::TimeLimit => "reached the time limit".to_string(),
+            End::NodeError(e) => format!("stopped on a node error: {e}"),
+            End::Quit => "was quit by the user".to_string(),
+        }
+    }
+}
+
+/// How the loop runs.
+#[derive(Debug, Clone)]
+pub struct RunConfig {
+    /// Simulated time between ticks.
+    pub tick: Duration,
+    /// Pacing against the wall clock.
+    pub speed: Speed,
+    /// Stop after this many ticks.
+    pub max_ticks: Option<u64>,
+    /// Stop after this much simulated time.
+    pub max_time: Option<Duration>,
+    /// Start paused (the inspector may want to look first).
+    pub start_paused: bool,
+    /// Keep running when the root completes (the inspector shows the result and waits for
+    /// `q`); headless runs stop.
+    pub stay_after_finish: bool,
+}
+
+/// What the loop tells its observer after every tick and every control it handled.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopState {
+    /// Whether ticking is paused.
+    pub paused: bool,
+    /// The current speed.
+    pub speed: Speed,
+    /// The root's last result, once it completed (with `stay_after_finish`).
+    pub finished: Option<Status>,
+}
+
+/// The run loop: a tree, its simulated clock, and the channel that steers it.
+pub struct RunLoop {
+    tree: Tree,
+    clock: SimClock,
+    config: RunConfig,
+    reloader: Option<Reloader>,
+    controls: Receiver<Control>,
+    sender: Sender<Control>,
+    breakpoints: Vec<HookId>,
+}
+
+impl std::fmt::Debug for RunLoop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RunLoop")
+            .field("tree", &self.tree)
+            .field("config", &self.config)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Anchors simulated time to the wall clock; re-anchored on pause, resume and speed changes.
+struct Pacer {
+    speed: Speed,
+    wall: Instant,
+    sim: Duration,
+}
+
+impl Pacer {
+    fn new(speed: Speed, sim: Duration) -> Self {
+        Pacer {
+            speed,
+            wall: Instant::now(),
+            sim,
+        }
+    }
+
+    fn reanchor(&mut self, sim: Duration) {
+        self.wall = Instant::now();
+        self.sim = sim;
+    }
+
+    /// When the tick at simulated time `sim` is due, `None` for as soon as possible.
+    fn due(&self, sim: Duration) -> Option<Instant> {
+        self.speed
+            .wall_time_for(sim.saturating_sub(self.sim))
+            .map(|w| self.wall + w)
+    }
+}
+
+impl RunLoop {
+    /// A loop over `tree`, whose clock must be `clock`.
+    pub fn new(tree: Tree, clock: SimClock, config: RunConfig) -> Self {
+        let (sender, controls) = channel();
+        RunLoop {
+            tree,
+            clock,
+            config,
+            reloader: None,
+            controls,
+            sender,
+            breakpoints: Vec::new(),
+        }
+    }
+
+    /// Re-loads from `file` on [`Control::ReloadNow`] and, with `watch`, whenever the file or
+    /// one of its includes is saved.
+    pub fn with_reload(
+        mut self,
+        file: PathBuf,
+        watch: bool,
+    ) -> Result<Self, crate::reload::ReloadError> {
+        let mut reloader = Reloader::new(file);
+        if watch {
+            reloader.watch(self.sender.clone(), self.tree.definition())?;
+        }
+        self.reloader = Some(reloader);
+        Ok(self)
+    }
+
+    /// A sender for the control channel (clone it freely).
+    pub fn controls(&self) -> Sender<Control> {
+        self.sender.clone()
+    }
+
+    /// The tree (before or after the run).
+    pub fn tree(&self) -> &Tree {
+        &self.tree
+    }
+
+    /// The tree, mutably (to add sinks and hooks before the run).
+    pub fn tree_mut(&mut self) -> &mut Tree {
+        &mut self.tree
+    }
+
+    /// The simulated clock.
+    pub fn clock(&self) -> &SimClock {
+        &self.clock
+    }
+
+    /// Runs until the tree completes, a limit is hit, or [`Control::Quit`]; then halts the
+    /// tree if it is still running. `observe` sees the tree after every tick and control.
+    pub fn run(&mut self, observe: &mut dyn FnMut(&Tree, LoopState)) -> End {
+        let mut paused = self.config.start_paused;
+        let mut finished: Option<Status> = None;
+        let mut pacer = Pacer::new(self.config.speed, self.clock.now_duration());
+        let mut step = false;
+        let end = 'run: loop {
+            // Handle every waiting control without blocking.
+            loop {
+                match self.controls.try_recv() {
+                    Ok(c) => {
+                        if let Some(end) = self.handle(c, &mut paused, &mut step, &mut pacer) {
+                            break 'run end;
+                        }
+                        observe(&self.tree, self.state(paused, &pacer, finished));
+                    }
+                    Err(TryRecvError::Empty) => break,
+                    Err(TryRecvError::Disconnected) => break,
+                }
+            }
+            if let Some(max) = self.config.max_ticks {
+                if self.tree.tick_number() >= max {
+                    break End::TickLimit;
+                }
+            }
+            if let Some(l) = self.config.max_time {
+                if self.clock.now_duration() >= l {
+                    break End::TimeLimit;
+                }
+            }
+            if (paused && !step) || (finished.is_some() && !step) {
+                // Wait for a control; the file watcher also sends through this channel.
+                match self.controls.recv() {
+                    Ok(c) => {
+                        let restarts =
+                            matches!(c, Control::Resume | Control::TogglePause | Control::Step);
+                        if let Some(end) = self.handle(c, &mut paused, &mut step, &mut pacer) {
+                            break end;
+                        }
+                        if restarts {
+                            finished = None;
+                        }
+                        observe(&self.tree, self.state(paused, &pacer, finished));
+                        continue;
+                    }
+                    Err(_) => break End::Quit,
+                }
+            }
+            step = false;
+            match self.tree.tick(TickMode::Once) {
+                Ok(s) if s.is_completed() => {
+                    if self.config.stay_after_finish {
+                        finished = Some(s);
+                    } else {
+                        observe(&self.tree, self.state(paused, &pacer, finished));
+                        break End::Finished(s);
+                    }
+                }
+                Ok(_) => {}
+                Err(e) => {
+                    observe(&self.tree, self.state(paused, &pacer, finished));
+                    break End::NodeError(e.to_string());
+                }
+            }
+            self.clock.advance(self.config.tick);
+            observe(&self.tree, self.state(paused, &pacer, finished));
+            // Pace: sleep until the next tick is due, waking for controls.
+            if paused || finished.is_some() {
+                continue;
+            }
+            if let Some(due) = pacer.due(self.clock.now_duration()) {
+                loop {
+                    let now = Instant::now();
+                    if now >= due {
+                        break;
+                    }
+                    match self.controls.recv_timeout(due - now) {
+                        Ok(c) => {
+                            if let Some(end) = self.handle(c, &mut paused, &mut step, &mut pacer) {
+                                break 'run end;
+                            }
+                            observe(&self.tree, self.state(paused, &pacer, finished));
+                            if paused || pacer.speed != self.config.speed {
+                                break;
+                            }
+                        }
+                        Err(RecvTimeoutError::Timeout) => break,
+                        Err(RecvTimeoutError::Disconnected) => {
+                            std::thread::sleep(due.saturating_duration_since(Instant::now()));
+                            break;
+                        }
+                    }
+                }
+            }
+        };
+        // Whatever ended the run, nothing is left running.
+        if self.tree.root_status() == Status::Running {
+            self.tree.log(LogLevel::Info, "run ended; halting the tree");
+            self.tree.halt();
+        }
+        observe(&self.tree, self.state(paused, &pacer, finished));
+        end
+    }
+
+    fn state(&self, paused: bool, pacer: &Pacer, finished: Option<Status>) -> LoopState {
+        LoopState {
+            paused,
+            speed: pacer.speed,
+            finished,
+        }
+    }
+
+    /// Applies one control; `Some(End::Quit)` to stop.
+    fn handle(
+        &mut self,
+        control: Control,
+        paused: &mut bool,
+        step: &mut bool,
+        pacer: &mut Pacer,
+    ) -> Option<End> {
+        let sim = self.clock.now_duration();
+        match control {
+            Control::Pause => *paused = true,
+            Control::Resume => {
+                *paused = false;
+                pacer.reanchor(sim);
+            }
+            Control::TogglePause => {
+                *paused = !*paused;
+                pacer.reanchor(sim);
+            }
+            Control::Step => {
+                *paused = true;
+                *step = true;
+            }
+            Control::SetSpeed(s) => {
+                pacer.speed = s;
+                self.config.speed = s;
+                pacer.reanchor(sim);
+            }
+            Control::ReloadNow | Control::FilesChanged => {
+                if let Some(r) = &mut self.reloader {
+                    // On `Rejected` the old tree runs on; the `reload` event carries the
+                    // diagnostic.
+                    let _outcome: ReloadOutcome = r.reload(&mut self.tree);
+                }
+            }
+            Control::AddBreakpoint(uid) => {
+                let id = self
+                    .tree
+                    .add_hook(NodeSelector::Uid(uid), HookAction::Breakpoint);
+                self.breakpoints.push(id);
+                let path = self.node_path(uid);
+                self.tree
+                    .log(LogLevel::Warn, &format!("breakpoint set on {path}"));
+            }
+            Control::ClearBreakpoints => {
+                for id in self.breakpoints.drain(..) {
+                    self.tree.remove_hook(id);
+                }
+                self.tree.log(LogLevel::Info, "breakpoints cleared");
+            }
+            Control::ForceNext(uid, status) => {
+                self.tree.add_hook(
+                    NodeSelector::Uid(uid),
+                    HookAction::Force { status, once: true },
+                );
+                let path = self.node_path(uid);
+                self.tree.log(
+                    LogLevel::Warn,
+                    &format!("the next tick of {path} is forced to {status}"),
+                );
+            }
+            Control::Quit => return Some(End::Quit),
+        }
+        None
+    }
+
+    fn node_path(&self, uid: u32) -> String {
+        self.tree
+            .nodes()
+            .get(uid as usize)
+            .map(|n| n.path.clone())
+            .unwrap_or_else(|| format!("node {uid}"))
+    }
+}
