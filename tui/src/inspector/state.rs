@@ -69,7 +69,10 @@ impl Feed {
             } => self.push(EventLine {
                 tick: *tick,
                 kind: EventKind::Status(*status),
-                text: format!("{} {prev} → {status}", node.path),
+                text: format!(
+                    "{} {prev} → {status}",
+                    node.path.rsplit('/').next().unwrap_or(&node.path)
+                ),
             }),
             Event::Reload {
                 tick,
@@ -181,7 +184,7 @@ impl Tab {
         match self {
             Tab::Blackboard => "Blackboard",
             Tab::Events => "Events",
-            Tab::World => "Robot · HOI · Scene",
+            Tab::World => "World",
         }
     }
 

@@ -23,7 +23,7 @@ const TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Main">
   <BehaviorTree ID="Serve">
     <Sequence name="serve">
       <TestAction id="grab" running="2"/>
-      <Script code="phase := 'pour'"/>
+      <AlwaysSuccess name="aim"/>
       <TestAction id="pour" running="50"/>
     </Sequence>
   </BehaviorTree>
@@ -37,6 +37,7 @@ fn state_after(ticks: u32) -> InspectorState {
     let mut tree = Tree::builder(registry)
         .clock(Arc::new(clock.clone()))
         .entry("human_present", Value::Bool(true))
+        .entry("threshold", Value::from_cli("0.5"))
         .build(set)
         .unwrap();
     let feed = FeedSink::default();
@@ -45,6 +46,8 @@ fn state_after(ticks: u32) -> InspectorState {
         tree.tick(TickMode::Once).unwrap();
         clock.advance(Duration::from_millis(20));
     }
+    // Written in the last tick: highlighted as touched.
+    tree.set_entry("phase", Value::from_cli("pour")).unwrap();
     let mut state = InspectorState::new("pour_like.xml", false);
     state.set_snapshot(tree.snapshot());
     state.set_feed(&feed.feed.lock().unwrap());

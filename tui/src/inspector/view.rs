@@ -109,7 +109,7 @@ pub fn draw(frame: &mut Frame<'_>, state: &InspectorState) {
         draw_world(frame, world, state);
     } else {
         let [left, right] =
-            Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)])
+            Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)])
                 .areas(body);
         draw_tree_column(frame, left, state);
         let [tabs, content] =
@@ -251,6 +251,10 @@ pub fn draw_tree(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
         };
         let mut spans = vec![
             Span::styled(bp, fg(state, Color::Magenta)),
+            Span::styled(
+                format!("{:<8}", stats.status.as_str()),
+                status_style(state, stats.status),
+            ),
             Span::raw("  ".repeat(*depth)),
             Span::raw(fold),
             Span::raw(format!("{} ", glyph(node.kind, &node.type_name))),
@@ -262,11 +266,6 @@ pub fn draw_tree(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
         if node.name != node.type_name {
             spans.push(Span::raw(format!(" {}", node.name)));
         }
-        spans.push(Span::raw(" "));
-        spans.push(Span::styled(
-            stats.status.as_str(),
-            status_style(state, stats.status),
-        ));
         if stats.status == Status::Idle && stats.last_status != Status::Idle {
             spans.push(Span::styled(
                 format!(" (was {})", stats.last_status),
@@ -340,11 +339,11 @@ pub fn draw_blackboard(frame: &mut Frame<'_>, area: Rect, state: &InspectorState
     let table = Table::new(
         rows,
         [
-            Constraint::Percentage(22),
-            Constraint::Percentage(12),
-            Constraint::Percentage(24),
-            Constraint::Percentage(32),
-            Constraint::Percentage(10),
+            Constraint::Fill(2),
+            Constraint::Length(7),
+            Constraint::Fill(2),
+            Constraint::Fill(2),
+            Constraint::Length(5),
         ],
     )
     .header(
