@@ -237,7 +237,7 @@ impl RunLoop {
                     break End::TimeLimit;
                 }
             }
-            if (paused && !step) || (finished.is_some() && !step) {
+            if (paused || finished.is_some()) && !step {
                 // Wait for a control; the file watcher also sends through this channel.
                 match self.controls.recv() {
                     Ok(c) => {

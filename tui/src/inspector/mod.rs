@@ -289,10 +289,8 @@ pub fn handle_key(
                 send(Control::Step);
             }
         }
-        KeyCode::Char('c') => {
-            if at_break {
-                let _ = resume.send(Resume::Continue);
-            }
+        KeyCode::Char('c') if at_break => {
+            let _ = resume.send(Resume::Continue);
         }
         KeyCode::Char('+') | KeyCode::Char('=') => {
             let i = speed_index(ui.run.speed);
@@ -334,10 +332,8 @@ pub fn handle_key(
             }
         }
         KeyCode::Char('/') => ui.search_input = Some(String::new()),
-        KeyCode::Char('n') => {
-            if !ui.find_next() {
-                ui.message = Some("no match".to_string());
-            }
+        KeyCode::Char('n') if !ui.find_next() => {
+            ui.message = Some("no match".to_string());
         }
         KeyCode::Up | KeyCode::Char('k') => ui.move_selection(-1),
         KeyCode::Down | KeyCode::Char('j') => ui.move_selection(1),

@@ -328,7 +328,7 @@ impl InspectorState {
                     .any(|c| snap.stats.get(*c as usize).map(|s| s.status) == Some(Status::Running))
             })
             .map(|n| n.uid)
-            .last();
+            .next_back();
         if let Some(uid) = deepest {
             self.selected = uid;
             let mut p = snap.nodes.get(uid as usize).and_then(|n| n.parent);
