@@ -1,5 +1,6 @@
 //! End-to-end: the real binary's inspector in a pseudo-terminal (tmux). The tree appears,
-//! pause and step work, and `q` exits 0. Skipped (with a note) where tmux is not installed.
+//! pause, step and breakpoints work, an invalid edit shows its diagnostic while ticks go on,
+//! a valid edit is applied, and `q` exits 0. Skipped (with a note) where tmux is not installed.
 
 #![allow(clippy::unwrap_used)] // helpers outside #[test] fns; clippy.toml allows it in those only
 
@@ -76,6 +77,13 @@ fn header_tick(screen: &str) -> Option<u64> {
         .ok()
 }
 
+/// Saves like an editor does: a new file renamed over the old one.
+fn save(path: &Path, text: &str) {
+    let tmp = path.with_extension("xml.swp");
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
+
 fn wait_file(path: &Path) -> String {
     let start = Instant::now();
     loop {
@@ -93,7 +101,7 @@ fn wait_file(path: &Path) -> String {
 }
 
 #[test]
-fn inspector_shows_the_tree_pauses_steps_and_quits_cleanly() {
+fn inspector_shows_the_tree_pauses_steps_breaks_reloads_and_quits_cleanly() {
     if Command::new("tmux").arg("-V").output().is_err() {
         eprintln!("note: tmux is not installed; the pseudo-terminal test is skipped");
         return;
@@ -153,7 +161,52 @@ fn inspector_shows_the_tree_pauses_steps_and_quits_cleanly() {
         Some(t0 + 1),
         "a step is one tick"
     );
+
+    // A breakpoint on the selected node (the inspector follows the running action).
+    tmux.keys("b");
+    tmux.keys("Space");
+    let at_break = tmux.wait_screen("the breakpoint", |s| s.contains("BREAK before"));
+    assert!(at_break.contains("TestAction"), "{at_break}");
+    let t_break = header_tick(&at_break).unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        tmux.screen().contains("BREAK before"),
+        "the tree waits at the breakpoint"
+    );
+    // Clear the breakpoints, continue, and the ticks go on.
+    tmux.keys("B");
+    tmux.keys("c");
+    tmux.wait_screen("ticks after the breakpoint", |s| {
+        !s.contains("BREAK before") && header_tick(s).is_some_and(|t| t > t_break + 2)
+    });
+
+    // An invalid edit: its diagnostic stays on screen while the ticks continue.
+    let bad = TREE.replace(
+        "AlwaysSuccess name=\"check\"",
+        "AlwaysSucces name=\"check\"",
+    );
+    save(&file, &bad);
+    let shown = tmux.wait_screen("the diagnostic", |s| s.contains("reload rejected"));
+    assert!(shown.contains("AlwaysSucces"), "{shown}");
+    let t_bad = header_tick(&shown).unwrap();
+    tmux.wait_screen("ticks after the invalid edit", |s| {
+        s.contains("reload rejected") && header_tick(s).is_some_and(|t| t > t_bad + 2)
+    });
+    // A valid edit replaces the diagnostic and shows the new node.
+    let good = TREE.replace(
+        "AlwaysSuccess name=\"check\"",
+        "AlwaysSuccess name=\"check_two\"",
+    );
+    save(&file, &good);
+    tmux.wait_screen("the valid edit", |s| {
+        s.contains("check_two") && !s.contains("reload rejected")
+    });
+
     tmux.keys("q");
     let status = wait_file(&exit);
     assert_eq!(status.trim(), "EXIT=0");
+    // The log file got the engine's log and reload events meanwhile.
+    let logged = std::fs::read_to_string(&log).unwrap();
+    assert!(logged.contains("\"reload\""), "{logged}");
+    assert!(logged.contains("breakpoint set on"), "{logged}");
 }
