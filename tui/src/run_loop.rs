@@ -214,8 +214,12 @@ impl RunLoop {
         let mut pacer = Pacer::new(self.config.speed, self.clock.now_duration());
         let mut step = false;
         let end = 'run: loop {
-            // Handle every waiting control without blocking.
+            // Handle every waiting control without blocking; a step gets its tick before
+            // the controls after it are read.
             loop {
+                if step {
+                    break;
+                }
                 match self.controls.try_recv() {
                     Ok(c) => {
                         if let Some(end) = self.handle(c, &mut paused, &mut step, &mut pacer) {
@@ -391,5 +395,144 @@ impl RunLoop {
             .get(uid as usize)
             .map(|n| n.path.clone())
             .unwrap_or_else(|| format!("node {uid}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use bt_engine::event::EventLog;
+
+    use super::*;
+
+    const TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <Sequence name="job">
+      <TestAction id="work" running="-1"/>
+    </Sequence>
+  </BehaviorTree>
+</root>"#;
+
+    fn run_loop(config: RunConfig) -> (RunLoop, EventLog) {
+        let registry = crate::App::new().registry().unwrap();
+        let set = bt_engine::format::load_text("t.xml", None, TREE).unwrap();
+        let clock = SimClock::new();
+        let mut tree = Tree::builder(registry)
+            .clock(Arc::new(clock.clone()))
+            .build(set)
+            .unwrap();
+        let log = EventLog::default();
+        tree.add_sink(Box::new(log.clone()));
+        (RunLoop::new(tree, clock, config), log)
+    }
+
+    fn config() -> RunConfig {
+        RunConfig {
+            tick: Duration::from_millis(20),
+            speed: Speed::Max,
+            max_ticks: None,
+            max_time: None,
+            start_paused: true,
+            stay_after_finish: false,
+        }
+    }
+
+    #[test]
+    fn steps_tick_exactly_once_and_quit_halts_safely() {
+        let (mut rl, log) = run_loop(config());
+        let c = rl.controls();
+        for _ in 0..3 {
+            c.send(Control::Step).unwrap();
+        }
+        c.send(Control::Quit).unwrap();
+        let end = rl.run(&mut |_, _| {});
+        assert_eq!(end, End::Quit);
+        assert_eq!(end.exit_code(), 0);
+        assert_eq!(rl.tree().tick_number(), 3);
+        assert_eq!(rl.clock().now_duration(), Duration::from_millis(60));
+        // Nothing is left running: the action was halted.
+        assert_eq!(rl.tree().root_status(), Status::Idle);
+        let events = log.snapshot();
+        assert!(
+            events
+                .iter()
+                .any(|e| e["event"] == "status" && e["status"] == "IDLE" && e["prev"] == "RUNNING")
+        );
+    }
+
+    #[test]
+    fn limits_end_the_run() {
+        let mut cfg = config();
+        cfg.start_paused = false;
+        cfg.max_ticks = Some(7);
+        let (mut rl, _) = run_loop(cfg.clone());
+        assert_eq!(rl.run(&mut |_, _| {}), End::TickLimit);
+        assert_eq!(rl.tree().tick_number(), 7);
+        cfg.max_ticks = None;
+        cfg.max_time = Some(Duration::from_millis(100));
+        let (mut rl, _) = run_loop(cfg);
+        assert_eq!(rl.run(&mut |_, _| {}), End::TimeLimit);
+        assert_eq!(rl.tree().tick_number(), 5);
+    }
+
+    #[test]
+    fn observer_sees_pause_and_speed_changes() {
+        let (mut rl, _) = run_loop(config());
+        let c = rl.controls();
+        c.send(Control::SetSpeed(Speed::Factor(0.25))).unwrap();
+        c.send(Control::Step).unwrap();
+        c.send(Control::Quit).unwrap();
+        let mut seen = Vec::new();
+        rl.run(&mut |_, s| seen.push(s));
+        assert!(
+            seen.iter()
+                .any(|s| s.speed == Speed::Factor(0.25) && s.paused)
+        );
+    }
+
+    #[test]
+    fn reload_now_of_a_broken_file_reports_and_keeps_running() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("t.xml");
+        std::fs::write(&file, TREE.replace("TestAction", "TestActoin")).unwrap();
+        let (rl, log) = run_loop(config());
+        let mut rl = rl.with_reload(file, false).unwrap();
+        let c = rl.controls();
+        c.send(Control::Step).unwrap();
+        c.send(Control::ReloadNow).unwrap();
+        c.send(Control::Step).unwrap();
+        c.send(Control::Quit).unwrap();
+        rl.run(&mut |_, _| {});
+        assert_eq!(rl.tree().tick_number(), 2);
+        let events = log.snapshot();
+        let reload = events.iter().find(|e| e["event"] == "reload").unwrap();
+        assert_eq!(reload["ok"], false);
+        assert!(
+            reload["diagnostic"]
+                .as_str()
+                .unwrap()
+                .contains("TestActoin")
+        );
+    }
+
+    #[test]
+    fn reload_now_of_a_valid_file_swaps_at_the_next_tick() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("t.xml");
+        std::fs::write(&file, TREE.replace("name=\"job\"", "name=\"job2\"")).unwrap();
+        let (rl, log) = run_loop(config());
+        let mut rl = rl.with_reload(file, false).unwrap();
+        let c = rl.controls();
+        c.send(Control::Step).unwrap();
+        c.send(Control::ReloadNow).unwrap();
+        c.send(Control::Step).unwrap();
+        c.send(Control::Quit).unwrap();
+        rl.run(&mut |_, _| {});
+        let events = log.snapshot();
+        let reload = events.iter().find(|e| e["event"] == "reload").unwrap();
+        assert_eq!(reload["ok"], true);
+        assert_eq!(reload["tick"], 2);
+        assert!(rl.tree().node_by_path("Main/job2").is_some());
     }
 }

@@ -278,8 +278,9 @@ pub fn handle_key(
         KeyCode::Char(' ') | KeyCode::Char('p') => {
             if at_break {
                 let _ = resume.send(Resume::Continue);
+            } else {
+                send(Control::TogglePause);
             }
-            send(Control::TogglePause);
         }
         KeyCode::Char('s') => {
             if at_break {

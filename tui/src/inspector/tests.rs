@@ -142,3 +142,13 @@ fn empty_state_waits_for_the_first_tick() {
     let s = InspectorState::new("pour_like.xml", true);
     insta::assert_snapshot!(render(&s, 80, 24));
 }
+
+#[test]
+fn tiny_terminals_do_not_panic() {
+    let mut s = state_after(4);
+    s.show_help = true;
+    s.reload_error = Some("x.xml:1:1: broken".to_string());
+    for (w, h) in [(1, 1), (10, 4), (30, 8), (80, 5)] {
+        let _ = render(&s, w, h);
+    }
+}
