@@ -14,7 +14,7 @@ use std::sync::mpsc::Sender;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use bt_engine::{Tree, TreeSet};
+use bt_engine::{SourceMap, Tree, TreeSet};
 use notify_debouncer_full::notify::{RecommendedWatcher, RecursiveMode};
 use notify_debouncer_full::{DebounceEventResult, Debouncer, RecommendedCache, new_debouncer};
 
@@ -87,7 +87,11 @@ fn absolute(p: &Path) -> PathBuf {
 
 /// Every file a definition was read from (the tree file and its includes), absolute.
 pub fn source_files(set: &TreeSet) -> BTreeSet<PathBuf> {
-    set.sources
+    files_of(&set.sources)
+}
+
+fn files_of(sources: &SourceMap) -> BTreeSet<PathBuf> {
+    sources
         .files()
         .filter(|(_, f)| f.dir.is_some())
         .map(|(_, f)| absolute(Path::new(&f.name)))
@@ -187,11 +191,56 @@ impl Reloader {
                 ReloadOutcome::Accepted
             }
             Err(d) => {
+                // Also watch what the broken version reads (a new include being written),
+                // so saving the fix is noticed.
+                let mut files = self
+                    .watched_files
+                    .lock()
+                    .map(|w| w.clone())
+                    .unwrap_or_default();
+                files.extend(files_of(&d.sources));
+                if let Err(e) = self.set_watched(files) {
+                    tree.log(bt_engine::event::LogLevel::Warn, &e.to_string());
+                }
                 let text = d.to_plain();
                 let text = text.trim_end();
                 tree.report_reload_failure(&name, text);
                 ReloadOutcome::Rejected(text.to_string())
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::mpsc::channel;
+
+    use super::*;
+
+    #[test]
+    fn saving_an_include_in_another_directory_is_noticed() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("sub")).unwrap();
+        let main = dir.path().join("main.xml");
+        let inc = dir.path().join("sub/inc.xml");
+        let inc_text = r#"<root BTCPP_format="4"><BehaviorTree ID="Inc"><AlwaysSuccess/></BehaviorTree></root>"#;
+        std::fs::write(&inc, inc_text).unwrap();
+        std::fs::write(
+            &main,
+            r#"<root BTCPP_format="4" main_tree_to_execute="Main"><include path="sub/inc.xml"/>
+<BehaviorTree ID="Main"><SubTree ID="Inc"/></BehaviorTree></root>"#,
+        )
+        .unwrap();
+        let set = bt_engine::format::load_file(&main).unwrap();
+        assert_eq!(source_files(&set).len(), 2);
+        let (tx, rx) = channel();
+        let mut reloader = Reloader::new(main.clone());
+        reloader.watch(tx, &set).unwrap();
+        assert_eq!(reloader.watched_dirs.len(), 2);
+        // Saving the include (in a subdirectory of its own) is noticed.
+        std::fs::write(dir.path().join("sub/notes.txt"), "x").unwrap();
+        std::fs::write(&inc, inc_text.replace("AlwaysSuccess", "AlwaysFailure")).unwrap();
+        let got = rx.recv_timeout(Duration::from_secs(20)).unwrap();
+        assert_eq!(got, Control::FilesChanged);
     }
 }
