@@ -222,7 +222,9 @@ impl RunLoop {
                 }
                 match self.controls.try_recv() {
                     Ok(c) => {
-                        if let Some(end) = self.handle(c, &mut paused, &mut step, &mut pacer) {
+                        if let Some(end) =
+                            self.handle(c, &mut paused, &mut step, &mut pacer, &mut finished)
+                        {
                             break 'run end;
                         }
                         observe(&self.tree, self.state(paused, &pacer, finished));
@@ -245,13 +247,10 @@ impl RunLoop {
                 // Wait for a control; the file watcher also sends through this channel.
                 match self.controls.recv() {
                     Ok(c) => {
-                        let restarts =
-                            matches!(c, Control::Resume | Control::TogglePause | Control::Step);
-                        if let Some(end) = self.handle(c, &mut paused, &mut step, &mut pacer) {
+                        if let Some(end) =
+                            self.handle(c, &mut paused, &mut step, &mut pacer, &mut finished)
+                        {
                             break end;
-                        }
-                        if restarts {
-                            finished = None;
                         }
                         observe(&self.tree, self.state(paused, &pacer, finished));
                         continue;
@@ -289,7 +288,9 @@ impl RunLoop {
                     }
                     match self.controls.recv_timeout(due - now) {
                         Ok(c) => {
-                            if let Some(end) = self.handle(c, &mut paused, &mut step, &mut pacer) {
+                            if let Some(end) =
+                                self.handle(c, &mut paused, &mut step, &mut pacer, &mut finished)
+                            {
                                 break 'run end;
                             }
                             observe(&self.tree, self.state(paused, &pacer, finished));
@@ -323,28 +324,34 @@ impl RunLoop {
         }
     }
 
-    /// Applies one control; `Some(End::Quit)` to stop.
+    /// Applies one control; `Some(End::Quit)` to stop. After the root completed (with
+    /// `stay_after_finish`), resume and step run it again.
     fn handle(
         &mut self,
         control: Control,
         paused: &mut bool,
         step: &mut bool,
         pacer: &mut Pacer,
+        finished: &mut Option<Status>,
     ) -> Option<End> {
         let sim = self.clock.now_duration();
         match control {
             Control::Pause => *paused = true,
             Control::Resume => {
                 *paused = false;
+                *finished = None;
                 pacer.reanchor(sim);
             }
             Control::TogglePause => {
-                *paused = !*paused;
+                // After the root completed, pause/resume runs the tree again.
+                *paused = finished.is_none() && !*paused;
+                *finished = None;
                 pacer.reanchor(sim);
             }
             Control::Step => {
                 *paused = true;
                 *step = true;
+                *finished = None;
             }
             Control::SetSpeed(s) => {
                 pacer.speed = s;
@@ -534,5 +541,36 @@ mod tests {
         assert_eq!(reload["ok"], true);
         assert_eq!(reload["tick"], 2);
         assert!(rl.tree().node_by_path("Main/job2").is_some());
+    }
+
+    #[test]
+    fn a_finished_tree_waits_and_runs_again_on_step() {
+        let registry = crate::App::new().registry().unwrap();
+        let text = TREE.replace(r#"running="-1""#, r#"running="1""#);
+        let set = bt_engine::format::load_text("t.xml", None, &text).unwrap();
+        let clock = SimClock::new();
+        let tree = Tree::builder(registry)
+            .clock(Arc::new(clock.clone()))
+            .build(set)
+            .unwrap();
+        let mut cfg = config();
+        cfg.start_paused = false;
+        cfg.stay_after_finish = true;
+        let mut rl = RunLoop::new(tree, clock, cfg);
+        let c = rl.controls();
+        let mut finished_seen = false;
+        let end = rl.run(&mut |tree, s| {
+            if s.finished == Some(Status::Success) && !finished_seen {
+                // The loop waits here; a step runs the tree again.
+                finished_seen = true;
+                c.send(Control::Step).unwrap();
+            } else if finished_seen && tree.tick_number() == 3 {
+                c.send(Control::Quit).unwrap();
+            }
+        });
+        assert!(finished_seen);
+        assert_eq!(end, End::Quit);
+        // Two ticks finish the tree; the step ran it once more.
+        assert_eq!(rl.tree().tick_number(), 3);
     }
 }

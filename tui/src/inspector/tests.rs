@@ -152,3 +152,12 @@ fn tiny_terminals_do_not_panic() {
         let _ = render(&s, w, h);
     }
 }
+
+#[test]
+fn finished_run_says_so_in_the_header() {
+    let mut s = state_after(4);
+    s.run.finished = Some(bt_engine::Status::Failure);
+    let text = render(&s, 100, 24);
+    assert!(text.contains("FINISHED: FAILURE"), "{text}");
+    insta::assert_snapshot!(text);
+}

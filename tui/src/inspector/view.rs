@@ -161,6 +161,11 @@ fn draw_header(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
             format!(" ENDED: {e} "),
             Style::default().add_modifier(Modifier::BOLD),
         )
+    } else if let Some(done) = state.run.finished {
+        Span::styled(
+            format!(" FINISHED: {done} (space: run again) "),
+            Style::default().add_modifier(Modifier::BOLD),
+        )
     } else if state.run.paused {
         Span::styled(
             " PAUSED ",
