@@ -573,4 +573,34 @@ mod tests {
         // Two ticks finish the tree; the step ran it once more.
         assert_eq!(rl.tree().tick_number(), 3);
     }
+
+    #[test]
+    fn a_forced_result_replaces_the_next_tick_and_is_logged() {
+        let mut cfg = config();
+        cfg.start_paused = false;
+        let (mut rl, log) = run_loop(cfg);
+        let uid = rl
+            .tree()
+            .node_by_path("Main/job/TestAction[0]")
+            .map(|n| n.uid)
+            .unwrap();
+        let c = rl.controls();
+        let mut sent = false;
+        let end = rl.run(&mut |tree, _| {
+            if tree.tick_number() == 2 && !sent {
+                sent = true;
+                c.send(Control::ForceNext(uid, Status::Failure)).unwrap();
+            }
+        });
+        assert_eq!(end, End::Finished(Status::Failure));
+        assert_eq!(end.exit_code(), 1);
+        assert_eq!(rl.tree().tick_number(), 3);
+        let logs: Vec<String> = log
+            .snapshot()
+            .iter()
+            .filter(|e| e["event"] == "log")
+            .map(|e| e["message"].to_string())
+            .collect();
+        assert!(logs.iter().any(|m| m.contains("forced")), "{logs:?}");
+    }
 }

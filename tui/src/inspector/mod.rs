@@ -8,7 +8,7 @@
 pub mod state;
 pub mod view;
 
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Mutex};
@@ -51,6 +51,9 @@ pub enum InspectorError {
         #[source]
         source: std::io::Error,
     },
+    /// Standard output is not a terminal.
+    #[error("the inspector needs a terminal; pass --headless to run without one")]
+    NotATerminal,
     /// The thread running the tree panicked.
     #[error("the thread running the tree stopped unexpectedly")]
     RunThread,
@@ -107,6 +110,9 @@ pub fn color_wanted() -> bool {
 /// Runs `run_loop` under the inspector until the user quits; returns how the run ended and
 /// the loop (for the summary).
 pub fn run(mut run_loop: RunLoop, log: &Path) -> Result<(End, RunLoop), InspectorError> {
+    if !std::io::stdout().is_terminal() {
+        return Err(InspectorError::NotATerminal);
+    }
     let file = std::fs::File::create(log).map_err(|source| InspectorError::LogFile {
         path: log.to_path_buf(),
         source,
@@ -134,8 +140,9 @@ pub fn run(mut run_loop: RunLoop, log: &Path) -> Result<(End, RunLoop), Inspecto
         .and_then(|d| run_loop.tree().definition().sources.get(d.file))
         .map(|f| f.name.clone())
         .unwrap_or_default();
+    let mut terminal = ratatui::try_init()?;
     let publish = shared.clone();
-    let runner = std::thread::Builder::new()
+    let spawned = std::thread::Builder::new()
         .name("hoi-bt-tree".into())
         .spawn(move || {
             let mut last = Instant::now() - FRAME;
@@ -159,10 +166,14 @@ pub fn run(mut run_loop: RunLoop, log: &Path) -> Result<(End, RunLoop), Inspecto
                 s.run.ended = Some(end.describe());
             }
             (end, run_loop)
-        })
-        .map_err(InspectorError::Terminal)?;
-
-    let mut terminal = ratatui::try_init()?;
+        });
+    let runner = match spawned {
+        Ok(r) => r,
+        Err(e) => {
+            ratatui::restore();
+            return Err(InspectorError::Terminal(e));
+        }
+    };
     let mut ui = InspectorState::new(name, color_wanted());
     let result = ui_loop(
         &mut terminal,
