@@ -51,6 +51,7 @@ type FileSet = Arc<Mutex<BTreeSet<PathBuf>>>;
 /// Re-loads a tree file into a running [`Tree`], optionally whenever it changes on disk.
 pub struct Reloader {
     file: PathBuf,
+    rejected: Arc<Mutex<Option<String>>>,
     watched_files: FileSet,
     watched_dirs: BTreeSet<PathBuf>,
     debouncer: Option<Debouncer<RecommendedWatcher, RecommendedCache>>,
@@ -103,10 +104,17 @@ impl Reloader {
     pub fn new(file: PathBuf) -> Self {
         Reloader {
             file,
+            rejected: Arc::new(Mutex::new(None)),
             watched_files: Arc::new(Mutex::new(BTreeSet::new())),
             watched_dirs: BTreeSet::new(),
             debouncer: None,
         }
+    }
+
+    /// The last rejected reload's diagnostic, rendered in full (snippet and help, no
+    /// colours), until a reload succeeds; shared so an inspector can show it.
+    pub fn rejected(&self) -> Arc<Mutex<Option<String>>> {
+        self.rejected.clone()
     }
 
     /// The tree file.
@@ -188,6 +196,9 @@ impl Reloader {
                 if let Err(e) = self.set_watched(files) {
                     tree.log(bt_engine::event::LogLevel::Warn, &e.to_string());
                 }
+                if let Ok(mut r) = self.rejected.lock() {
+                    *r = None;
+                }
                 ReloadOutcome::Accepted
             }
             Err(d) => {
@@ -201,6 +212,9 @@ impl Reloader {
                 files.extend(files_of(&d.sources));
                 if let Err(e) = self.set_watched(files) {
                     tree.log(bt_engine::event::LogLevel::Warn, &e.to_string());
+                }
+                if let Ok(mut r) = self.rejected.lock() {
+                    *r = Some(crate::diagnostics::render_plain(&d, 76));
                 }
                 let text = d.to_plain();
                 let text = text.trim_end();

@@ -186,6 +186,12 @@ impl RunLoop {
         Ok(self)
     }
 
+    /// The last rejected reload's full diagnostic (see [`Reloader::rejected`]), when the
+    /// loop reloads at all.
+    pub fn rejected_reload(&self) -> Option<std::sync::Arc<std::sync::Mutex<Option<String>>>> {
+        self.reloader.as_ref().map(Reloader::rejected)
+    }
+
     /// A sender for the control channel (clone it freely).
     pub fn controls(&self) -> Sender<Control> {
         self.sender.clone()

@@ -133,6 +133,7 @@ pub fn run(mut run_loop: RunLoop, log: &Path) -> Result<(End, RunLoop), Inspecto
         }));
     }
     let controls = run_loop.controls();
+    let rejected = run_loop.rejected_reload();
     let name = run_loop
         .tree()
         .definition()
@@ -175,14 +176,12 @@ pub fn run(mut run_loop: RunLoop, log: &Path) -> Result<(End, RunLoop), Inspecto
         }
     };
     let mut ui = InspectorState::new(name, color_wanted());
-    let result = ui_loop(
-        &mut terminal,
-        &mut ui,
-        &shared,
-        &feed_handle,
-        &controls,
-        &resume_tx,
-    );
+    let sources = Sources {
+        shared: &shared,
+        feed: &feed_handle,
+        rejected: rejected.as_ref(),
+    };
+    let result = ui_loop(&mut terminal, &mut ui, &sources, &controls, &resume_tx);
     ratatui::restore();
     // Quit whatever happened to the terminal, and let a waiting breakpoint go.
     let _ = controls.send(Control::Quit);
@@ -193,14 +192,25 @@ pub fn run(mut run_loop: RunLoop, log: &Path) -> Result<(End, RunLoop), Inspecto
     Ok(joined)
 }
 
+/// Where the terminal's thread reads the run from.
+struct Sources<'a> {
+    shared: &'a Arc<Mutex<Shared>>,
+    feed: &'a Arc<Mutex<Feed>>,
+    rejected: Option<&'a Arc<Mutex<Option<String>>>>,
+}
+
 fn ui_loop(
     terminal: &mut ratatui::DefaultTerminal,
     ui: &mut InspectorState,
-    shared: &Arc<Mutex<Shared>>,
-    feed: &Arc<Mutex<Feed>>,
+    sources: &Sources<'_>,
     controls: &Sender<Control>,
     resume: &Sender<Resume>,
 ) -> Result<(), InspectorError> {
+    let Sources {
+        shared,
+        feed,
+        rejected,
+    } = sources;
     loop {
         if let Ok(mut s) = shared.lock() {
             if let Some(snap) = s.snapshot.take() {
@@ -216,6 +226,12 @@ fn ui_loop(
         }
         if let Ok(f) = feed.lock() {
             ui.set_feed(&f);
+        }
+        // The full diagnostic (with its snippet) replaces the event's one-line form.
+        if let Some(full) = rejected.and_then(|r| r.lock().ok().and_then(|g| g.clone())) {
+            if ui.reload_error.is_some() {
+                ui.reload_error = Some(full);
+            }
         }
         terminal.draw(|frame| view::draw(frame, ui))?;
         let deadline = Instant::now() + FRAME;

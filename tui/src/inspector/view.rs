@@ -93,6 +93,19 @@ pub fn draw(frame: &mut Frame<'_>, state: &InspectorState) {
     ])
     .areas(area);
     draw_header(frame, header, state);
+    let body = match &state.reload_error {
+        Some(text) => {
+            let wanted = text.lines().count() as u16 + 2;
+            let [views, diag] = Layout::vertical([
+                Constraint::Min(3),
+                Constraint::Length(wanted.min(body.height / 2)),
+            ])
+            .areas(body);
+            draw_reload_error(frame, diag, state, text);
+            views
+        }
+        None => body,
+    };
     if area.width >= TILE_MIN.0 && area.height >= TILE_MIN.1 {
         let [left, right] =
             Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)])
@@ -189,27 +202,18 @@ fn draw_header(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
 }
 
 fn draw_tree_column(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
-    match &state.reload_error {
-        Some(d) => {
-            let lines = d.lines().count() as u16 + 3;
-            let [tree, diag] = Layout::vertical([
-                Constraint::Min(3),
-                Constraint::Length(lines.min(area.height / 2)),
-            ])
-            .areas(area);
-            draw_tree(frame, tree, state);
-            let block = Block::bordered()
-                .title(" reload rejected — the old tree runs on ")
-                .border_style(fg(state, Color::Red));
-            frame.render_widget(
-                Paragraph::new(d.as_str())
-                    .block(block)
-                    .wrap(Wrap { trim: false }),
-                diag,
-            );
-        }
-        None => draw_tree(frame, area, state),
-    }
+    draw_tree(frame, area, state);
+}
+
+/// The rejected reload's diagnostic, full width under the views, until a reload succeeds.
+fn draw_reload_error(frame: &mut Frame<'_>, area: Rect, state: &InspectorState, text: &str) {
+    let block = Block::bordered()
+        .title(" reload rejected — the old tree runs on ")
+        .border_style(fg(state, Color::Red));
+    frame.render_widget(
+        Paragraph::new(text).block(block).wrap(Wrap { trim: false }),
+        area,
+    );
 }
 
 /// The tree view.
