@@ -161,3 +161,85 @@ fn finished_run_says_so_in_the_header() {
     assert!(text.contains("FINISHED: FAILURE"), "{text}");
     insta::assert_snapshot!(text);
 }
+
+fn buffer(state: &InspectorState, width: u16, height: u16) -> ratatui::buffer::Buffer {
+    let mut terminal = Terminal::new(TestBackend::new(width, height)).unwrap();
+    terminal.draw(|f| view::draw(f, state)).unwrap();
+    terminal.backend().buffer().clone()
+}
+
+#[test]
+fn no_color_means_no_colours() {
+    use ratatui::style::Color;
+    let mut s = state_after(4);
+    s.reload_error = Some("x.xml:1:1: broken".to_string());
+    let plain = buffer(&s, 140, 40);
+    assert!(
+        plain
+            .content()
+            .iter()
+            .all(|c| c.fg == Color::Reset && c.bg == Color::Reset)
+    );
+    s.color = true;
+    let coloured = buffer(&s, 140, 40);
+    assert!(coloured.content().iter().any(|c| c.fg == Color::Yellow));
+    assert!(coloured.content().iter().any(|c| c.fg == Color::Green));
+}
+
+#[test]
+fn keys_steer_the_run_loop_and_the_view() {
+    use ratatui::crossterm::event::KeyCode;
+
+    use super::{KeyResult, handle_key};
+    use crate::run_loop::Control;
+
+    let (tx, rx) = std::sync::mpsc::channel();
+    let (rtx, rrx) = std::sync::mpsc::channel();
+    let mut s = state_after(4);
+    let mut key = |s: &mut InspectorState, k: KeyCode| handle_key(s, k, &tx, &rtx);
+    assert_eq!(key(&mut s, KeyCode::Char('+')), KeyResult::Continue);
+    assert_eq!(
+        rx.try_recv().unwrap(),
+        Control::SetSpeed(bt_engine::Speed::Factor(2.0))
+    );
+    for _ in 0..10 {
+        key(&mut s, KeyCode::Char('-'));
+    }
+    assert_eq!(s.run.speed, bt_engine::Speed::Factor(0.25));
+    for _ in 0..10 {
+        key(&mut s, KeyCode::Char('+'));
+    }
+    assert_eq!(s.run.speed, bt_engine::Speed::Max);
+    while rx.try_recv().is_ok() {}
+    key(&mut s, KeyCode::Char(' '));
+    key(&mut s, KeyCode::Char('s'));
+    key(&mut s, KeyCode::Char('r'));
+    assert_eq!(rx.try_recv().unwrap(), Control::TogglePause);
+    assert_eq!(rx.try_recv().unwrap(), Control::Step);
+    assert_eq!(rx.try_recv().unwrap(), Control::ReloadNow);
+    // Search by typing.
+    for k in [
+        KeyCode::Char('/'),
+        KeyCode::Char('a'),
+        KeyCode::Char('i'),
+        KeyCode::Char('m'),
+    ] {
+        key(&mut s, k);
+    }
+    key(&mut s, KeyCode::Enter);
+    assert!(s.selected_path().unwrap().ends_with("/aim"));
+    // Breakpoint and forced result on the selection.
+    key(&mut s, KeyCode::Char('b'));
+    assert_eq!(rx.try_recv().unwrap(), Control::AddBreakpoint(s.selected));
+    key(&mut s, KeyCode::Char('F'));
+    assert_eq!(
+        rx.try_recv().unwrap(),
+        Control::ForceNext(s.selected, bt_engine::Status::Failure)
+    );
+    // At a breakpoint, space continues the tree instead of pausing it.
+    s.run.at_breakpoint = Some(("Main/x".to_string(), 5));
+    key(&mut s, KeyCode::Char(' '));
+    assert_eq!(rrx.try_recv().unwrap(), bt_engine::hooks::Resume::Continue);
+    assert!(rx.try_recv().is_err());
+    assert_eq!(key(&mut s, KeyCode::Char('q')), KeyResult::Quit);
+}
