@@ -196,7 +196,7 @@ fn keys_steer_the_run_loop_and_the_view() {
     let (tx, rx) = std::sync::mpsc::channel();
     let (rtx, rrx) = std::sync::mpsc::channel();
     let mut s = state_after(4);
-    let mut key = |s: &mut InspectorState, k: KeyCode| handle_key(s, k, &tx, &rtx);
+    let key = |s: &mut InspectorState, k: KeyCode| handle_key(s, k, &tx, &rtx);
     assert_eq!(key(&mut s, KeyCode::Char('+')), KeyResult::Continue);
     assert_eq!(
         rx.try_recv().unwrap(),
