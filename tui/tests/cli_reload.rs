@@ -142,8 +142,7 @@ fn watch_swaps_valid_edits_and_keeps_running_on_invalid_ones() {
     assert_eq!(kind(&evs[ok + 1]), "tree");
     assert!(evs[ok + 1].to_string().contains("check_b"));
 
-    // The running action in the unchanged subtree was never halted (never RUNNING → IDLE)
-    // and started once.
+    // The running action in the unchanged subtree was never halted (never RUNNING → IDLE).
     let work: Vec<&Value> = evs
         .iter()
         .filter(|e| {
