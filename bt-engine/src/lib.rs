@@ -1,6 +1,6 @@
 //! # bt-engine — a behavior-tree runtime
 //!
-//! Parses BehaviorTree.CPP v4 trees into a [`TreeDef`] that keeps source spans, validates
+//! Parses BehaviorTree.CPP v4 XML and hoi-bt/1 YAML trees into a [`TreeDef`] that keeps source spans, validates
 //! them against a [`Registry`] of node types (every problem at once, `file:line:column`),
 //! builds a [`Tree`] and ticks it with BehaviorTree.CPP 4.10's semantics in both tick modes.
 //! Nodes read a typed, SubTree-scoped [`Blackboard`] through declared ports, reach the world
@@ -21,6 +21,7 @@ pub mod decorators;
 pub mod def;
 pub mod diagnostic;
 pub mod event;
+pub mod export;
 pub mod format;
 pub mod hooks;
 pub mod node;

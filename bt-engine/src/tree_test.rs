@@ -1,6 +1,6 @@
 //! Tree tests: drive a tree tick by tick without a robot and check what it did.
 //!
-//! The file format is `reference/tree-tests.md`: a YAML file of `cases`, each a tree (`xml:`
+//! The file format is `reference/tree-tests.md`: a YAML file of `cases`, each a tree (`xml:` or `yaml:`
 //! inline or `file:`), optional `setup` entries, and `ticks` — steps that may `set` entries,
 //! let simulated time pass (`advance_ms`), tick in a `mode`, and expect a root status,
 //! blackboard values, absent keys and test-node counters. `hoi-bt test` and `cargo test` both
@@ -231,8 +231,9 @@ fn load(file_name: &str, dir: Option<&Path>, case: &Case) -> Result<crate::def::
             let p = dir.map(|d| d.join(f)).unwrap_or_else(|| f.into());
             format::load_file(&p).map_err(|d| d.to_plain())
         }
-        (None, Some(_), None) => {
-            Err("`yaml:` trees need the YAML loader, which is not built yet".to_string())
+        (None, Some(y), None) => {
+            let label = format!("{file_name}#{}", case.name);
+            format::load_text_as(format::Format::Yaml, &label, dir, y).map_err(|d| d.to_plain())
         }
         _ => Err("a case needs exactly one of `xml:`, `yaml:` or `file:`".to_string()),
     }
@@ -433,6 +434,25 @@ cases:
                 .error
                 .is_some()
         );
+    }
+
+    #[test]
+    fn yaml_cases_run() {
+        let r = run(r#"
+cases:
+  - name: yaml_repeat
+    yaml: |
+      trees:
+        Main:
+          Repeat:
+            num_cycles: 2
+            children:
+              - TestAction: { id: a }
+    ticks:
+      - expect_status: SUCCESS
+        expect_counters: { a_ticks: 2 }
+"#);
+        assert_eq!(r.failed(), 0, "{}", r.render_failures());
     }
 
     #[test]

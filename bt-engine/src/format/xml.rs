@@ -343,6 +343,159 @@ fn parse_models(cx: &mut Ctx, n: Node, out: &mut Vec<ModelDef>) {
     }
 }
 
+// ---------------------------------------------------------------------------------------
+// Printing
+
+/// `s` escaped for an attribute value in double quotes (whitespace other than spaces is
+/// written as a character reference so it survives attribute-value normalization).
+pub fn escape_attr(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\n' => out.push_str("&#10;"),
+            '\r' => out.push_str("&#13;"),
+            '\t' => out.push_str("&#9;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// `s` escaped for element text.
+pub fn escape_text(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '\r' => out.push_str("&#13;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Whether `s` is an XML element name this loader reads back as a compact node.
+fn is_element_name(s: &str) -> bool {
+    let mut chars = s.chars();
+    let Some(first) = chars.next() else {
+        return false;
+    };
+    (first.is_alphabetic() || first == '_')
+        && chars.all(|c| c.is_alphanumeric() || matches!(c, '_' | '-' | '.'))
+        && !s.to_ascii_lowercase().starts_with("xml")
+}
+
+fn pad(out: &mut String, n: usize) {
+    out.extend(std::iter::repeat_n(' ', n));
+}
+
+fn write_node(out: &mut String, n: &NodeDef, indent: usize) {
+    use std::fmt::Write as _;
+    pad(out, indent);
+    // Compact `<Type …>` where the type is a plain element name; otherwise the explicit
+    // `<Action ID="Type">` (the loader takes the type from `ID` and ignores the tag).
+    let compact = is_element_name(&n.type_name) && !EXPLICIT.contains(&n.type_name.as_str());
+    let tag = if compact {
+        n.type_name.as_str()
+    } else {
+        "Action"
+    };
+    let _ = write!(out, "<{tag}");
+    if !compact {
+        let _ = write!(out, " ID=\"{}\"", escape_attr(&n.type_name));
+    }
+    if let Some(name) = &n.name {
+        let _ = write!(out, " name=\"{}\"", escape_attr(name));
+    }
+    for a in &n.attributes {
+        let _ = write!(out, " {}=\"{}\"", a.name, escape_attr(&a.value));
+    }
+    if n.children.is_empty() {
+        out.push_str("/>\n");
+        return;
+    }
+    out.push_str(">\n");
+    for c in &n.children {
+        write_node(out, c, indent + 2);
+    }
+    pad(out, indent);
+    let _ = writeln!(out, "</{tag}>");
+}
+
+/// Prints a [`TreeDef`] as BehaviorTree.CPP v4 XML with compact node elements; [`parse`]
+/// reads it back to an equal definition.
+pub fn print(def: &TreeDef) -> String {
+    use std::fmt::Write as _;
+    let mut out =
+        String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<root BTCPP_format=\"4\"");
+    if let Some(m) = &def.main_tree {
+        let _ = write!(out, " main_tree_to_execute=\"{}\"", escape_attr(m));
+    }
+    out.push_str(">\n");
+    for i in &def.includes {
+        let _ = writeln!(out, "  <include path=\"{}\"/>", escape_attr(&i.path));
+    }
+    for t in &def.trees {
+        let _ = writeln!(out, "  <BehaviorTree ID=\"{}\">", escape_attr(&t.id));
+        write_node(&mut out, &t.root, 4);
+        out.push_str("  </BehaviorTree>\n");
+    }
+    if !def.models.is_empty() {
+        out.push_str("  <TreeNodesModel>\n");
+        write_models(&mut out, &def.models, 4);
+        out.push_str("  </TreeNodesModel>\n");
+    }
+    out.push_str("</root>\n");
+    out
+}
+
+/// Writes `<Action ID=…>`… model entries at `indent`.
+pub(crate) fn write_models(out: &mut String, models: &[ModelDef], indent: usize) {
+    use std::fmt::Write as _;
+    for m in models {
+        pad(out, indent);
+        let _ = write!(out, "<{} ID=\"{}\"", m.kind.as_str(), escape_attr(&m.id));
+        if m.ports.is_empty() {
+            out.push_str("/>\n");
+            continue;
+        }
+        out.push_str(">\n");
+        for p in &m.ports {
+            pad(out, indent + 2);
+            let tag = match p.direction {
+                PortDirection::Input => "input_port",
+                PortDirection::Output => "output_port",
+                PortDirection::InOut => "inout_port",
+            };
+            let _ = write!(out, "<{tag} name=\"{}\"", escape_attr(&p.name));
+            if let Some(t) = &p.type_name {
+                let _ = write!(out, " type=\"{}\"", escape_attr(t));
+            }
+            if let Some(d) = &p.default {
+                let _ = write!(out, " default=\"{}\"", escape_attr(d));
+            }
+            match &p.description {
+                // Groot2 and BehaviorTree.CPP put the description in the element's text.
+                Some(d) if !d.is_empty() && d.trim() == d => {
+                    let _ = writeln!(out, ">{}</{tag}>", escape_text(d));
+                }
+                Some(d) => {
+                    let _ = writeln!(out, " description=\"{}\"/>", escape_attr(d));
+                }
+                None => out.push_str("/>\n"),
+            }
+        }
+        pad(out, indent);
+        let _ = writeln!(out, "</{}>", m.kind.as_str());
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -402,5 +555,25 @@ mod tests {
         assert_eq!((m.kind, m.id.as_str()), (NodeKind::SubTree, "Sub"));
         assert_eq!(m.ports[0].default.as_deref(), Some("42"));
         assert_eq!(m.ports[0].description.as_deref(), Some("the input"));
+        assert_eq!(parse_str(&print(&t)).unwrap(), t);
+    }
+
+    #[test]
+    fn prints_and_reads_back_equal() {
+        let t = parse_str(
+            r#"<root BTCPP_format="4" main_tree_to_execute="Main">
+                 <include path="a &amp; b.xml"/>
+                 <BehaviorTree ID="Main">
+                   <Sequence name="a&#10;b">
+                     <Action ID="Action" x="&lt;&quot;&#9;"/>
+                     <SubTree ID="Sub" _autoremap="true"/>
+                   </Sequence>
+                 </BehaviorTree>
+               </root>"#,
+        )
+        .unwrap();
+        let printed = print(&t);
+        assert_eq!(parse_str(&printed).unwrap(), t, "{printed}");
+        assert!(printed.contains("<SubTree ID=\"Sub\" _autoremap=\"true\"/>"));
     }
 }
