@@ -1,8 +1,10 @@
 //! One module per `hoi-bt` subcommand; each has an `Args` (clap) and a `run`.
 
 pub mod bench;
+pub mod convert;
 pub mod eval;
 pub mod fluency;
+pub mod nodes;
 pub mod run;
 pub mod skill;
 pub mod test;
@@ -30,6 +32,10 @@ pub enum Command {
     Run(run::Args),
     /// Check tree files against the node registry; exit 2 on any problem.
     Validate(validate::Args),
+    /// Convert a tree file between XML and YAML (format from the extension).
+    Convert(convert::Args),
+    /// Print the node registry (text, Groot2 XML, JSON Schema or Markdown).
+    Nodes(nodes::Args),
     /// Run tree tests; ends with `N passed, M failed`.
     Test(test::Args),
     /// Measure speed; prints one JSON line.
@@ -48,6 +54,8 @@ impl Command {
         match self {
             Command::Run(a) => run::run(a, app),
             Command::Validate(a) => validate::run(a, app),
+            Command::Convert(a) => convert::run(a),
+            Command::Nodes(a) => nodes::run(a, app),
             Command::Test(a) => test::run(a, app),
             Command::Bench(a) => bench::run(a, app),
             Command::Eval(args) => eval::run(args),

@@ -9,7 +9,7 @@ use crate::diagnostics::eprint_diagnostics;
 /// Arguments of `hoi-bt validate`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Tree files (BehaviorTree.CPP v4 XML).
+    /// Tree files (BehaviorTree.CPP v4 XML or hoi-bt/1 YAML).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
 }
