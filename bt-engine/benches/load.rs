@@ -1,6 +1,8 @@
 //! Load + validate of a generated 1,000-node tree, in both formats (target: < 1 ms;
 //! BehaviorTree.CPP needs 2.3 ms here). Run with `cargo bench -p bt-engine --bench load`.
 
+#![allow(clippy::unwrap_used)] // test helpers; clippy.toml allows it inside #[test] fns only
+
 use std::hint::black_box;
 
 use bt_engine::Registry;

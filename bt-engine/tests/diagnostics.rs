@@ -1,6 +1,8 @@
 //! Every diagnostic class that exists today, each asserting file, line and column of its
 //! first line (`file:line:column: message`) and, where a name is close, the "did you mean".
 
+#![allow(clippy::unwrap_used)] // test helpers; clippy.toml allows it inside #[test] fns only
+
 use std::path::Path;
 
 use bt_engine::format;

@@ -1,6 +1,8 @@
 //! The two tree formats: demo.yaml equals demo.xml, random definitions survive
 //! XML → YAML → XML and YAML → XML → YAML, and random input never panics a loader.
 
+#![allow(clippy::unwrap_used)] // test helpers; clippy.toml allows it inside #[test] fns only
+
 use std::path::Path;
 
 use bt_engine::def::{
