@@ -369,6 +369,10 @@ fn parse_node(cx: &mut Ctx, n: &Node, depth: usize) -> Option<NodeDef> {
         );
         return None;
     };
+    if ty.as_str().is_empty() {
+        cx.error(span, "a node needs a type name", "empty node type");
+        return None;
+    }
     let mut node = NodeDef {
         span: cx.scalar_span(ty),
         ..NodeDef::new(ty.as_str())
@@ -687,6 +691,23 @@ fn pad(out: &mut String, n: usize) {
     out.extend(std::iter::repeat_n(' ', n));
 }
 
+/// Printed keys longer than this use YAML's explicit `? key` form (implicit keys are
+/// limited to 1024 characters).
+const MAX_IMPLICIT_KEY: usize = 512;
+
+/// Writes a block-mapping key and its `:` (the key starts at column `indent`).
+fn write_key(out: &mut String, key: &str, indent: usize) {
+    if key.chars().count() <= MAX_IMPLICIT_KEY {
+        out.push_str(key);
+    } else {
+        out.push_str("? ");
+        out.push_str(key);
+        out.push('\n');
+        pad(out, indent);
+    }
+    out.push(':');
+}
+
 /// The `{ key: value, … }` pairs of a leaf: its name, then its attributes.
 fn flow_pairs(n: &NodeDef) -> Vec<String> {
     let mut pairs = Vec::new();
@@ -712,11 +733,13 @@ fn write_node(out: &mut String, n: &NodeDef, indent: usize) {
             out.push_str(&ty);
             out.push('\n');
         } else {
-            let _ = writeln!(out, "{ty}: {{ {} }}", pairs.join(", "));
+            write_key(out, &ty, indent);
+            let _ = writeln!(out, " {{ {} }}", pairs.join(", "));
         }
         return;
     }
-    let _ = writeln!(out, "{ty}:");
+    write_key(out, &ty, indent);
+    out.push('\n');
     if let Some(name) = &n.name {
         pad(out, indent + 2);
         let _ = writeln!(out, "name: {}", scalar(name, false));
@@ -756,7 +779,8 @@ pub fn print(def: &TreeDef) -> String {
         out.push_str("trees:\n");
         for t in &def.trees {
             pad(&mut out, 2);
-            let _ = writeln!(out, "{}:", scalar(&t.id, false));
+            write_key(&mut out, &scalar(&t.id, false), 2);
+            out.push('\n');
             pad(&mut out, 4);
             write_node(&mut out, &t.root, 4);
         }
@@ -765,7 +789,8 @@ pub fn print(def: &TreeDef) -> String {
         out.push_str("models:\n");
         for m in &def.models {
             pad(&mut out, 2);
-            let _ = writeln!(out, "{}:", scalar(&m.id, false));
+            write_key(&mut out, &scalar(&m.id, false), 2);
+            out.push('\n');
             pad(&mut out, 4);
             let _ = writeln!(out, "kind: {}", m.kind.as_str());
             if m.ports.is_empty() {
@@ -871,6 +896,32 @@ models:                              # <TreeNodesModel>
         let e = parse_str("trees:\n  M:\n    Sequence: { ID: x }\n").unwrap_err();
         assert!(e[0].message.contains("`ID`"));
         assert!(parse_str(&"[".repeat(100_000)).is_err());
+        // Found by the fuzzer: an empty key is not a node type.
+        let e = parse_str("trees:\n  back:\n       :\n").unwrap_err();
+        assert!(e[0].message.contains("type name"), "{e:?}");
+    }
+
+    #[test]
+    fn long_keys_use_the_explicit_form() {
+        // Found by the fuzzer: escaping made a tree ID longer than YAML's implicit-key limit.
+        let id = "\u{14}".repeat(300);
+        let ty = "T".repeat(1500);
+        let mut t = TreeDef::default();
+        t.trees.push(BehaviorTreeDef {
+            id: id.clone(),
+            root: NodeDef::new(ty.as_str())
+                .with_attr("a", "1")
+                .with_child(NodeDef::new(ty.as_str()).with_attr("b", "2")),
+            span: Span::default(),
+        });
+        t.models.push(ModelDef {
+            kind: NodeKind::Action,
+            id,
+            ports: Vec::new(),
+            span: Span::default(),
+        });
+        let printed = print(&t);
+        assert_eq!(parse_str(&printed).unwrap(), t, "{printed}");
     }
 
     #[test]

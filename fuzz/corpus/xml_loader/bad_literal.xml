@@ -1,0 +1,7 @@
+<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <Repeat num_cycles="three">
+      <AlwaysSuccess/>
+    </Repeat>
+  </BehaviorTree>
+</root>

@@ -1,0 +1,8 @@
+<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <Inverter>
+      <AlwaysSuccess/>
+      <AlwaysFailure/>
+    </Inverter>
+  </BehaviorTree>
+</root>

@@ -1,0 +1,3 @@
+trees:
+  Main:
+    Repeat: { num_cycles: "three", children: [AlwaysSuccess] }

@@ -1,0 +1,6 @@
+trees:
+  Main:
+    Sequence:
+      children:
+        - AlwaysSuccess
+       - AlwaysFailure

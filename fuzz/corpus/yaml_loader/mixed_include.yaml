@@ -1,0 +1,5 @@
+main_tree: Main
+include: [included.xml]
+trees:
+  Main:
+    SubTree: { ID: Inner }

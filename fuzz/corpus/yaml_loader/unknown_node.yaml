@@ -1,0 +1,8 @@
+main_tree: Main
+trees:
+  Main:
+    Sequence:
+      children:
+        - AlwaysSuccess
+        - Fallbak:
+            children: [AlwaysFailure]

@@ -1,0 +1,5 @@
+trees:
+  Main:
+    Repeat:
+      num_cycle: 3
+      children: [AlwaysSuccess]
