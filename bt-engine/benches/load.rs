@@ -64,7 +64,19 @@ fn bench(c: &mut Criterion) {
                 black_box(bt_engine::validate(&registry, &set, None, None).is_ok())
             })
         });
+        c.bench_function(&format!("parse only 1000 nodes ({fmt:?})"), |b| {
+            let mut sm = bt_engine::SourceMap::new();
+            let f = sm.add_text("bench", None, text.as_str());
+            b.iter(|| black_box(fmt.parse(black_box(&text), f, &sm).is_ok()))
+        });
     }
+    let set = match format::load_text_as(Format::Xml, "bench", None, &Format::Xml.print(&def)) {
+        Ok(s) => s,
+        Err(d) => panic!("{}", d.to_plain()),
+    };
+    c.bench_function("validate only 1000 nodes", |b| {
+        b.iter(|| black_box(bt_engine::validate(&registry, black_box(&set), None, None).is_ok()))
+    });
 }
 
 criterion_group!(benches, bench);

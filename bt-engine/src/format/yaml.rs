@@ -34,6 +34,8 @@ const PORT_KEYS: [&str; 5] = ["name", "direction", "type", "default", "descripti
 struct Ctx<'s> {
     file: FileId,
     sources: &'s SourceMap,
+    /// Whether the text is ASCII (byte offsets are character indices).
+    ascii: bool,
     diags: Vec<Diagnostic>,
 }
 
@@ -45,9 +47,22 @@ impl Ctx<'_> {
         };
         match span.start() {
             Some(m) => {
-                let start = src.offset_of(m.line() as u32, m.column() as u32);
+                let (line, col) = (m.line() as u32, m.column() as u32);
+                // The marker has the line and column; only the byte offset is left to find
+                // (it is the character index when the text is ASCII).
+                let start = if self.ascii {
+                    m.character().min(src.text.len())
+                } else {
+                    src.offset_of(line, col)
+                };
                 let end = (start + len).min(src.text.len());
-                self.sources.span(self.file, start, end)
+                Span {
+                    file: self.file,
+                    start: start as u32,
+                    end: end as u32,
+                    line,
+                    col,
+                }
             }
             None => self.sources.span(self.file, 0, 0),
         }
@@ -59,9 +74,11 @@ impl Ctx<'_> {
         if let Some(src) = self.sources.get(self.file) {
             let at = span.start as usize;
             if matches!(src.text.as_bytes().get(at), Some(b'"' | b'\'')) && !s.as_str().is_empty() {
-                let start = at + 1;
+                let start = (at + 1).min(src.text.len());
                 let end = (start + s.as_str().len()).min(src.text.len());
-                span = self.sources.span(self.file, start, end);
+                span.start = start as u32;
+                span.end = end as u32;
+                span.col += 1;
             }
         }
         span
@@ -125,6 +142,7 @@ pub fn parse(text: &str, file: FileId, sources: &SourceMap) -> Result<TreeDef, V
     let mut cx = Ctx {
         file,
         sources,
+        ascii: text.is_ascii(),
         diags: Vec::new(),
     };
     if flow_nesting(text) > MAX_FLOW_NESTING {
