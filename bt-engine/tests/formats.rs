@@ -245,3 +245,44 @@ proptest! {
         }
     }
 }
+
+/// Every node's and attribute's line and column agree with its byte offset (the loaders
+/// compute them incrementally or from the parser's marks).
+#[test]
+fn spans_agree_with_their_offsets() {
+    fn check(n: &NodeDef, f: &bt_engine::def::SourceFile, count: &mut usize) {
+        let spans =
+            std::iter::once(n.span).chain(n.attributes.iter().flat_map(|a| [a.span, a.value_span]));
+        for s in spans {
+            assert_eq!(f.line_col(s.start as usize), (s.line, s.col), "{n:?}");
+            *count += 1;
+        }
+        for c in &n.children {
+            check(c, f, count);
+        }
+    }
+    for name in [
+        "../trees/demo.xml",
+        "../trees/demo.yaml",
+        "tests/data/diagnostics/bad_literal.yaml",
+    ] {
+        let set = format::load_file(Path::new(name)).unwrap();
+        let mut count = 0;
+        for (doc, t) in set.all_trees() {
+            let f = set.sources.get(doc.file).unwrap();
+            check(&t.root, f, &mut count);
+        }
+        assert!(count > 3, "{name}");
+    }
+    // Non-ASCII text before the nodes.
+    let text =
+        "# é ü —\ntrees:\n  Main:\n    Repeat: { num_cycles: \"ä\", children: [AlwaysSuccess] }\n";
+    let set = format::load_text_as(Format::Yaml, "t.yaml", None, text).unwrap();
+    let f = set.sources.get(set.docs[0].file).unwrap();
+    let mut count = 0;
+    check(&set.docs[0].trees[0].root, f, &mut count);
+    let xml = "<!-- é ü — --><root>\n <BehaviorTree ID=\"ä\"><Repeat num_cycles=\"ö\">\n<AlwaysSuccess/></Repeat></BehaviorTree></root>";
+    let set = format::load_text("t.xml", None, xml).unwrap();
+    let f = set.sources.get(set.docs[0].file).unwrap();
+    check(&set.docs[0].trees[0].root, f, &mut count);
+}

@@ -16,12 +16,35 @@ pub const MAX_DEPTH: usize = 256;
 struct Ctx<'s> {
     file: FileId,
     sources: &'s SourceMap,
+    text: &'s str,
+    /// The last position computed: (byte offset, line, column). Spans are asked for in
+    /// document order, so each is found by scanning on from the previous one.
+    cursor: std::cell::Cell<(usize, u32, u32)>,
     diags: Vec<Diagnostic>,
 }
 
 impl Ctx<'_> {
     fn span(&self, range: std::ops::Range<usize>) -> Span {
-        self.sources.span(self.file, range.start, range.end)
+        let (at, line, col) = self.cursor.get();
+        let start = range.start;
+        let Some(seg) = self.text.get(at..start).filter(|_| start >= at) else {
+            return self.sources.span(self.file, range.start, range.end);
+        };
+        let (line, col) = match seg.rfind('\n') {
+            Some(i) => {
+                let lines = seg.bytes().filter(|b| *b == b'\n').count() as u32;
+                (line + lines, seg[i + 1..].chars().count() as u32 + 1)
+            }
+            None => (line, col + seg.chars().count() as u32),
+        };
+        self.cursor.set((start, line, col));
+        Span {
+            file: self.file,
+            start: start as u32,
+            end: range.end.max(start) as u32,
+            line,
+            col,
+        }
     }
 
     fn elem_span(&self, n: Node) -> Span {
@@ -58,6 +81,8 @@ pub fn parse(text: &str, file: FileId, sources: &SourceMap) -> Result<TreeDef, V
     let mut cx = Ctx {
         file,
         sources,
+        text,
+        cursor: std::cell::Cell::new((0, 1, 1)),
         diags: Vec::new(),
     };
     let root = doc.root_element();
