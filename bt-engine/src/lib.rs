@@ -32,6 +32,7 @@ pub mod resources;
 pub mod script;
 mod script_env;
 pub mod status;
+pub mod substitute;
 pub mod tree;
 pub mod tree_test;
 pub mod value;

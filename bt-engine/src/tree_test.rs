@@ -17,9 +17,11 @@ use serde::Deserialize;
 use crate::actions::TestCounters;
 use crate::blackboard::ScopeId;
 use crate::clock::SimClock;
+use crate::def::NodeDef;
 use crate::format;
 use crate::registry::Registry;
 use crate::status::Status;
+use crate::substitute::{Substitution, substitute};
 use crate::tree::{TickMode, Tree};
 use crate::value::Value;
 
@@ -82,6 +84,18 @@ struct Step {
     predictions: Option<serde_yaml::Value>,
 }
 
+/// Handles step fields the engine does not know (e.g. `predictions:`, which needs a
+/// perception resource from another crate). The application registers its extensions with
+/// [`run_file_with`].
+pub trait StepExtension: Send + Sync {
+    /// The step field this extension handles (e.g. `predictions`).
+    fn field(&self) -> &str;
+    /// Adds the resources the field needs, before the tree is built.
+    fn prepare(&self, resources: &mut crate::Resources);
+    /// Applies the field's value (as JSON) before the step is ticked.
+    fn apply(&self, value: &serde_json::Value, tree: &mut Tree) -> Result<(), String>;
+}
+
 /// The outcome of one case.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct CaseResult {
@@ -138,9 +152,18 @@ impl TreeTestReport {
 
 /// Runs every case of the tree-test file at `path`.
 pub fn run_file(path: &Path, registry: &Arc<Registry>) -> TreeTestReport {
+    run_file_with(path, registry, &[])
+}
+
+/// [`run_file`] with step extensions (see [`StepExtension`]).
+pub fn run_file_with(
+    path: &Path,
+    registry: &Arc<Registry>,
+    extensions: &[&dyn StepExtension],
+) -> TreeTestReport {
     let name = path.display().to_string();
     match std::fs::read_to_string(path) {
-        Ok(text) => run_str(&name, path.parent(), &text, registry),
+        Ok(text) => run_str_with(&name, path.parent(), &text, registry, extensions),
         Err(e) => TreeTestReport {
             file: name,
             error: Some(format!("cannot read the file: {e}")),
@@ -155,6 +178,17 @@ pub fn run_str(
     dir: Option<&Path>,
     text: &str,
     registry: &Arc<Registry>,
+) -> TreeTestReport {
+    run_str_with(name, dir, text, registry, &[])
+}
+
+/// [`run_str`] with step extensions.
+pub fn run_str_with(
+    name: &str,
+    dir: Option<&Path>,
+    text: &str,
+    registry: &Arc<Registry>,
+    extensions: &[&dyn StepExtension],
 ) -> TreeTestReport {
     let parsed: TestFile = match serde_yaml::from_str(text) {
         Ok(f) => f,
@@ -182,7 +216,7 @@ pub fn run_str(
         .iter()
         .map(|c| CaseResult {
             name: c.name.clone(),
-            failures: run_case(name, dir, c, registry),
+            failures: run_case(name, dir, c, registry, extensions),
         })
         .collect();
     TreeTestReport {
@@ -239,20 +273,72 @@ fn load(file_name: &str, dir: Option<&Path>, case: &Case) -> Result<crate::def::
     }
 }
 
+/// `substitute: { Type: Stand-in, "Main/**/Pattern*": { TestAction: { running: 3 } } }`.
+fn substitution_rules(v: &serde_yaml::Value) -> Result<Vec<Substitution>, String> {
+    let map = v
+        .as_mapping()
+        .ok_or("`substitute:` maps node types or path patterns to stand-ins")?;
+    let mut rules = Vec::new();
+    for (k, r) in map {
+        let pattern = k
+            .as_str()
+            .ok_or("a `substitute:` key must be a node type or a path pattern")?
+            .to_string();
+        let replacement = match r {
+            serde_yaml::Value::String(t) => NodeDef::new(t.clone()),
+            serde_yaml::Value::Mapping(m) if m.len() == 1 => {
+                let (t, attrs) = m.iter().next().ok_or("empty stand-in")?;
+                let t = t.as_str().ok_or("a stand-in's type must be a string")?;
+                let mut def = NodeDef::new(t);
+                if let Some(attrs) = attrs.as_mapping() {
+                    for (an, av) in attrs {
+                        let an = an.as_str().ok_or("stand-in attribute names are strings")?;
+                        def = def.with_attr(an, yaml_to_value(av).to_literal());
+                    }
+                } else if !attrs.is_null() {
+                    return Err(format!("the stand-in `{t}` takes a map of attributes"));
+                }
+                def
+            }
+            _ => {
+                return Err(format!(
+                    "the stand-in for `{pattern}` must be a node type or `{{ Type: {{ attrs }} }}`"
+                ));
+            }
+        };
+        rules.push(Substitution {
+            pattern,
+            replacement,
+        });
+    }
+    Ok(rules)
+}
+
 fn run_case(
     file_name: &str,
     dir: Option<&Path>,
     case: &Case,
     registry: &Arc<Registry>,
+    extensions: &[&dyn StepExtension],
 ) -> Vec<String> {
     let mut failures = Vec::new();
-    if case.substitute.is_some() {
-        failures.push("`substitute:` is not supported yet".to_string());
-        return failures;
-    }
+    let rules = match case.substitute.as_ref().map(substitution_rules).transpose() {
+        Ok(r) => r.unwrap_or_default(),
+        Err(e) => {
+            failures.push(e);
+            return failures;
+        }
+    };
     let clock = SimClock::new();
-    let built = load(file_name, dir, case).and_then(|set| {
-        let mut b = Tree::builder(registry.clone()).clock(Arc::new(clock.clone()));
+    let built = load(file_name, dir, case).and_then(|mut set| {
+        substitute(&mut set, &rules);
+        let mut resources = crate::Resources::new();
+        for e in extensions {
+            e.prepare(&mut resources);
+        }
+        let mut b = Tree::builder(registry.clone())
+            .clock(Arc::new(clock.clone()))
+            .resources(resources);
         if let Some(m) = &case.main_tree {
             b = b.main_tree(m);
         }
@@ -278,11 +364,18 @@ fn run_case(
     }
     for (i, step) in case.ticks.iter().enumerate() {
         let n = i + 1;
-        if step.predictions.is_some() {
-            failures.push(format!(
-                "step {n}: `predictions:` need a perception source, which is not registered"
-            ));
-            break;
+        if let Some(p) = &step.predictions {
+            let Some(ext) = extensions.iter().find(|e| e.field() == "predictions") else {
+                failures.push(format!(
+                    "step {n}: `predictions:` need a perception source, which is not registered"
+                ));
+                break;
+            };
+            // Fed before the step's `advance_ms`, which ages them (for `max_age`).
+            let json = serde_json::to_value(p).unwrap_or(serde_json::Value::Null);
+            if let Err(e) = ext.apply(&json, &mut tree) {
+                failures.push(format!("step {n}: predictions: {e}"));
+            }
         }
         let has_expectation = step.expect_status.is_some()
             || !step.expect_blackboard.is_empty()
@@ -468,5 +561,36 @@ cases:
 "#);
         assert!(r.cases[0].passed());
         assert!(!r.cases[1].passed());
+    }
+}
+
+#[cfg(test)]
+mod substitution_tests {
+    use super::*;
+
+    #[test]
+    fn substitute_replaces_nodes_with_counting_stand_ins() {
+        let r = run_str(
+            "t.yaml",
+            None,
+            r#"
+cases:
+  - name: stand_in
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Sequence><Inverter name="arm"><AlwaysSuccess/></Inverter><AlwaysFailure/></Sequence>
+      </BehaviorTree></root>
+    substitute:
+      Inverter: { TestAction: { running: 1, result: SUCCESS } }
+      "Main/**/AlwaysFailure[1]": AlwaysSuccess
+    ticks:
+      - expect_status: RUNNING
+        expect_counters: { arm_starts: 1 }
+      - expect_status: SUCCESS
+        expect_counters: { arm_ticks: 2 }
+"#,
+            &Arc::new(Registry::with_builtins()),
+        );
+        assert_eq!(r.failed(), 0, "{}", r.render_failures());
     }
 }

@@ -9,6 +9,7 @@
 pub mod hoi_condition;
 pub mod perception_state;
 pub mod pose;
+pub mod tree_test_steps;
 
 use bt_engine::registry::{Registry, RegistryError};
 

@@ -18,7 +18,8 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
     let registry = app.registry().map_err(|e| miette::miette!("{e}"))?;
     let (mut passed, mut failed) = (0, 0);
     for f in &args.files {
-        let report = bt_engine::tree_test::run_file(f, &registry);
+        let steps = hoi_nodes::tree_test_steps::tree_test_steps();
+        let report = bt_engine::tree_test::run_file_with(f, &registry, &steps);
         passed += report.passed();
         failed += report.failed();
         eprint!("{}", report.render_failures());
