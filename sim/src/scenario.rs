@@ -114,19 +114,24 @@ pub enum ScenarioError {
     Invalid(String),
 }
 
-/// The built-in scenarios, by name (the same files ship in `sim/scenarios/`).
+/// The built-in scenarios, by name: the files of the workspace's `scenarios/` folder
+/// (`scenarios/NAME.yaml`), compiled in so the crate works from any directory.
 pub const BUILTIN_SCENARIOS: [(&str, &str); 4] = [
     (
         "approach-grab",
-        include_str!("../scenarios/approach-grab.yaml"),
+        include_str!("../../scenarios/approach-grab.yaml"),
     ),
     (
-        "approach-leave",
-        include_str!("../scenarios/approach-leave.yaml"),
+        "approach-then-leave",
+        include_str!("../../scenarios/approach-then-leave.yaml"),
     ),
-    ("pass-by", include_str!("../scenarios/pass-by.yaml")),
-    ("two-humans", include_str!("../scenarios/two-humans.yaml")),
+    ("pass-by", include_str!("../../scenarios/pass-by.yaml")),
+    ("two-humans", include_str!("../../scenarios/two-humans.yaml")),
 ];
+
+/// The default scenario's path, relative to the workspace root (DESIGN.md §6: the default
+/// everywhere a scenario is optional).
+pub const DEFAULT_SCENARIO_PATH: &str = "scenarios/approach-grab.yaml";
 
 impl Scenario {
     /// Parses and checks a scenario.

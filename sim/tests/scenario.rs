@@ -149,7 +149,7 @@ fn a_passer_by_is_never_next_to_the_cup_and_a_leaver_holds_nothing() {
     let (_, mut pass) = world("pass-by", 3);
     let seen = onsets(&mut pass, 12.0);
     assert!(seen.is_empty(), "{seen:?}");
-    let (scenario, mut leave) = world("approach-leave", 3);
+    let (scenario, mut leave) = world("approach-then-leave", 3);
     let (next_to, _) = expected_onsets(&scenario, &leave, 0, 1);
     let seen = onsets(&mut leave, 20.0);
     let n = onset(&seen, 101, 2, "next_to").unwrap();

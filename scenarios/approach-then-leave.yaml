@@ -1,5 +1,5 @@
 # A human walks to the island as if to take the cup, hesitates and walks away without it.
-name: approach-leave
+name: approach-then-leave
 duration_s: 30
 objects:
   - { name: bottle, kind: liquid_bottle, at: [0.45, 0.15], jitter: [0.02, 0.02], liquid: 400 }
