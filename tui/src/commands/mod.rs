@@ -2,9 +2,11 @@
 
 pub mod bench;
 pub mod bench_reload;
+pub mod bench_sim;
 pub mod eval;
 pub mod fluency;
 pub mod run;
+pub mod sim;
 pub mod skill;
 pub mod test;
 pub mod validate;
@@ -41,6 +43,8 @@ pub enum Command {
     Fluency(fluency::Args),
     /// Learn DMP skills from one demonstration and roll them out (`fit`, `rollout`).
     Skill(skill::Args),
+    /// Run a scenario in the simulated world; record observations and ground-truth labels.
+    Sim(sim::Args),
 }
 
 impl Command {
@@ -54,6 +58,7 @@ impl Command {
             Command::Eval(args) => eval::run(args),
             Command::Fluency(args) => fluency::run(args),
             Command::Skill(args) => skill::run(args),
+            Command::Sim(args) => sim::run(args),
         }
     }
 }

@@ -1,0 +1,275 @@
+//! `hoi-bt sim --scenario FILE --seconds S [--seed N] [--fps F] --record FILE`: runs a scenario
+//! in the simulated world — the arm idle at home under the impedance controller, the humans
+//! following their scripts, the robot's camera looking over the table — and writes one JSON line
+//! per camera frame: the frame's observation (boxes, track ids, classes, appearance ids, pose
+//! features) and its ground-truth HOI labels (`hoi_sim::labels::FrameRecord`). Prints a one-line
+//! JSON summary: the scenario, the seed, the objects' placements, the frames and labels written,
+//! and every activity interval of the humans and the robot.
+//!
+//! A scenario file that cannot be read or used is invalid input: the first line of the message
+//! is `file:line:column: message` (serde_yaml's position) and the exit status is 2.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use hoi_sim::SimWorld;
+use hoi_sim::camera::PinholeCamera;
+use hoi_sim::labels::FrameRecord;
+use hoi_sim::scenario::{DEFAULT_SCENARIO_PATH, Scenario, ScenarioError};
+use hoi_sim::world::{SIM_DT, SimConfig, human_track_id};
+use miette::miette;
+use serde_json::json;
+
+/// Arguments of `hoi-bt sim`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The scenario (YAML: layout and human scripts). Default: `scenarios/approach-grab.yaml`,
+    /// or its built-in copy when that file is not in the current directory.
+    #[arg(long, value_name = "FILE")]
+    pub scenario: Option<PathBuf>,
+    /// Simulated seconds to run. Default: the scenario's `duration_s`.
+    #[arg(long, value_name = "S")]
+    pub seconds: Option<f64>,
+    /// Seed of the per-trial placements; equal seeds give byte-identical records.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub seed: u64,
+    /// Camera frames per simulated second (the first frame is at t = 0).
+    #[arg(long, value_name = "F", default_value_t = 10.0)]
+    pub fps: f64,
+    /// Where to write the frames (JSON lines); `-` for stdout, the summary then goes to stderr.
+    #[arg(long, value_name = "FILE")]
+    pub record: PathBuf,
+}
+
+/// A scenario that cannot be used, with where the problem is.
+#[derive(Debug)]
+struct BadScenario {
+    /// `file:line:column: message` (or `file: message` when there is no position).
+    header: String,
+    /// miette's snippet with the position labelled, when there is one.
+    report: Option<miette::Report>,
+}
+
+/// Runs `hoi-bt sim`.
+pub fn run(args: Args) -> miette::Result<ExitCode> {
+    let seconds_ok = args.seconds.is_none_or(|s| s.is_finite() && s >= 0.0);
+    if !seconds_ok {
+        return Err(miette!(
+            "--seconds must be a non-negative number of seconds"
+        ));
+    }
+    if !(args.fps.is_finite() && args.fps > 0.0 && args.fps <= 1.0 / SIM_DT) {
+        return Err(miette!(
+            "--fps must be a positive number of frames per second, at most {}",
+            1.0 / SIM_DT
+        ));
+    }
+    let (scenario, source) = match load(args.scenario.as_deref()) {
+        Ok(loaded) => loaded,
+        Err(bad) => {
+            eprintln!("{}", bad.header);
+            if let Some(report) = bad.report {
+                eprintln!("{report:?}");
+            }
+            return Ok(ExitCode::from(2));
+        }
+    };
+    let seconds = args.seconds.unwrap_or(scenario.duration_s);
+    let mut world = SimWorld::from_scenario(
+        &scenario,
+        SimConfig {
+            seed: args.seed,
+            ..SimConfig::default()
+        },
+    )
+    .map_err(|e| miette!("{source}: cannot build the scene: {e}"))?;
+    let objects: Vec<serde_json::Value> = scenario
+        .objects
+        .iter()
+        .enumerate()
+        .filter_map(|(i, o)| {
+            let pose = world.object_pose(&o.name)?;
+            Some(json!({
+                "name": o.name,
+                "track_id": i + 1,
+                "x": pose.position.x,
+                "y": pose.position.y,
+                "z": pose.position.z,
+            }))
+        })
+        .collect();
+
+    let to_stdout = args.record.as_os_str() == "-";
+    let mut out: Box<dyn Write> = if to_stdout {
+        Box::new(BufWriter::new(std::io::stdout().lock()))
+    } else {
+        let file = File::create(&args.record)
+            .map_err(|e| miette!("cannot create `{}`: {e}", args.record.display()))?;
+        Box::new(BufWriter::new(file))
+    };
+    let write_error = |e: std::io::Error| miette!("cannot write `{}`: {e}", args.record.display());
+
+    let camera = PinholeCamera::default_view();
+    let total_ticks = (seconds / SIM_DT).round() as u64;
+    let ticks_per_frame = ((1.0 / args.fps) / SIM_DT).round().max(1.0) as u64;
+    let mut frames = 0u64;
+    let mut labels = 0usize;
+    let mut interactions: Vec<(String, usize)> = Vec::new();
+    loop {
+        if world.tick() % ticks_per_frame == 0 {
+            let record = FrameRecord {
+                frame: frames,
+                observation: world.observe(&camera),
+                labels: world.labels(),
+            };
+            labels += record.labels.len();
+            for l in &record.labels {
+                match interactions.iter_mut().find(|(i, _)| *i == l.interaction) {
+                    Some((_, n)) => *n += 1,
+                    None => interactions.push((l.interaction.clone(), 1)),
+                }
+            }
+            let line = record
+                .to_json_line()
+                .map_err(|e| miette!("cannot encode frame {frames}: {e}"))?;
+            writeln!(out, "{line}").map_err(write_error)?;
+            frames += 1;
+        }
+        if world.tick() >= total_ticks {
+            break;
+        }
+        world.step();
+    }
+    out.flush().map_err(write_error)?;
+    drop(out);
+
+    let (humans, robot) = world.activity_intervals();
+    let humans: Vec<serde_json::Value> = humans
+        .into_iter()
+        .map(|(id, intervals)| {
+            json!({ "id": id, "track_id": human_track_id(id), "intervals": intervals })
+        })
+        .collect();
+    let label_counts: serde_json::Map<String, serde_json::Value> = interactions
+        .into_iter()
+        .map(|(i, n)| (i, json!(n)))
+        .collect();
+    let summary = json!({
+        "scenario": scenario.name,
+        "file": source,
+        "seed": args.seed,
+        "seconds": world.time_s(),
+        "fps": args.fps,
+        "frames": frames,
+        "labels": labels,
+        "label_counts": label_counts,
+        "record": args.record.display().to_string(),
+        "objects": objects,
+        "humans": humans,
+        "robot": { "intervals": robot },
+    });
+    if to_stdout {
+        eprintln!("{summary}");
+    } else {
+        println!("{summary}");
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Reads and checks the scenario; returns it and the name of where it came from.
+fn load(path: Option<&Path>) -> Result<(Scenario, String), BadScenario> {
+    let (text, source) = match path {
+        Some(p) => (read(p)?, p.display().to_string()),
+        None => {
+            let default = Path::new(DEFAULT_SCENARIO_PATH);
+            if default.is_file() {
+                (read(default)?, DEFAULT_SCENARIO_PATH.to_owned())
+            } else {
+                let builtin = hoi_sim::scenario::BUILTIN_SCENARIOS[0].1.to_owned();
+                (builtin, "built-in approach-grab".to_owned())
+            }
+        }
+    };
+    let scenario = Scenario::from_yaml(&text).map_err(|e| bad(&source, &text, &e))?;
+    if let Some(field) = first_non_finite(&scenario) {
+        return Err(BadScenario {
+            header: format!("{source}: invalid scenario: `{field}` is not a finite number"),
+            report: None,
+        });
+    }
+    Ok((scenario, source))
+}
+
+fn read(path: &Path) -> Result<String, BadScenario> {
+    std::fs::read_to_string(path).map_err(|e| BadScenario {
+        header: format!("{}: cannot read the scenario: {e}", path.display()),
+        report: None,
+    })
+}
+
+/// The message for a scenario error: `file:line:column:` first when serde_yaml knows where.
+fn bad(source: &str, text: &str, error: &ScenarioError) -> BadScenario {
+    let ScenarioError::Parse(e) = error else {
+        return BadScenario {
+            header: format!("{source}: {error}"),
+            report: None,
+        };
+    };
+    let Some(location) = e.location() else {
+        return BadScenario {
+            header: format!("{source}: {error}"),
+            report: None,
+        };
+    };
+    // serde_yaml ends its message with the position it already gave us.
+    let message = e.to_string();
+    let suffix = format!(" at line {} column {}", location.line(), location.column());
+    let message = message.strip_suffix(&suffix).unwrap_or(&message).to_owned();
+    let header = format!(
+        "{source}:{}:{}: invalid scenario: {message}",
+        location.line(),
+        location.column()
+    );
+    let offset = location.index().min(text.len());
+    let diagnostic = miette::MietteDiagnostic::new(format!("invalid scenario: {message}"))
+        .with_label(miette::LabeledSpan::at_offset(offset, "here"));
+    let report = miette::Report::new(diagnostic)
+        .with_source_code(miette::NamedSource::new(source, text.to_owned()));
+    BadScenario {
+        header,
+        report: Some(report),
+    }
+}
+
+/// The first number of the scenario that is NaN or infinite (YAML's `.nan`, `.inf`), by its
+/// path, e.g. `humans[0].script[1].wait.seconds`.
+fn first_non_finite(scenario: &Scenario) -> Option<String> {
+    fn walk(value: &serde_yaml::Value, path: &str) -> Option<String> {
+        match value {
+            serde_yaml::Value::Number(n) => n
+                .as_f64()
+                .filter(|x| !x.is_finite())
+                .map(|_| path.to_owned()),
+            serde_yaml::Value::Sequence(items) => items
+                .iter()
+                .enumerate()
+                .find_map(|(i, v)| walk(v, &format!("{path}[{i}]"))),
+            serde_yaml::Value::Mapping(map) => map.iter().find_map(|(k, v)| {
+                let key = k.as_str().map_or_else(|| format!("{k:?}"), str::to_owned);
+                let child = if path.is_empty() {
+                    key
+                } else {
+                    format!("{path}.{key}")
+                };
+                walk(v, &child)
+            }),
+            serde_yaml::Value::Tagged(t) => walk(&t.value, path),
+            _ => None,
+        }
+    }
+    // A scenario that cannot be turned back into YAML has nothing left to check.
+    let value = serde_yaml::to_value(scenario).ok()?;
+    walk(&value, "")
+}
