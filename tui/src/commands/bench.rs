@@ -25,6 +25,8 @@ pub enum Bench {
     /// Hot-reload latency, save to swap, over repeated edits:
     /// `{"edits","median_ms","max_ms","min_ms","debounce_ms","tick_ms"}`.
     Reload(super::bench_reload::ReloadArgs),
+    /// Speed of the simulated world: `{"arm_rtf","scene_rtf","scene_rtf_idle_arm","pour_s",…}`.
+    Sim(super::bench_sim::SimArgs),
 }
 
 /// Arguments of `hoi-bt bench tree`.
@@ -42,6 +44,7 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
     match args.what {
         Bench::Tree(a) => bench_tree(a, app),
         Bench::Reload(a) => super::bench_reload::run(a, app),
+        Bench::Sim(a) => super::bench_sim::run(a),
     }
 }
 
