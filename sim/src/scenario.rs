@@ -126,7 +126,10 @@ pub const BUILTIN_SCENARIOS: [(&str, &str); 4] = [
         include_str!("../../scenarios/approach-then-leave.yaml"),
     ),
     ("pass-by", include_str!("../../scenarios/pass-by.yaml")),
-    ("two-humans", include_str!("../../scenarios/two-humans.yaml")),
+    (
+        "two-humans",
+        include_str!("../../scenarios/two-humans.yaml"),
+    ),
 ];
 
 /// The default scenario's path, relative to the workspace root (DESIGN.md §6: the default
