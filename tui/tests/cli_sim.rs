@@ -278,3 +278,58 @@ fn bench_sim_prints_one_json_line() {
     assert!(line["pour_s"].is_null());
     assert_eq!(line["scene_liquid_asleep"], true);
 }
+
+#[test]
+fn every_shipped_scenario_loads_and_records_its_first_frame() {
+    let dir = scratch("shipped");
+    let mut names = Vec::new();
+    for entry in std::fs::read_dir(workspace_root().join("scenarios")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "yaml") {
+            continue;
+        }
+        let (summary, text) = sim(&dir, &path, "0", "3");
+        let stem = path.file_stem().unwrap().to_str().unwrap().to_owned();
+        assert_eq!(summary["scenario"], stem.as_str(), "the name is the file's");
+        assert_eq!(text.lines().count(), 1);
+        names.push(stem);
+    }
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "approach-grab",
+            "approach-then-leave",
+            "pass-by",
+            "two-humans"
+        ]
+    );
+}
+
+#[test]
+fn record_dash_writes_the_frames_to_stdout_and_the_summary_to_stderr() {
+    let dir = scratch("stdout");
+    let scenario = write_scenario(&dir, QUICK_GRAB);
+    let output = hoi_bt(&[
+        "sim",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--seconds",
+        "0.5",
+        "--fps",
+        "4",
+        "--record",
+        "-",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8(output.stdout.clone()).unwrap();
+    let frames: Vec<serde_json::Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    // 4 fps: t = 0, 0.25, 0.5.
+    assert_eq!(frames.len(), 3);
+    let summary: serde_json::Value =
+        serde_json::from_str(stderr(&output).lines().last().unwrap()).unwrap();
+    assert_eq!(summary["frames"], 3);
+}
