@@ -231,7 +231,47 @@ fn a_malformed_scenario_exits_2_with_its_position() {
     );
     assert_eq!(output.status.code(), Some(2));
     assert!(
-        stderr(&output).contains("unknown object `cup`"),
+        stderr(&output).lines().next().unwrap().ends_with(
+            "scenario.yaml:8:26: invalid scenario: human 1 refers to unknown object `cup`"
+        ),
+        "{}",
+        stderr(&output)
+    );
+    // The same object placed twice: the second placement.
+    let output = run(
+        "name: cup\nduration_s: 5\nobjects:\n  - { name: cup, kind: cup, at: [0.5, 0.0] }\n  - name: \"cup\"\n    kind: cup\n    at: [0.6, 0.0]\n",
+    );
+    assert_eq!(output.status.code(), Some(2));
+    assert!(
+        stderr(&output)
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with("scenario.yaml:5:11: invalid scenario: object `cup` is placed twice"),
+        "{}",
+        stderr(&output)
+    );
+    // A human id used twice, and a duration that is not positive.
+    let output = run(
+        "name: x\nduration_s: 5\nobjects: []\nhumans:\n  - { id: 1, start: [1, 1], script: [] }\n  - { id: 1, start: [2, 1], script: [] }\n",
+    );
+    assert!(
+        stderr(&output)
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with("scenario.yaml:6:11: invalid scenario: human id 1 is used twice"),
+        "{}",
+        stderr(&output)
+    );
+    let output = run("name: x\nduration_s: -1\nobjects: []\n");
+    assert_eq!(output.status.code(), Some(2));
+    assert!(
+        stderr(&output)
+            .lines()
+            .next()
+            .unwrap()
+            .ends_with("scenario.yaml:2:13: invalid scenario: duration_s must be positive"),
         "{}",
         stderr(&output)
     );

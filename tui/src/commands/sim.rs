@@ -211,28 +211,30 @@ fn read(path: &Path) -> Result<String, BadScenario> {
 
 /// The message for a scenario error: `file:line:column:` first when serde_yaml knows where.
 fn bad(source: &str, text: &str, error: &ScenarioError) -> BadScenario {
-    let ScenarioError::Parse(e) = error else {
+    let (message, offset) = match error {
+        ScenarioError::Parse(e) => match e.location() {
+            Some(location) => {
+                // serde_yaml ends its message with the position it already gave us.
+                let message = e.to_string();
+                let suffix = format!(" at line {} column {}", location.line(), location.column());
+                let message = message.strip_suffix(&suffix).unwrap_or(&message).to_owned();
+                (message, location.index())
+            }
+            None => (e.to_string(), usize::MAX),
+        },
+        ScenarioError::Invalid(message) => (
+            message.clone(),
+            locate_invalid(text, message).unwrap_or(usize::MAX),
+        ),
+    };
+    if offset > text.len() {
         return BadScenario {
-            header: format!("{source}: {error}"),
+            header: format!("{source}: invalid scenario: {message}"),
             report: None,
         };
-    };
-    let Some(location) = e.location() else {
-        return BadScenario {
-            header: format!("{source}: {error}"),
-            report: None,
-        };
-    };
-    // serde_yaml ends its message with the position it already gave us.
-    let message = e.to_string();
-    let suffix = format!(" at line {} column {}", location.line(), location.column());
-    let message = message.strip_suffix(&suffix).unwrap_or(&message).to_owned();
-    let header = format!(
-        "{source}:{}:{}: invalid scenario: {message}",
-        location.line(),
-        location.column()
-    );
-    let offset = location.index().min(text.len());
+    }
+    let (line, column) = line_column(text, offset);
+    let header = format!("{source}:{line}:{column}: invalid scenario: {message}");
     let diagnostic = miette::MietteDiagnostic::new(format!("invalid scenario: {message}"))
         .with_label(miette::LabeledSpan::at_offset(offset, "here"));
     let report = miette::Report::new(diagnostic)
@@ -241,6 +243,74 @@ fn bad(source: &str, text: &str, error: &ScenarioError) -> BadScenario {
         header,
         report: Some(report),
     }
+}
+
+/// 1-based line and column (in characters) of a byte offset.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = text.get(..offset).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, before[line_start..].chars().count() + 1)
+}
+
+/// Where in the text a consistency error of [`Scenario::from_yaml`] is, found from its message
+/// (serde gives no positions once the YAML has parsed): the value that is wrong.
+fn locate_invalid(text: &str, message: &str) -> Option<usize> {
+    let quoted = message.split('`').nth(1);
+    if message.contains("refers to unknown object") {
+        return values_of(text, "object", quoted?).first().copied();
+    }
+    if message.contains("is placed twice") {
+        // The second object of that name (`name:` keys of the objects are indented).
+        return values_of(text, "name", quoted?)
+            .into_iter()
+            .filter(|&o| {
+                let line_start = text[..o].rfind('\n').map_or(0, |i| i + 1);
+                text[line_start..].starts_with([' ', '\t', '-'])
+            })
+            .nth(1);
+    }
+    if let Some(rest) = message.strip_prefix("human id ") {
+        let id = rest.split(' ').next()?;
+        return values_of(text, "id", id).get(1).copied();
+    }
+    if message.starts_with("duration_s") {
+        return values_of_key(text, "duration_s").first().copied();
+    }
+    None
+}
+
+/// Byte offsets of the values of every `key:` in the text.
+fn values_of_key(text: &str, key: &str) -> Vec<usize> {
+    let pattern = format!("{key}:");
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(i) = text[from..].find(&pattern) {
+        let at = from + i;
+        from = at + pattern.len();
+        let before = text[..at].chars().next_back();
+        if before.is_some_and(|c| !(c.is_whitespace() || c == '{' || c == ',' || c == '-')) {
+            continue;
+        }
+        let value = from + (text[from..].len() - text[from..].trim_start_matches(' ').len());
+        out.push(value);
+    }
+    out
+}
+
+/// Byte offsets of the values of `key:` that are `value` (plain or quoted).
+fn values_of(text: &str, key: &str, value: &str) -> Vec<usize> {
+    values_of_key(text, key)
+        .into_iter()
+        .filter(|&o| {
+            let v = text[o..].trim_start_matches(['"', '\'']);
+            v.strip_prefix(value).is_some_and(|rest| {
+                rest.chars()
+                    .next()
+                    .is_none_or(|c| c.is_whitespace() || matches!(c, '"' | '\'' | ',' | '}' | ']'))
+            })
+        })
+        .collect()
 }
 
 /// The first number of the scenario that is NaN or infinite (YAML's `.nan`, `.inf`), by its
