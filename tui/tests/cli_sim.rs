@@ -284,6 +284,16 @@ fn a_malformed_scenario_exits_2_with_its_position() {
         "{}",
         stderr(&output)
     );
+    // An object off the floor.
+    let output = run(
+        "name: x\nduration_s: 5\nobjects:\n  - { name: cup, kind: cup, at: [0.5, 0.0] }\n  - { name: b, kind: cup, at: [1e300, 0.0] }\n",
+    );
+    assert_eq!(output.status.code(), Some(2));
+    assert!(
+        stderr(&output).lines().next().unwrap().ends_with("scenario.yaml:5:31: invalid scenario: object `b` may be placed off the floor (|x|, |y| ≤ 5 m)"),
+        "{}",
+        stderr(&output)
+    );
     // A file that does not exist.
     let missing = dir.join("missing.yaml");
     let output = hoi_bt(&[

@@ -199,6 +199,17 @@ fn load(path: Option<&Path>) -> Result<(Scenario, String), BadScenario> {
             report: None,
         });
     }
+    if let Some((message, key, nth)) = off_the_floor(&scenario) {
+        let offset = values_of_key(&text, key).get(nth).copied();
+        let at = offset.map_or(String::new(), |o| {
+            let (line, column) = line_column(&text, o);
+            format!(":{line}:{column}")
+        });
+        return Err(BadScenario {
+            header: format!("{source}{at}: invalid scenario: {message}"),
+            report: None,
+        });
+    }
     Ok((scenario, source))
 }
 
@@ -243,6 +254,54 @@ fn bad(source: &str, text: &str, error: &ScenarioError) -> BadScenario {
         header,
         report: Some(report),
     }
+}
+
+/// Half extent of the simulated floor (m): objects and humans start on it.
+const FLOOR_HALF_EXTENT_M: f64 = 5.0;
+
+/// An object placement or human start off the floor, or a negative jitter: the message, the key
+/// it is written under and which occurrence of that key.
+fn off_the_floor(scenario: &Scenario) -> Option<(String, &'static str, usize)> {
+    let on_floor = |p: [f64; 2]| p.iter().all(|v| v.abs() <= FLOOR_HALF_EXTENT_M);
+    for (i, o) in scenario.objects.iter().enumerate() {
+        let reach = [
+            o.at[0].abs() + o.jitter[0].abs(),
+            o.at[1].abs() + o.jitter[1].abs(),
+        ];
+        if !on_floor(reach) {
+            return Some((
+                format!(
+                    "object `{}` may be placed off the floor (|x|, |y| ≤ {FLOOR_HALF_EXTENT_M} m)",
+                    o.name
+                ),
+                "at",
+                i,
+            ));
+        }
+        if o.jitter.iter().any(|j| *j < 0.0) {
+            return Some((
+                format!("object `{}` has a negative jitter", o.name),
+                "jitter",
+                scenario.objects[..i]
+                    .iter()
+                    .filter(|p| p.jitter != [0.0, 0.0])
+                    .count(),
+            ));
+        }
+    }
+    for (i, h) in scenario.humans.iter().enumerate() {
+        if !on_floor(h.start) {
+            return Some((
+                format!(
+                    "human {} starts off the floor (|x|, |y| ≤ {FLOOR_HALF_EXTENT_M} m)",
+                    h.id
+                ),
+                "start",
+                i,
+            ));
+        }
+    }
+    None
 }
 
 /// 1-based line and column (in characters) of a byte offset.
