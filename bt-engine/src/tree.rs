@@ -340,7 +340,12 @@ pub(crate) fn execute(slots: &mut [Slot], env: &mut Env) -> NodeResult {
     Ok(status)
 }
 
-fn dispatch(me: &mut Slot, rest: &mut [Slot], env: &mut Env) -> NodeResult {
+/// A node's behavior and the context it runs in: its own fields, its descendants, the tree.
+fn split_node<'a>(
+    me: &'a mut Slot,
+    rest: &'a mut [Slot],
+    env: &'a mut Env,
+) -> (&'a mut Behavior, Ctx<'a>) {
     let Slot {
         behavior,
         status,
@@ -350,16 +355,21 @@ fn dispatch(me: &mut Slot, rest: &mut [Slot], env: &mut Env) -> NodeResult {
         ports,
         ..
     } = me;
-    let uid = *uid;
-    let mut ctx = Ctx {
+    let ctx = Ctx {
         env,
-        uid,
+        uid: *uid,
         status,
         ports,
         scope: *scope,
         children: rest,
         offsets: children,
     };
+    (behavior, ctx)
+}
+
+fn dispatch(me: &mut Slot, rest: &mut [Slot], env: &mut Env) -> NodeResult {
+    let uid = me.uid;
+    let (behavior, mut ctx) = split_node(me, rest, env);
     let outcome = catch_unwind(AssertUnwindSafe(|| tick_behavior(behavior, &mut ctx)));
     match outcome {
         Ok(Ok(s)) => Ok(s),
@@ -538,25 +548,8 @@ fn halt_node(slots: &mut [Slot], env: &mut Env, always: bool) {
         return;
     };
     if always || me.status == Status::Running {
-        let Slot {
-            behavior,
-            status,
-            uid,
-            scope,
-            children,
-            ports,
-            ..
-        } = me;
-        let uid = *uid;
-        let mut ctx = Ctx {
-            env,
-            uid,
-            status,
-            ports,
-            scope: *scope,
-            children: rest,
-            offsets: children,
-        };
+        let uid = me.uid;
+        let (behavior, mut ctx) = split_node(me, rest, env);
         let running = *ctx.status == Status::Running;
         let r = catch_unwind(AssertUnwindSafe(|| match behavior {
             Behavior::Control(b) => b.halt(&mut ctx),

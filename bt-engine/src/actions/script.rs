@@ -1,6 +1,6 @@
 //! `Script`.
 
-use crate::node::{NodeError, NodeResult, SyncAction};
+use crate::node::{NodeResult, SyncAction};
 use crate::script::CachedScript;
 use crate::status::Status;
 use crate::tree::Ctx;
@@ -14,13 +14,7 @@ pub struct Script {
 
 impl SyncAction for Script {
     fn tick(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
-        let code: String = ctx.input("code")?;
-        let script = self
-            .cache
-            .get(&code)
-            .map_err(|e| NodeError::new(format!("script \"{code}\": {e}")))?
-            .clone();
-        ctx.eval_script(&script)?;
+        self.cache.run(ctx, "code")?;
         Ok(Status::Success)
     }
 }

@@ -1,7 +1,7 @@
 //! `ScriptCondition`.
 
-use crate::node::{Condition, NodeError, NodeResult};
-use crate::script::{CachedScript, try_truthy};
+use crate::node::{Condition, NodeResult};
+use crate::script::CachedScript;
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -13,18 +13,7 @@ pub struct ScriptCondition {
 
 impl Condition for ScriptCondition {
     fn tick(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
-        let code: String = ctx.input("code")?;
-        let script = self
-            .cache
-            .get(&code)
-            .map_err(|e| NodeError::new(format!("script \"{code}\": {e}")))?
-            .clone();
-        let value = ctx
-            .eval_script(&script)?
-            .ok_or_else(|| NodeError::new(format!("script \"{code}\": the script has no value")))?;
-        let holds =
-            try_truthy(&value).map_err(|e| NodeError::new(format!("script \"{code}\": {e}")))?;
-        Ok(if holds {
+        Ok(if self.cache.holds(ctx, "code")? {
             Status::Success
         } else {
             Status::Failure

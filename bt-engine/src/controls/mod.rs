@@ -1,5 +1,6 @@
 //! Control nodes: decide which children to tick (BehaviorTree.CPP's `controls/`).
 
+mod chain;
 mod fallback;
 mod if_then_else;
 mod parallel;

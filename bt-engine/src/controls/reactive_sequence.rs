@@ -1,6 +1,7 @@
 //! `ReactiveSequence`.
 
-use crate::node::{Control, NodeError, NodeResult};
+use super::chain::ReactiveChain;
+use crate::node::{Control, NodeResult};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -9,58 +10,24 @@ use crate::tree::Ctx;
 /// halted after it — the new child is ticked first ("new first", as BehaviorTree.CPP).
 #[derive(Debug, Default)]
 pub struct ReactiveSequence {
-    running_child: Option<usize>,
+    chain: ReactiveChain,
 }
 
 impl Control for ReactiveSequence {
     fn tick(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
-        let n = ctx.child_count();
-        let mut all_skipped = true;
-        if ctx.status() == Status::Idle {
-            self.running_child = None;
-        }
-        ctx.set_running();
-        for i in 0..n {
-            let s = ctx.tick_child(i)?;
-            all_skipped &= s == Status::Skipped;
-            match s {
-                Status::Running => {
-                    for j in (0..n).filter(|j| *j != i) {
-                        ctx.halt_child(j);
-                    }
-                    self.running_child.get_or_insert(i);
-                    return Ok(Status::Running);
-                }
-                Status::Failure => {
-                    ctx.reset_children();
-                    return Ok(Status::Failure);
-                }
-                Status::Success => {}
-                // Reset it so it is evaluated again next time.
-                Status::Skipped => ctx.halt_child(i),
-                Status::Idle => return Err(NodeError::new("a child returned IDLE")),
-            }
-        }
-        ctx.reset_children();
-        Ok(if all_skipped {
-            Status::Skipped
-        } else {
-            Status::Success
-        })
+        self.chain.tick(ctx, Status::Failure)
     }
 
     fn halt(&mut self, ctx: &mut Ctx<'_>) {
-        self.running_child = None;
-        ctx.reset_children();
+        self.chain.halt(ctx);
     }
 
     fn resume(&mut self, running_child: usize) {
-        self.running_child = Some(running_child);
+        self.chain.resume(running_child);
     }
 }
 
-/// Load-time check: at most one `AsyncSequence` child (BehaviorTree.CPP checks this when
-/// it parses the XML).
+/// BT.CPP rejects this while parsing: "A ReactiveSequence cannot have more than one async child".
 pub(crate) fn check_reactive_sequence(
     def: &crate::def::NodeDef,
 ) -> Vec<crate::diagnostic::Diagnostic> {

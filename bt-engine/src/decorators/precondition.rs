@@ -1,7 +1,7 @@
 //! `Precondition`.
 
-use crate::node::{Decorator, NodeError, NodeResult};
-use crate::script::{CachedScript, try_truthy};
+use crate::node::{Decorator, NodeResult};
+use crate::script::CachedScript;
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -20,22 +20,9 @@ pub struct Precondition {
 
 impl Decorator for Precondition {
     fn tick(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
-        let code: String = ctx.input("if")?;
         let otherwise: Status = ctx.input("else")?;
-        if !self.child_running {
-            let script = self
-                .cache
-                .get(&code)
-                .map_err(|e| NodeError::new(format!("script \"{code}\": {e}")))?
-                .clone();
-            let value = ctx.eval_script(&script)?.ok_or_else(|| {
-                NodeError::new(format!("script \"{code}\": the script has no value"))
-            })?;
-            let holds = try_truthy(&value)
-                .map_err(|e| NodeError::new(format!("script \"{code}\": {e}")))?;
-            if !holds {
-                return Ok(otherwise);
-            }
+        if !self.child_running && !self.cache.holds(ctx, "if")? {
+            return Ok(otherwise);
         }
         self.child_running = true;
         let status = ctx.tick_child(0)?;

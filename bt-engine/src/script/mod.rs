@@ -276,6 +276,38 @@ pub struct CachedScript {
 }
 
 impl CachedScript {
+    /// Reads the script in `port` of the node being ticked and evaluates it; `None` when its
+    /// value is empty. Syntax errors and runtime errors are node errors naming the code.
+    pub fn run(
+        &mut self,
+        ctx: &mut crate::tree::Ctx<'_>,
+        port: &str,
+    ) -> Result<Option<Value>, crate::node::NodeError> {
+        let code: String = ctx.input(port)?;
+        let script = self
+            .get(&code)
+            .map_err(|e| crate::node::NodeError::new(format!("script \"{code}\": {e}")))?
+            .clone();
+        ctx.eval_script(&script)
+    }
+
+    /// [`CachedScript::run`] for scripts that must yield a boolean (BT.CPP's `cast<bool>`).
+    pub fn holds(
+        &mut self,
+        ctx: &mut crate::tree::Ctx<'_>,
+        port: &str,
+    ) -> Result<bool, crate::node::NodeError> {
+        let value = self.run(ctx, port)?;
+        let source = self
+            .script
+            .as_ref()
+            .map(|s| s.source().to_string())
+            .unwrap_or_default();
+        let err = |m: String| crate::node::NodeError::new(format!("script \"{source}\": {m}"));
+        let value = value.ok_or_else(|| err("the script has no value".into()))?;
+        try_truthy(&value).map_err(err)
+    }
+
     /// The parsed script for `source`, parsing it if it differs from the cached one.
     pub fn get(&mut self, source: &str) -> Result<&Script, ScriptError> {
         let stale = self.script.as_ref().is_none_or(|s| s.source() != source);
