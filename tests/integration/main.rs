@@ -1,3 +1,4 @@
 //! Cross-crate integration tests: one binary, themed modules, fixtures under `tests/data/`.
 
+mod btcpp_compat;
 mod conformance;
