@@ -1,5 +1,7 @@
 //! Every diagnostic class that exists today, each asserting file, line and column of its
 //! first line (`file:line:column: message`) and, where a name is close, the "did you mean".
+//! Later classes: unmeetable Parallel thresholds, child counts of IfThenElse/SwitchN and bad
+//! scripts (in `code` and in a pre-condition attribute, pointing inside the value).
 
 #![allow(clippy::unwrap_used)] // test helpers; clippy.toml allows it inside #[test] fns only
 
@@ -216,4 +218,57 @@ fn yaml_includes_xml_and_reports_in_the_included_file() {
         headers,
         vec!["tests/data/diagnostics/included.xml:3:5: unknown node `Sequenc`".to_string()]
     );
+}
+
+#[test]
+fn unmeetable_parallel_threshold_points_at_the_value() {
+    let help = assert_one(
+        "parallel_threshold.xml",
+        "3:30",
+        "`Parallel` with 2 children can never succeed: success_count=3 needs 3",
+    );
+    assert_eq!(
+        help.as_deref(),
+        Some("use a success_count between -3 and 2")
+    );
+    assert_eq!(underlined("parallel_threshold.xml"), "3");
+}
+
+#[test]
+fn wrong_child_count_of_if_then_else() {
+    assert_one(
+        "if_then_else_children.xml",
+        "4:7",
+        "`IfThenElse` takes 2 to 3 children, found 1",
+    );
+    assert_eq!(underlined("if_then_else_children.xml"), "<IfThenElse");
+}
+
+#[test]
+fn wrong_child_count_of_switch_n() {
+    assert_one(
+        "switch_children.xml",
+        "3:5",
+        "`Switch2` takes exactly 3 children, found 2",
+    );
+}
+
+#[test]
+fn bad_script_in_code_points_at_the_offending_character() {
+    assert_one(
+        "bad_script.xml",
+        "4:29",
+        "bad script in `code`: Expected operand at position 8 (got '*')",
+    );
+    assert_eq!(underlined("bad_script.xml"), "*");
+}
+
+#[test]
+fn bad_script_in_a_skip_if_attribute_points_inside_the_value() {
+    assert_one(
+        "bad_skip_if.xml",
+        "4:36",
+        "bad script in `_skipIf`: Expected operand at position 5 (got ')')",
+    );
+    assert_eq!(underlined("bad_skip_if.xml"), ")");
 }

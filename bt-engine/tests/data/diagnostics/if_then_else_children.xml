@@ -1,0 +1,9 @@
+<root BTCPP_format="4">
+  <BehaviorTree ID="Main">
+    <Sequence>
+      <IfThenElse>
+        <AlwaysSuccess/>
+      </IfThenElse>
+    </Sequence>
+  </BehaviorTree>
+</root>
