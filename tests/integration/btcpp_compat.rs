@@ -10,9 +10,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Duration;
 
-use bt_engine::{
-    Clock, Diagnostics, Registry, ScopeId, SimClock, Status, TickMode, Tree, Value, format,
-};
+use bt_engine::{Diagnostics, Registry, ScopeId, SimClock, Status, TickMode, Tree, Value, format};
 
 fn fixture(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -83,7 +81,7 @@ fn scripts_with_escaped_operators_and_condition_attributes() {
     assert_eq!(status, Status::Success);
     assert_eq!(root(&tree, "msg"), s("hello world"));
     assert_eq!(root(&tree, "A"), Some(Value::Int(3)));
-    assert_eq!(root(&tree, "B"), Some(Value::Double(3.14)));
+    assert_eq!(root(&tree, "B"), Some(Value::Double(3.5)));
     assert_eq!(root(&tree, "both"), yes());
     assert_eq!(root(&tree, "less"), yes());
     assert_eq!(root(&tree, "ge"), yes());
@@ -112,6 +110,8 @@ fn subtree_remapping_autoremap_and_root_blackboard() {
     assert_eq!(root(&tree, "counter"), Some(Value::Int(1011)));
     assert_eq!(root(&tree, "auto_written"), s("yes"));
     assert_eq!(root(&tree, "from_deep"), s("root"));
+    // A port remapped to {@cycles} reads the root entry from two SubTree levels down.
+    assert_eq!(root(&tree, "reps"), Some(Value::Int(2)));
 }
 
 #[test]
@@ -129,6 +129,8 @@ fn tree_nodes_model_metadata_and_descriptions() {
     assert_eq!(status, Status::Success);
     assert_eq!(root(&tree, "out"), s("done"));
     assert_eq!(root(&tree, "after"), s("done"));
+    // A SubTree port left unremapped takes its model's default.
+    assert_eq!(root(&tree, "where"), s("home"));
 }
 
 #[test]

@@ -4,7 +4,7 @@
        _skipIf/_successIf/_failureIf/_while/_onSuccess/_onFailure/_post attributes. -->
   <BehaviorTree ID="MainTree">
     <Sequence>
-      <Script code=" msg:='hello world'; A:=3; B:=3.14; C:=true "/>
+      <Script code=" msg:='hello world'; A:=3; B:=3.5; C:=true "/>
       <Script code=" both := (A==3) &amp;&amp; C ; less := A &lt; B ; ge := B &gt;= 3 "/>
       <Script code=" tern := (A &gt; 2) ? 'big' : 'small' "/>
       <AlwaysSuccess _skipIf="A != 3" _onSuccess="ran_a := true"/>

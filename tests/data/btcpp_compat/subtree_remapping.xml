@@ -4,7 +4,7 @@
        and {@key} (the root blackboard) from inside a nested SubTree. -->
   <BehaviorTree ID="MainTree">
     <Sequence>
-      <Script code=" move_goal := 'kitchen'; counter := 0 "/>
+      <Script code=" move_goal := 'kitchen'; counter := 0; cycles := 2; reps := 0 "/>
       <SubTree ID="MoveRobot" target="{move_goal}" result="{move_result}" mode="fast"/>
       <SubTree ID="Shared" counter="{=}"/>
       <SubTree ID="Auto" _autoremap="true"/>
@@ -38,6 +38,11 @@
   </BehaviorTree>
 
   <BehaviorTree ID="Deep">
-    <Script code=" @from_deep := 'root'; @counter += 1000 "/>
+    <Sequence>
+      <Script code=" @from_deep := 'root'; @counter += 1000 "/>
+      <Repeat num_cycles="{@cycles}">
+        <Script code="@reps += 1"/>
+      </Repeat>
+    </Sequence>
   </BehaviorTree>
 </root>
