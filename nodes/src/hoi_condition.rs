@@ -301,7 +301,7 @@ impl Condition for HoiCondition {
         let pose = best
             .as_ref()
             .and_then(|p| state.pose_of(&p.instance()))
-            .map(|o| PoseValue(o.pose));
+            .map(|o| PoseValue::from(o.pose));
         Self::write(ctx, "confidence", Value::Double(c))?;
         if let Some(p) = &best {
             Self::write(ctx, "instance", Value::str(p.instance().to_string()))?;

@@ -1,22 +1,35 @@
 //! # hoi-nodes — behavior-tree nodes for human-aware robots
 //!
-//! The nodes that bind `hoi-perception` and `hoi-robot` to `bt-engine`. Today:
+//! The nodes that bind `hoi-perception` and `hoi-robot` to `bt-engine`:
 //! [`HoiCondition`](hoi_condition::HoiCondition), which reads perception through the
-//! [`PerceptionState`] resource, and the [`Pose`](pose::PoseValue) port type. Each node
+//! [`PerceptionState`] resource; the skill nodes [`DmpSkill`], [`ImpedanceMove`] and
+//! [`Gripper`](gripper::Gripper), which command the robot through the [`RobotResource`]
+//! (a shared handle the run loop also steps); [`write_object_poses`], which publishes
+//! `{<class>#<n>_pose}` entries; and the one [`Pose`](pose::PoseValue) port type. Each node
 //! reaches the robot and the perception source through the engine's typed resources,
 //! never through globals. Register them with [`plugin`], a `NodePlugin` like any user's.
 
+pub mod gripper;
 pub mod hoi_condition;
+pub mod motion;
+pub mod object_poses;
 pub mod perception_state;
 pub mod pose;
+pub mod robot_resource;
 
 use bt_engine::registry::{Registry, RegistryError};
 
+pub use motion::{DmpSkill, ImpedanceMove};
+pub use object_poses::write_object_poses;
 pub use perception_state::PerceptionState;
 pub use pose::PoseValue;
+pub use robot_resource::{RobotResource, SharedRobot, SkillLibrary, SkillLoadError, load_skill};
 
 /// Registers this crate's nodes in `registry`.
 pub fn plugin(registry: &mut Registry) -> Result<(), RegistryError> {
     registry.register(hoi_condition::manifest())?;
+    registry.register(motion::dmp_skill_manifest())?;
+    registry.register(motion::impedance_move_manifest())?;
+    registry.register(gripper::manifest())?;
     Ok(())
 }

@@ -1,5 +1,7 @@
-//! `Pose`: the port type of poses, written `x;y;z;qw;qx;qy;qz` (BT.CPP's vector convention;
-//! commas are accepted too, and `x;y;z` means the world's orientation).
+//! `Pose`: the one port type of poses for every node (`{cup_pose}` means the same to
+//! `HoiCondition`, `DmpSkill` and `ImpedanceMove`), built on [`hoi_robot::Pose`] and written
+//! `x;y;z;qw;qx;qy;qz` (BT.CPP's vector convention; commas are accepted too, and `x;y;z`
+//! means the world's orientation).
 
 use std::any::Any;
 use std::sync::Arc;
@@ -8,10 +10,23 @@ use bt_engine::port::parse_double;
 use bt_engine::value::CustomValue;
 use bt_engine::{PortValue, Value};
 use hoi_perception::ObjectPose;
+use hoi_robot::Pose;
 
 /// A pose on the blackboard: metres and a unit quaternion, in the world frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PoseValue(pub ObjectPose);
+pub struct PoseValue(pub Pose);
+
+impl From<ObjectPose> for PoseValue {
+    fn from(p: ObjectPose) -> Self {
+        PoseValue(Pose::new(p.position, p.orientation))
+    }
+}
+
+impl From<Pose> for PoseValue {
+    fn from(p: Pose) -> Self {
+        PoseValue(p)
+    }
+}
 
 impl CustomValue for PoseValue {
     fn type_name(&self) -> &str {
@@ -58,7 +73,7 @@ impl PortValue for PoseValue {
             }
         };
         ObjectPose::from_array(a)
-            .map(PoseValue)
+            .map(PoseValue::from)
             .ok_or_else(|| format!("pose `{s}`: not finite, or a zero quaternion"))
     }
 

@@ -185,8 +185,8 @@ fn outputs_the_most_confident_instance_with_its_confidence_and_pose() {
     assert_eq!(rig.bb("p"), Some(Value::Double(0.9)));
     let pose = rig.bb("cup_pose").unwrap();
     assert_eq!(
-        pose.downcast_ref::<PoseValue>().unwrap().0,
-        ObjectPose::at(0.5, 0.1, 0.8)
+        *pose.downcast_ref::<PoseValue>().unwrap(),
+        PoseValue::from(ObjectPose::at(0.5, 0.1, 0.8))
     );
 }
 

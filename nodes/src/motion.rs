@@ -1,0 +1,525 @@
+//! `DmpSkill` and `ImpedanceMove`: arm motions streamed as impedance setpoints (DESIGN.md §4).
+//!
+//! Both compute a trajectory when they start — from the TCP's current pose to `goal ⊗ offset`
+//! (the offset is expressed in the goal's frame, e.g. a grasp pose relative to the bottle) — and
+//! at every tick stream its sample at the time since the start as a *direct* setpoint with its
+//! velocity fed forward, through the command handle they own. SUCCESS once the planned duration
+//! has passed and the TCP is within `tolerance` (m) and `angle_tolerance` (rad) of the goal;
+//! FAILURE on an unreachable goal, a refused command (safety), a command lost to a safety stop,
+//! or `timeout`. After SUCCESS the arm keeps holding the goal until another command replaces it.
+//!
+//! A direct setpoint more than 2 cm from the controller's desired pose is refused by the robot
+//! (a jump); when the first setpoint is refused for that reason (the previous command's desired
+//! pose lies ahead of the TCP), the node starts with a filtered target at the current pose and
+//! sends filtered targets until direct ones are accepted again.
+//!
+//! Halting (the engine's contract: the arm is commanded before `on_halted` returns) is a
+//! planned deceleration: the node replaces its own setpoint by a filtered rest target at
+//! `p + v·T/2` with zero desired velocity (`T` = 0.3 s, the stop of a constant deceleration
+//! from the current TCP velocity `v`); the controller's target filter and damping bring the arm
+//! to rest there. If another node's command has already replaced this one (BT.CPP starts the
+//! new child before halting the old), the halt changes nothing. If the rest target is refused,
+//! the node stops its command, and the robot holds the current pose.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use bt_engine::event::LogLevel;
+use bt_engine::{Ctx, NodeError, NodeManifest, NodeResult, PortSpec, StatefulAction, Status};
+use hoi_robot::dmp::{CartesianDmp, CartesianRollout};
+use hoi_robot::{
+    CartesianStiffness, CommandHandle, CommandOwner, CommandRefused, CommandStatus,
+    ImpedanceTarget, Pose, Reachability,
+};
+use nalgebra::{UnitQuaternion, Vector3, Vector6};
+
+use crate::pose::PoseValue;
+use crate::robot_resource::{RobotResource, SharedRobot, SkillLibrary, load_skill};
+
+/// Time over which a halted motion decelerates to rest (s).
+pub const HALT_DECELERATION_S: f64 = 0.3;
+
+/// A trajectory sampled at the time since its start.
+enum Trajectory {
+    Dmp(Box<CartesianRollout>),
+    MinJerk {
+        start: Pose,
+        goal: Pose,
+        duration: f64,
+    },
+}
+
+impl Trajectory {
+    /// Pose and twist `[v; ω]` at `t` s since the start (t is non-decreasing between calls).
+    fn sample(&mut self, t: f64) -> Result<(Pose, Vector6<f64>), NodeError> {
+        match self {
+            Trajectory::Dmp(rollout) => {
+                let s = if t > rollout.time() {
+                    rollout
+                        .advance_to(t)
+                        .map_err(|e| NodeError::new(e.to_string()))?
+                } else {
+                    rollout.sample()
+                };
+                let mut twist = Vector6::zeros();
+                twist.fixed_rows_mut::<3>(0).copy_from(&s.velocity);
+                twist.fixed_rows_mut::<3>(3).copy_from(&s.angular_velocity);
+                Ok((Pose::new(s.position, s.orientation), twist))
+            }
+            Trajectory::MinJerk {
+                start,
+                goal,
+                duration,
+            } => Ok(min_jerk(start, goal, *duration, t)),
+        }
+    }
+}
+
+/// The min-jerk straight-line pose (position lerp, orientation slerp) and twist at `t`.
+pub fn min_jerk(start: &Pose, goal: &Pose, duration: f64, t: f64) -> (Pose, Vector6<f64>) {
+    let tau = (t / duration).clamp(0.0, 1.0);
+    let s = 10.0 * tau.powi(3) - 15.0 * tau.powi(4) + 6.0 * tau.powi(5);
+    let ds = if (0.0..1.0).contains(&tau) {
+        (30.0 * tau.powi(2) - 60.0 * tau.powi(3) + 30.0 * tau.powi(4)) / duration
+    } else {
+        0.0
+    };
+    let dp = goal.position - start.position;
+    let dq = goal.orientation * start.orientation.inverse();
+    let rotvec = dq.scaled_axis();
+    let position = start.position + dp * s;
+    let orientation = UnitQuaternion::from_scaled_axis(rotvec * s) * start.orientation;
+    let mut twist = Vector6::zeros();
+    twist.fixed_rows_mut::<3>(0).copy_from(&(dp * ds));
+    twist.fixed_rows_mut::<3>(3).copy_from(&(rotvec * ds));
+    (Pose::new(position, orientation), twist)
+}
+
+/// A motion in progress.
+struct Run {
+    trajectory: Trajectory,
+    handle: CommandHandle,
+    started: Duration,
+    goal: Pose,
+    duration: f64,
+    timeout: f64,
+    tolerance: f64,
+    angle_tolerance: f64,
+    stiffness: CartesianStiffness,
+}
+
+/// What the motion nodes share: reading the common ports, starting, streaming, halting.
+struct MotionCore {
+    run: Option<Run>,
+}
+
+/// Ports common to both motion nodes.
+struct CommonInputs {
+    goal: Pose,
+    duration: Option<f64>,
+    timeout: Option<f64>,
+    tolerance: f64,
+    angle_tolerance: f64,
+    stiffness: CartesianStiffness,
+}
+
+fn positive(name: &str, v: f64) -> Result<f64, NodeError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(NodeError::new(format!(
+            "port `{name}`: {v} must be finite and > 0"
+        )))
+    }
+}
+
+fn robot(ctx: &Ctx<'_>) -> Result<SharedRobot, NodeError> {
+    ctx.resource::<RobotResource>()
+        .map(RobotResource::handle)
+        .ok_or_else(|| NodeError::new("no RobotResource in the tree's resources"))
+}
+
+fn lock(
+    robot: &SharedRobot,
+) -> Result<std::sync::MutexGuard<'_, dyn hoi_robot::Robot + Send + 'static>, NodeError> {
+    robot
+        .lock()
+        .map_err(|_| NodeError::new("the robot's lock is poisoned (a panic while held)"))
+}
+
+fn owner(ctx: &Ctx<'_>) -> CommandOwner {
+    CommandOwner(u64::from(ctx.uid()))
+}
+
+fn read_common(ctx: &Ctx<'_>) -> Result<CommonInputs, NodeError> {
+    let goal = ctx.input::<PoseValue>("goal")?.0;
+    let offset = ctx
+        .try_input::<PoseValue>("offset")?
+        .map_or_else(Pose::identity, |p| p.0);
+    let goal = Pose::from_isometry(&(goal.to_isometry() * offset.to_isometry()));
+    let duration = match ctx.try_input::<f64>("duration")? {
+        Some(v) => Some(positive("duration", v)?),
+        None => None,
+    };
+    let timeout = match ctx.try_input::<f64>("timeout")? {
+        Some(v) => Some(positive("timeout", v)?),
+        None => None,
+    };
+    let tolerance = positive("tolerance", ctx.input::<f64>("tolerance")?)?;
+    let angle_tolerance = positive("angle_tolerance", ctx.input::<f64>("angle_tolerance")?)?;
+    let translational = ctx.input::<f64>("stiffness")?;
+    let rotational = ctx.input::<f64>("rotational_stiffness")?;
+    if !(translational.is_finite()
+        && translational >= 0.0
+        && rotational.is_finite()
+        && rotational >= 0.0)
+    {
+        return Err(NodeError::new(format!(
+            "stiffness {translational} N/m, {rotational} Nm/rad: expected finite values ≥ 0"
+        )));
+    }
+    Ok(CommonInputs {
+        goal,
+        duration,
+        timeout,
+        tolerance,
+        angle_tolerance,
+        stiffness: CartesianStiffness {
+            translational,
+            rotational,
+        },
+    })
+}
+
+fn target(pose: Pose, twist: Vector6<f64>, stiffness: CartesianStiffness) -> ImpedanceTarget {
+    ImpedanceTarget::pose(pose)
+        .with_velocity(twist)
+        .with_stiffness(stiffness)
+        .direct()
+}
+
+/// A filtered stand-in for a direct setpoint the robot refused as a jump.
+fn filtered(mut t: ImpedanceTarget) -> ImpedanceTarget {
+    t.direct = false;
+    t.velocity = None;
+    t
+}
+
+impl MotionCore {
+    fn new() -> Self {
+        Self { run: None }
+    }
+
+    /// Starts a motion toward `inputs.goal`; `make` builds the trajectory from the current
+    /// TCP pose and the goal, returning it with its duration.
+    fn start(
+        &mut self,
+        ctx: &mut Ctx<'_>,
+        inputs: CommonInputs,
+        make: impl FnOnce(&Pose, &Pose) -> Result<(Trajectory, f64), NodeError>,
+    ) -> NodeResult {
+        self.run = None;
+        let shared = robot(ctx)?;
+        let owner = owner(ctx);
+        let refused = {
+            let mut robot = lock(&shared)?;
+            if let Reachability::Unreachable(reason) = robot.reachability(&inputs.goal) {
+                Some(format!("goal unreachable: {reason}"))
+            } else {
+                let start = robot.state().tcp;
+                let (mut trajectory, duration) = make(&start, &inputs.goal)?;
+                let (pose, _) = trajectory.sample(0.0)?;
+                let first = target(pose, Vector6::zeros(), inputs.stiffness);
+                let issued = match robot.command_arm(owner, first) {
+                    Err(CommandRefused::SetpointJump { .. }) => {
+                        robot.command_arm(owner, filtered(first))
+                    }
+                    other => other,
+                };
+                match issued {
+                    Ok(handle) => {
+                        self.run = Some(Run {
+                            trajectory,
+                            handle,
+                            started: ctx.now(),
+                            goal: inputs.goal,
+                            duration,
+                            timeout: inputs.timeout.unwrap_or(duration + 3.0),
+                            tolerance: inputs.tolerance,
+                            angle_tolerance: inputs.angle_tolerance,
+                            stiffness: inputs.stiffness,
+                        });
+                        None
+                    }
+                    Err(reason) => Some(format!("command refused: {reason}")),
+                }
+            }
+        };
+        match refused {
+            Some(message) => {
+                ctx.log(LogLevel::Warn, &message);
+                Ok(Status::Failure)
+            }
+            None => Ok(Status::Running),
+        }
+    }
+
+    fn running(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
+        let Some(run) = self.run.as_mut() else {
+            return Ok(Status::Failure);
+        };
+        let shared = robot(ctx)?;
+        let t = ctx.now().saturating_sub(run.started).as_secs_f64();
+        let failure = {
+            let mut robot = lock(&shared)?;
+            if robot.command_status(run.handle) != CommandStatus::Active {
+                Some("the arm command was stopped or replaced".to_owned())
+            } else if t > run.timeout {
+                robot.stop(run.handle);
+                Some(format!("timed out after {:.3} s", run.timeout))
+            } else {
+                let state = robot.state();
+                let err = (state.tcp.position - run.goal.position).norm();
+                let angle = state.tcp.angle_to(&run.goal);
+                if t >= run.duration && err <= run.tolerance && angle <= run.angle_tolerance {
+                    let hold = target(run.goal, Vector6::zeros(), run.stiffness);
+                    // Holding the goal exactly; a refused hold keeps the last setpoint.
+                    let _ = robot.update_arm(run.handle, hold);
+                    drop(robot);
+                    self.run = None;
+                    return Ok(Status::Success);
+                }
+                let (pose, twist) = run.trajectory.sample(t)?;
+                let next = target(pose, twist, run.stiffness);
+                let sent = match robot.update_arm(run.handle, next) {
+                    Err(CommandRefused::SetpointJump { .. }) => {
+                        robot.update_arm(run.handle, filtered(next))
+                    }
+                    other => other,
+                };
+                match sent {
+                    Ok(true) => None,
+                    Ok(false) => Some("the arm command was replaced".to_owned()),
+                    Err(reason) => {
+                        robot.stop(run.handle);
+                        Some(format!("setpoint refused: {reason}"))
+                    }
+                }
+            }
+        };
+        match failure {
+            Some(message) => {
+                self.run = None;
+                ctx.log(LogLevel::Warn, &message);
+                Ok(Status::Failure)
+            }
+            None => Ok(Status::Running),
+        }
+    }
+
+    fn halted(&mut self, ctx: &mut Ctx<'_>) {
+        let Some(run) = self.run.take() else {
+            return;
+        };
+        let Ok(shared) = robot(ctx) else {
+            return;
+        };
+        let Ok(mut robot) = lock(&shared) else {
+            return;
+        };
+        let state = robot.state();
+        let v: Vector3<f64> = state.tcp_twist.fixed_rows::<3>(0).into();
+        let w: Vector3<f64> = state.tcp_twist.fixed_rows::<3>(3).into();
+        let half = HALT_DECELERATION_S / 2.0;
+        let rest = Pose::new(
+            state.tcp.position + v * half,
+            UnitQuaternion::from_scaled_axis(w * half) * state.tcp.orientation,
+        );
+        let rest_target = ImpedanceTarget::pose(rest).with_stiffness(run.stiffness);
+        match robot.update_arm(run.handle, rest_target) {
+            Ok(_) => {}
+            Err(_) => {
+                robot.stop(run.handle);
+            }
+        }
+    }
+}
+
+/// `DmpSkill`: runs a named skill (a Cartesian DMP) from the current TCP pose to a goal.
+pub struct DmpSkill {
+    library: SkillLibrary,
+    /// The skill, loaded when the tree is built (a literal `skill`) or at the first start.
+    skill: Option<(String, Arc<CartesianDmp>)>,
+    core: MotionCore,
+}
+
+impl DmpSkill {
+    fn skill(&mut self, ctx: &Ctx<'_>) -> Result<Arc<CartesianDmp>, NodeError> {
+        let name = ctx.input::<String>("skill")?;
+        if let Some((loaded, dmp)) = &self.skill
+            && *loaded == name
+        {
+            return Ok(Arc::clone(dmp));
+        }
+        let dmp = Arc::new(
+            load_skill(&self.library.dir, &name).map_err(|e| NodeError::new(e.to_string()))?,
+        );
+        self.skill = Some((name, Arc::clone(&dmp)));
+        Ok(dmp)
+    }
+}
+
+impl StatefulAction for DmpSkill {
+    fn on_start(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
+        let dmp = self.skill(ctx)?;
+        let inputs = read_common(ctx)?;
+        let duration = inputs.duration.unwrap_or_else(|| dmp.duration());
+        self.core.start(ctx, inputs, |start, goal| {
+            let rollout = dmp
+                .execute(&start.to_isometry(), &goal.to_isometry(), duration)
+                .map_err(|e| NodeError::new(e.to_string()))?;
+            Ok((Trajectory::Dmp(Box::new(rollout)), duration))
+        })
+    }
+
+    fn on_running(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
+        self.core.running(ctx)
+    }
+
+    fn on_halted(&mut self, ctx: &mut Ctx<'_>) {
+        self.core.halted(ctx);
+    }
+}
+
+/// `ImpedanceMove`: a straight Cartesian move with min-jerk timing.
+pub struct ImpedanceMove {
+    core: MotionCore,
+}
+
+impl StatefulAction for ImpedanceMove {
+    fn on_start(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
+        let inputs = read_common(ctx)?;
+        let duration = inputs.duration.unwrap_or(2.0);
+        self.core.start(ctx, inputs, |start, goal| {
+            Ok((
+                Trajectory::MinJerk {
+                    start: *start,
+                    goal: *goal,
+                    duration,
+                },
+                duration,
+            ))
+        })
+    }
+
+    fn on_running(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
+        self.core.running(ctx)
+    }
+
+    fn on_halted(&mut self, ctx: &mut Ctx<'_>) {
+        self.core.halted(ctx);
+    }
+}
+
+fn common_ports(manifest: NodeManifest) -> NodeManifest {
+    manifest
+        .port(
+            PortSpec::input::<PoseValue>("goal")
+                .required()
+                .unit("m")
+                .description(
+                    "goal frame `x;y;z;qw;qx;qy;qz` (position in m, world frame), e.g. {cup_pose}",
+                ),
+        )
+        .port(
+            PortSpec::input::<PoseValue>("offset")
+                .default("0;0;0;1;0;0;0")
+                .unit("m")
+                .description(
+                    "TCP pose in the goal's frame (position in m): the TCP goes to goal ⊗ offset",
+                ),
+        )
+        .port(PortSpec::input::<f64>("timeout").unit("s").description(
+            "FAILURE when not at the goal this many s after the start (default: duration + 3 s)",
+        ))
+        .port(
+            PortSpec::input::<f64>("tolerance")
+                .default("0.01")
+                .unit("m")
+                .description("SUCCESS when the TCP is within this distance in m of the goal"),
+        )
+        .port(
+            PortSpec::input::<f64>("angle_tolerance")
+                .default("0.05")
+                .unit("rad")
+                .description(
+                    "SUCCESS needs the TCP orientation within this angle in rad of the goal's",
+                ),
+        )
+        .port(
+            PortSpec::input::<f64>("stiffness")
+                .default("400")
+                .unit("N/m")
+                .description("translational Cartesian stiffness in N/m during the motion"),
+        )
+        .port(
+            PortSpec::input::<f64>("rotational_stiffness")
+                .default("20")
+                .unit("Nm/rad")
+                .description("rotational Cartesian stiffness in Nm/rad during the motion"),
+        )
+        .needs::<RobotResource>()
+}
+
+/// The `DmpSkill` manifest.
+pub fn dmp_skill_manifest() -> NodeManifest {
+    let manifest = NodeManifest::stateful_action("DmpSkill", |config| {
+        let library = config
+            .resources
+            .get::<SkillLibrary>()
+            .cloned()
+            .unwrap_or_default();
+        let skill = match config.literal("skill") {
+            Some(name) => {
+                let name = name.trim().to_owned();
+                let dmp = load_skill(&library.dir, &name).map_err(|e| e.to_string())?;
+                Some((name, Arc::new(dmp)))
+            }
+            None => None,
+        };
+        Ok(DmpSkill {
+            library,
+            skill,
+            core: MotionCore::new(),
+        })
+    })
+    .describe("runs a skill (a DMP learned from one demonstration) from the current TCP pose to goal ⊗ offset")
+    .port(
+        PortSpec::input::<String>("skill")
+            .required()
+            .description("skill name: skills/NAME.json, or fitted from skills/NAME.csv when the tree is built"),
+    )
+    .port(
+        PortSpec::input::<f64>("duration")
+            .unit("s")
+            .description("duration of the motion in s (default: the demonstration's)"),
+    );
+    common_ports(manifest)
+}
+
+/// The `ImpedanceMove` manifest.
+pub fn impedance_move_manifest() -> NodeManifest {
+    let manifest = NodeManifest::stateful_action("ImpedanceMove", |_| {
+        Ok(ImpedanceMove {
+            core: MotionCore::new(),
+        })
+    })
+    .describe("moves the TCP in a straight line with min-jerk timing to goal ⊗ offset")
+    .port(
+        PortSpec::input::<f64>("duration")
+            .default("2")
+            .unit("s")
+            .description("duration of the move in s"),
+    );
+    common_ports(manifest)
+}
