@@ -15,6 +15,7 @@ pub mod gripper;
 pub mod human;
 pub mod labels;
 pub mod liquid;
+pub mod object_poses;
 pub mod objects;
 pub mod panda_model;
 pub mod pour;

@@ -249,6 +249,12 @@ impl SimWorld {
             .ok_or_else(|| SimError::UnknownObject(name.to_owned()))
     }
 
+    /// The objects' names in the order they were added: the object named `object_names()[i]`
+    /// has track id `i + 1` in observations.
+    pub fn object_names(&self) -> Vec<&str> {
+        self.objects.iter().map(|o| o.name.as_str()).collect()
+    }
+
     /// World pose of the object named `name` (its centre, z along its axis).
     pub fn object_pose(&self, name: &str) -> Option<Pose> {
         let object = self.objects.iter().find(|o| o.name == name)?;

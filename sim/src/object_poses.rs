@@ -1,0 +1,135 @@
+//! A simulated object-pose source: the paper's object detector with a depth camera, reduced to
+//! what a skill needs — each object's pose in the robot's base frame with seeded Gaussian
+//! position noise (default σ = 5 mm per axis, independent per call). Orientations are the true
+//! ones (upright objects; a depth fit of a cylinder's axis is far more precise than its centre).
+//!
+//! Objects are named `<class>#<track>` as perception names instances (track = the order the
+//! object was added, from 1), so `cup#2` is the instance `HoiCondition` reports for that cup and
+//! the run loop publishes its pose as `{cup#2_pose}`.
+
+use hoi_robot::Pose;
+use nalgebra::Vector3;
+
+use crate::camera::class_of;
+use crate::scenario::SplitMix64;
+use crate::world::SimWorld;
+
+/// The default position noise (m, standard deviation per axis).
+pub const DEFAULT_POSE_NOISE_M: f64 = 0.005;
+
+/// One detected object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DetectedObject {
+    /// `<class>#<track>`, e.g. `cup#2`.
+    pub instance: String,
+    /// The object's name in the world (e.g. `cup#1`, `bottle`).
+    pub name: String,
+    /// Track id (the order the object was added, from 1).
+    pub track_id: u32,
+    /// Measured pose of the object's centre (z along its axis).
+    pub pose: Pose,
+}
+
+/// Seeded noisy object poses from a [`SimWorld`].
+#[derive(Debug, Clone)]
+pub struct NoisyPoseSource {
+    sigma_m: f64,
+    rng: SplitMix64,
+}
+
+impl NoisyPoseSource {
+    /// A source with position noise `sigma_m` (m per axis; 0 gives the true poses), seeded.
+    /// A negative or non-finite `sigma_m` is taken as 0.
+    pub fn new(seed: u64, sigma_m: f64) -> Self {
+        let sigma_m = if sigma_m.is_finite() && sigma_m > 0.0 {
+            sigma_m
+        } else {
+            0.0
+        };
+        Self {
+            sigma_m,
+            rng: SplitMix64::new(seed),
+        }
+    }
+
+    /// The noise's standard deviation (m).
+    pub fn sigma_m(&self) -> f64 {
+        self.sigma_m
+    }
+
+    /// One standard normal sample (Box–Muller).
+    pub fn standard_normal(&mut self) -> f64 {
+        let u1 = self.rng.uniform(f64::MIN_POSITIVE, 1.0);
+        let u2 = self.rng.uniform(0.0, 1.0);
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+
+    /// The measured pose of one true pose.
+    pub fn measure(&mut self, truth: &Pose) -> Pose {
+        let noise = Vector3::new(
+            self.standard_normal(),
+            self.standard_normal(),
+            self.standard_normal(),
+        ) * self.sigma_m;
+        Pose::new(truth.position + noise, truth.orientation)
+    }
+
+    /// Every object's measured pose, by track id.
+    pub fn observe(&mut self, world: &SimWorld) -> Vec<DetectedObject> {
+        let mut out = Vec::new();
+        for (i, name) in world.object_names().into_iter().enumerate() {
+            let Some(truth) = world.object_pose(name) else {
+                continue;
+            };
+            let track_id = i as u32 + 1;
+            out.push(DetectedObject {
+                instance: format!("{}#{track_id}", class_of(name)),
+                name: name.to_owned(),
+                track_id,
+                pose: self.measure(&truth),
+            });
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::objects::CylinderSpec;
+    use crate::world::SimConfig;
+
+    #[test]
+    fn poses_are_named_like_perception_instances_and_noisy_with_the_stated_sigma() {
+        let mut world = SimWorld::new(SimConfig::default());
+        world
+            .add_cylinder(
+                "bottle",
+                Vector3::new(0.5, 0.1, 0.2),
+                CylinderSpec::bottle(),
+            )
+            .unwrap();
+        world
+            .add_cylinder("cup#1", Vector3::new(0.5, -0.1, 0.2), CylinderSpec::cup())
+            .unwrap();
+        let mut source = NoisyPoseSource::new(7, DEFAULT_POSE_NOISE_M);
+        let seen = source.observe(&world);
+        let names: Vec<&str> = seen.iter().map(|d| d.instance.as_str()).collect();
+        assert_eq!(names, ["bottle#1", "cup#2"]);
+        let truth = world.object_pose("cup#1").unwrap();
+        let n = 4000;
+        let (mut sum, mut sum2) = (Vector3::zeros(), 0.0);
+        for _ in 0..n {
+            let e = source.measure(&truth).position - truth.position;
+            sum += e;
+            sum2 += e.norm_squared();
+        }
+        let sigma = (sum2 / (3.0 * f64::from(n))).sqrt();
+        assert!((sigma - 0.005).abs() < 0.0003, "σ = {sigma}");
+        assert!((sum / f64::from(n)).norm() < 0.0005);
+        // Seeded: the same seed gives the same measurements.
+        let again = NoisyPoseSource::new(7, DEFAULT_POSE_NOISE_M).observe(&world);
+        assert_eq!(again, seen);
+        assert_eq!(NoisyPoseSource::new(1, 0.0).measure(&truth), truth);
+    }
+}
