@@ -1,0 +1,140 @@
+#!/usr/bin/env python3
+"""Generates the pouring skill set's demonstrations, skills/NAME.csv (t,x,y,z,qw,qx,qy,qz).
+
+These are *scripted* demonstrations, not kinesthetic recordings: each is a min-jerk path
+(position lerp, orientation slerp) through hand-placed waypoints for a nominal layout —
+bottle standing at (0.50, 0.20) and cup at (0.50, -0.20) on a table whose top is at z = 0.20 m,
+base coordinates — sampled at 100 Hz. `hoi-bt teach` (kinesthetic teaching in the simulator)
+is not built yet; when it is, it should replace this script.
+
+Geometry (see docs/skills.md): top grasp, TCP pointing down, 2 cm below the bottle's top
+(bottle centre + 6.5 cm). Pouring goes toward the robot (-x): the mouth ends 4 cm upstream
+(+x) of the cup axis and 3 cm above its rim at a 120 deg tilt about world y; the bottle starts
+upright, its mouth 8 cm further upstream and 5 cm higher, and reaches the pouring point during
+the first 60 deg of the tilt (as sim/src/pour.rs does).
+
+Run from the repository root: python3 scripts/make_skill_demos.py
+"""
+import math
+
+HZ = 100
+TABLE = 0.20
+BOTTLE = (0.50, 0.20, TABLE + 0.169 / 2)   # liquid bottle centre
+CUP = (0.50, -0.20, TABLE + 0.09 / 2)      # cup centre
+GRASP_DZ = 0.065                           # TCP above the bottle centre
+MOUTH_ABOVE_TCP = 0.0195                   # along the bottle axis
+HOME = (0.307, 0.0, 0.487)
+DOWN = (0.0, 1.0, 0.0, 0.0)                # w, x, y, z: TCP z pointing down
+TILT_DEG = -120.0                          # about world y: the mouth tips toward -x
+POUR_OFFSET = 0.04                         # mouth upstream (+x) of the cup axis
+MOUTH_ABOVE_RIM = 0.03
+
+
+def qmul(a, b):
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw)
+
+
+def rot_y(deg):
+    h = math.radians(deg) / 2
+    return (math.cos(h), 0.0, math.sin(h), 0.0)
+
+
+def rotate(q, v):
+    w, x, y, z = qmul(qmul(q, (0.0, *v)), (q[0], -q[1], -q[2], -q[3]))
+    return (x, y, z)
+
+
+def slerp(a, b, s):
+    dot = sum(x * y for x, y in zip(a, b))
+    if dot < 0:
+        b, dot = tuple(-x for x in b), -dot
+    if dot > 0.9995:
+        q = tuple(x + (y - x) * s for x, y in zip(a, b))
+    else:
+        th = math.acos(dot)
+        q = tuple((math.sin((1 - s) * th) * x + math.sin(s * th) * y) / math.sin(th)
+                  for x, y in zip(a, b))
+    n = math.sqrt(sum(x * x for x in q))
+    return tuple(x / n for x in q)
+
+
+def minjerk(u):
+    return 10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5
+
+
+def add(a, b):
+    return tuple(x + y for x, y in zip(a, b))
+
+
+def segments(waypoints):
+    """waypoints: [(pose, seconds to reach it)], the first with 0."""
+    rows, t0 = [], 0.0
+    (p0, q0), _ = waypoints[0]
+    rows.append((0.0, p0, q0))
+    for ((p1, q1), dur) in waypoints[1:]:
+        n = round(dur * HZ)
+        for k in range(1, n + 1):
+            s = minjerk(k / n)
+            rows.append((t0 + k / HZ, tuple(a + (b - a) * s for a, b in zip(p0, p1)),
+                         slerp(q0, q1, s)))
+        t0 += n / HZ
+        p0, q0 = p1, q1
+    return rows
+
+
+def write(name, rows):
+    with open(f"skills/{name}.csv", "w") as f:
+        f.write("t,x,y,z,qw,qx,qy,qz\n")
+        for t, p, q in rows:
+            f.write(f"{t:.2f}," + ",".join(f"{v:.6f}" for v in (*p, *q)) + "\n")
+
+
+def tcp_for_mouth(mouth, q):
+    axis = rotate(q, (0.0, 0.0, -1.0))  # the bottle's axis is the TCP's -z
+    return tuple(m - MOUTH_ABOVE_TCP * a for m, a in zip(mouth, axis))
+
+
+grasp = (add(BOTTLE, (0, 0, GRASP_DZ)), DOWN)
+above_grasp = (add(grasp[0], (0, 0, 0.12)), DOWN)
+rim = add(CUP, (0, 0, 0.045))
+mouth_final = add(rim, (POUR_OFFSET, 0, MOUTH_ABOVE_RIM))
+mouth_start = add(mouth_final, (0.08, 0, 0.05))
+pre_pour = (tcp_for_mouth(mouth_start, DOWN), DOWN)
+home = (HOME, DOWN)
+
+
+def pour_rows(reverse):
+    rows, n = [], round(2.0 * HZ)
+    for k in range(n + 1):
+        s = minjerk(k / n)
+        angle = TILT_DEG * s
+        travel = min(abs(angle) / 60.0, 1.0)
+        mouth = tuple(a + (b - a) * travel for a, b in zip(mouth_start, mouth_final))
+        q = qmul(rot_y(angle), DOWN)
+        rows.append((k / HZ, tcp_for_mouth(mouth, q), q))
+    if reverse:
+        rows = [(i / HZ, p, q) for i, (_, p, q) in enumerate(rows[::-1])]
+    return rows
+
+
+write("grab_bottle", segments([(home, 0), (above_grasp, 2.0), (grasp, 1.5)]))
+write("move_to_cup", segments([(grasp, 0), (above_grasp, 1.0),
+                               ((add(pre_pour[0], (0, 0, 0.05)), DOWN), 2.0), (pre_pour, 1.0)]))
+write("pour", pour_rows(False))
+write("tilt_back", pour_rows(True))
+write("place_bottle", segments([(pre_pour, 0), ((add(pre_pour[0], (0, 0, 0.05)), DOWN), 1.0),
+                                (above_grasp, 2.0), (grasp, 1.5)]))
+write("go_home", segments([(grasp, 0), (above_grasp, 1.0), (home, 2.0)]))
+
+# The goal offsets in the goal object's frame (printed for docs/skills.md and the trees).
+cup_rel = lambda p: tuple(round(a - b, 4) for a, b in zip(p, CUP))
+final_q = qmul(rot_y(TILT_DEG), DOWN)
+print("grasp offset (bottle frame):", (0, 0, GRASP_DZ), DOWN)
+print("pre-pour offset (cup frame):", cup_rel(pre_pour[0]), DOWN)
+print("pour offset (cup frame):", cup_rel(tcp_for_mouth(mouth_final, final_q)),
+      tuple(round(v, 6) for v in final_q))
