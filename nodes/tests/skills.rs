@@ -132,12 +132,30 @@ fn a_tree_grasps_the_bottle_moves_it_and_places_it() {
     let mut rig = Rig::new(&body, world((0.5, 0.2)));
     let mut poses = NoisyPoseSource::new(3, 0.005);
     let status = rig.run(&mut poses, 16.0);
+    if status != Status::Success {
+        let stats = rig.tree.stats();
+        for (info, st) in rig.tree.nodes().iter().zip(stats) {
+            eprintln!("{info:?}: {:?} ticks {}", st.last_status, st.ticks);
+        }
+        let s = rig.state();
+        eprintln!(
+            "tcp {:?} width {} grasped {:?} bottle {:?}",
+            s.tcp,
+            s.gripper_width,
+            s.grasped,
+            rig.bottle()
+        );
+    }
     assert_eq!(status, Status::Success);
     let bottle = rig.bottle();
     let target = Vector3::new(0.55, 0.05, 0.285);
     let err = (bottle.position - target).norm();
     let tilt = (bottle.orientation * Vector3::z()).angle(&Vector3::z());
-    assert!(err < 0.02, "bottle at {:?}, {err} m from the place", bottle.position);
+    assert!(
+        err < 0.02,
+        "bottle at {:?}, {err} m from the place",
+        bottle.position
+    );
     assert!(tilt < 0.1, "bottle tilted {tilt} rad");
     assert!(rig.state().grasped.is_none());
 }
@@ -158,18 +176,25 @@ fn halting_tree(second: &str) -> String {
 
 /// Runs the skill for 0.8 s, then turns `{go}` false; returns the TCP speed then.
 fn interrupt(rig: &mut Rig, poses: &mut NoisyPoseSource) -> f64 {
-    rig.tree.set_entry("go", bt_engine::Value::Bool(true)).unwrap();
+    rig.tree
+        .set_entry("go", bt_engine::Value::Bool(true))
+        .unwrap();
     for _ in 0..40 {
         assert_eq!(rig.tick(poses), Status::Running);
     }
     let speed = rig.state().tcp_twist.fixed_rows::<3>(0).norm();
-    rig.tree.set_entry("go", bt_engine::Value::Bool(false)).unwrap();
+    rig.tree
+        .set_entry("go", bt_engine::Value::Bool(false))
+        .unwrap();
     speed
 }
 
 #[test]
 fn a_halted_skill_brings_the_tcp_below_1_cm_per_s_within_1_s() {
-    let mut rig = Rig::new(&halting_tree(r#"<Sleep msec="100000"/>"#), world((0.5, 0.2)));
+    let mut rig = Rig::new(
+        &halting_tree(r#"<Sleep msec="100000"/>"#),
+        world((0.5, 0.2)),
+    );
     let mut poses = NoisyPoseSource::new(1, 0.0);
     let moving = interrupt(&mut rig, &mut poses);
     assert!(moving > 0.05, "the skill should be moving, at {moving} m/s");
@@ -182,7 +207,10 @@ fn a_halted_skill_brings_the_tcp_below_1_cm_per_s_within_1_s() {
         }
     }
     eprintln!("halted at {moving:.3} m/s; below 1 cm/s after {last_fast_ms} ms");
-    assert!(last_fast_ms <= 1000, "still at ≥ 1 cm/s {last_fast_ms} ms after the halt");
+    assert!(
+        last_fast_ms <= 1000,
+        "still at ≥ 1 cm/s {last_fast_ms} ms after the halt"
+    );
 }
 
 #[test]
@@ -214,7 +242,9 @@ fn the_skill_after_a_halted_one_starts_from_the_current_pose() {
     assert_eq!(status, Status::Success);
     let refusals: Vec<_> = rig.sim.lock().unwrap().drain_safety_events();
     assert!(
-        !refusals.iter().any(|e| matches!(e, hoi_robot::SafetyEvent::Refused(_))),
+        !refusals
+            .iter()
+            .any(|e| matches!(e, hoi_robot::SafetyEvent::Refused(_))),
         "{refusals:?}"
     );
     assert!(max_speed < 0.6, "peak TCP speed {max_speed} m/s");

@@ -5,7 +5,9 @@
 //! when, in the TCP frame, (1) its axis is within 20° of perpendicular to the finger direction y,
 //! (2) the point of its axis nearest the TCP lies more than 5 mm inside both ends of the object,
 //! (3) that point is within a quarter diameter of the TCP in the x–z plane, and (4) the object
-//! fits between the fingers: `|y| + d/2 ≤ width/2 + 2 mm`. Closing fingers stop at an enclosed
+//! fits between the fingers: `|y| + d/2 ≤ width/2 + 2 mm`. The world tests (4) at the full
+//! opening while the closing fingers are still wider than the object (a finger that reaches an
+//! off-centre object pushes it to the centre). Closing fingers stop at an enclosed
 //! object's diameter and a fixed joint then attaches it to the hand (rapier impulse joint, contacts
 //! between the two disabled); nothing else is ever held. Opening releases it.
 

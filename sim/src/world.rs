@@ -915,9 +915,14 @@ impl SimWorld {
                 }
                 let next = (self.gripper_width - GRIPPER_SPEED * dt).max(0.0);
                 let tcp = self.tcp_pose().to_isometry();
+                // Closing fingers push an object between them to the centre, so it is enclosed
+                // if it lies within the fully open span while the fingers are still wider than it.
+                let width = self.gripper_width;
                 let enclosed = self.objects.iter().enumerate().find_map(|(i, o)| {
                     let pose = body_pose(&self.physics, o.body)?;
-                    encloses(&tcp, self.gripper_width, o, &pose).then_some((i, 2.0 * o.spec.radius))
+                    let diameter = 2.0 * o.spec.radius;
+                    (width + 1e-9 >= diameter && encloses(&tcp, GRIPPER_MAX_WIDTH, o, &pose))
+                        .then_some((i, diameter))
                 });
                 match enclosed {
                     Some((index, diameter)) if next <= diameter => {
