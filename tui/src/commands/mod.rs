@@ -6,6 +6,7 @@ pub mod eval;
 pub mod fluency;
 pub mod run;
 pub mod skill;
+pub mod skill_eval;
 pub mod test;
 pub mod validate;
 

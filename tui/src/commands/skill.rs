@@ -4,7 +4,7 @@
 //! formulation, movement_primitives 0.9.1's with 20 weights per dimension);
 //! `skill rollout SKILL.json [--start POSE] [--goal POSE] [--duration S] [--dt S] --out
 //! TRAJ.csv` integrates it. Both print one JSON object describing what they wrote.
-//! (`skill eval` needs the simulated world and is not here yet.)
+//! `skill eval` (in `skill_eval.rs`) runs the pouring skill set in random arrangements.
 
 use std::fs;
 use std::io::{BufWriter, Write};
@@ -36,6 +36,8 @@ pub enum SkillCommand {
     Fit(FitArgs),
     /// Roll a skill out to a start, goal and duration; write `t,x,y,z,qw,qx,qy,qz,…` CSV.
     Rollout(RolloutArgs),
+    /// Grasp and pour success of the pouring skill set over random arrangements (JSON).
+    Eval(super::skill_eval::EvalArgs),
 }
 
 /// `hoi-bt skill fit`.
@@ -107,6 +109,7 @@ pub fn run(args: Args) -> miette::Result<ExitCode> {
     match args.command {
         SkillCommand::Fit(fit) => run_fit(&fit),
         SkillCommand::Rollout(rollout) => run_rollout(&rollout),
+        SkillCommand::Eval(eval) => super::skill_eval::run_eval(&eval),
     }
 }
 

@@ -1,0 +1,364 @@
+//! `hoi-bt skill eval`: the pouring skill set in randomized arrangements (issue 6).
+//!
+//! Each arrangement is a fresh simulated world — floor, table (top at z = 0.20 m, x 0.3–0.9 m,
+//! y −0.5–0.5 m), the notes' liquid bottle (§5) with `--particles` balls and the notes' cup —
+//! with the bottle's bottom centre drawn uniformly in x ∈ [0.40, 0.60] m, y ∈ [0.10, 0.30] m and
+//! the cup's in x ∈ [0.40, 0.60] m, y ∈ [−0.30, −0.10] m (base coordinates; two 20 × 20 cm
+//! areas), from the arrangement's seed. A tree of the shipped skills (grab bottle, grasp, move
+//! to cup, pour, hold 1.5 s, tilt back, place the bottle where it was seen, open, go home) runs
+//! with the nodes' run loop stand-in: object poses published as `{<class>#<n>_pose}` with
+//! seeded Gaussian noise (`--noise`, default σ = 5 mm), the tree ticked every 20 ms, the world
+//! stepped at 1 kHz in between.
+//!
+//! Grasp success: the gripper holds the bottle after the grasp. Pour success (robotics-notes
+//! §5): at least 10 % of the fill left the bottle, at least 90 % of what left is in the cup, and
+//! no bottle–cup collision (taken as the cup moving more than 5 mm).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use bt_engine::{PortValue, Registry, Resources, SimClock, Status, TickMode, Tree, format};
+use hoi_nodes::{PoseValue, RobotResource, SharedRobot, SkillLibrary, write_object_poses};
+use hoi_sim::object_poses::{DEFAULT_POSE_NOISE_M, NoisyPoseSource};
+use hoi_sim::objects::ObjectMotion;
+use hoi_sim::scenario::SplitMix64;
+use hoi_sim::{CylinderSpec, LiquidSpec, SimConfig, SimWorld};
+use miette::miette;
+use nalgebra::Vector3;
+use serde::Serialize;
+
+/// Table top height (m).
+pub const TABLE_TOP_Z: f64 = 0.2;
+/// The bottle's area (x range, y range; m, base frame).
+pub const BOTTLE_AREA: ([f64; 2], [f64; 2]) = ([0.40, 0.60], [0.10, 0.30]);
+/// The cup's area (x range, y range; m, base frame).
+pub const CUP_AREA: ([f64; 2], [f64; 2]) = ([0.40, 0.60], [-0.30, -0.10]);
+/// Tick period of the tree (ms).
+pub const TICK_MS: u64 = 20;
+
+/// The evaluated tree (`bottle#1`, `cup#2`: the instances the pose source names them).
+pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Pour">
+  <BehaviorTree ID="Pour">
+    <Sequence>
+      <Gripper action="open"/>
+      <DmpSkill skill="grab_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="3"/>
+      <Gripper name="grasp" action="grasp" width="0.066" force="30"/>
+      <DmpSkill skill="move_to_cup" goal="{cup#2_pose}" offset="0.12;0;0.1055;0;1;0;0" duration="3.5"/>
+      <DmpSkill skill="pour" goal="{cup#2_pose}" offset="0.0569;0;0.0847;0;0.5;0;0.866025" duration="2" tolerance="0.015" angle_tolerance="0.1"/>
+      <Sleep msec="1500"/>
+      <DmpSkill skill="tilt_back" goal="{cup#2_pose}" offset="0.12;0;0.1055;0;1;0;0" duration="2"/>
+      <DmpSkill skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="4"/>
+      <Gripper action="open"/>
+      <DmpSkill skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
+    </Sequence>
+  </BehaviorTree>
+</root>"#;
+
+/// `hoi-bt skill eval`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct EvalArgs {
+    /// Number of random arrangements.
+    #[arg(long, default_value_t = 60)]
+    pub arrangements: u32,
+    /// Seed of the arrangements and the pose noise.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Pose noise, σ per axis (m).
+    #[arg(long, default_value_t = DEFAULT_POSE_NOISE_M)]
+    pub noise: f64,
+    /// Liquid balls in the bottle (the notes' 400; fewer for quick checks).
+    #[arg(long, default_value_t = 400)]
+    pub particles: usize,
+    /// Directory of the skills.
+    #[arg(long, default_value = "skills")]
+    pub skills: PathBuf,
+    /// Arrangements run in parallel (each is deterministic on its own).
+    #[arg(long, default_value_t = 1)]
+    pub jobs: usize,
+}
+
+/// One arrangement's outcome.
+#[derive(Debug, Clone, Serialize)]
+pub struct ArrangementResult {
+    /// Index from 0.
+    pub index: u32,
+    /// Bottle bottom centre (x, y) (m).
+    pub bottle_xy: [f64; 2],
+    /// Cup bottom centre (x, y) (m).
+    pub cup_xy: [f64; 2],
+    /// The bottle was held after the grasp.
+    pub grasped: bool,
+    /// Balls in the bottle at the start.
+    pub total: usize,
+    /// Balls that left the bottle.
+    pub poured: usize,
+    /// Balls in the cup at the end.
+    pub in_cup: usize,
+    /// The cup moved more than 5 mm (a bottle–cup collision).
+    pub cup_hit: bool,
+    /// The §5 rule.
+    pub pour_success: bool,
+    /// The tree's final status.
+    pub tree_status: String,
+    /// Simulated seconds.
+    pub sim_s: f64,
+}
+
+/// The whole evaluation.
+#[derive(Debug, Clone, Serialize)]
+pub struct EvalSummary {
+    /// Arrangements run.
+    pub arrangements: u32,
+    /// The seed.
+    pub seed: u64,
+    /// σ of the pose noise (m).
+    pub noise_m: f64,
+    /// Balls per bottle.
+    pub particles: usize,
+    /// Successful grasps.
+    pub grasp_successes: u32,
+    /// Successful pours.
+    pub pour_successes: u32,
+    /// Grasp success rate.
+    pub grasp_rate: f64,
+    /// Pour success rate.
+    pub pour_rate: f64,
+    /// Per arrangement.
+    pub results: Vec<ArrangementResult>,
+}
+
+fn arrangement_seed(seed: u64, index: u32) -> u64 {
+    let mut rng = SplitMix64::new(seed ^ (u64::from(index) << 32));
+    rng.next_u64()
+}
+
+/// Runs one arrangement.
+pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult, String> {
+    let seed = arrangement_seed(args.seed, index);
+    let mut rng = SplitMix64::new(seed);
+    let bottle_xy = [
+        rng.uniform(BOTTLE_AREA.0[0], BOTTLE_AREA.0[1]),
+        rng.uniform(BOTTLE_AREA.1[0], BOTTLE_AREA.1[1]),
+    ];
+    let cup_xy = [
+        rng.uniform(CUP_AREA.0[0], CUP_AREA.0[1]),
+        rng.uniform(CUP_AREA.1[0], CUP_AREA.1[1]),
+    ];
+    let mut world = SimWorld::new(SimConfig {
+        seed,
+        ..SimConfig::default()
+    });
+    world.add_table(Vector3::new(0.0, 0.0, -0.05), Vector3::new(3.0, 3.0, 0.05));
+    world.add_table(
+        Vector3::new(0.6, 0.0, TABLE_TOP_Z / 2.0),
+        Vector3::new(0.3, 0.5, TABLE_TOP_Z / 2.0),
+    );
+    let e = |e: hoi_sim::SimError| e.to_string();
+    world
+        .add_object(
+            "bottle",
+            Vector3::new(bottle_xy[0], bottle_xy[1], TABLE_TOP_Z),
+            CylinderSpec::liquid_bottle(),
+            ObjectMotion::Dynamic,
+        )
+        .map_err(e)?;
+    world
+        .add_object(
+            "cup#1",
+            Vector3::new(cup_xy[0], cup_xy[1], TABLE_TOP_Z),
+            CylinderSpec::cup(),
+            ObjectMotion::Dynamic,
+        )
+        .map_err(e)?;
+    let liquid = LiquidSpec {
+        count: args.particles,
+        ..LiquidSpec::default()
+    };
+    if args.particles > 0 {
+        world
+            .fill_with_liquid("bottle", liquid, hoi_sim::world::LIQUID_SETTLE_S)
+            .map_err(e)?;
+    }
+    let cup_start = world.object_pose("cup#1").ok_or("no cup")?.position;
+    let total = world.particles_inside("bottle").map_err(e)?;
+
+    let sim = Arc::new(Mutex::new(world));
+    let shared: SharedRobot = sim.clone();
+    let mut resources = Resources::new();
+    resources.insert(RobotResource::new(shared));
+    resources.insert(SkillLibrary::new(args.skills.clone()));
+    let mut registry = Registry::with_builtins();
+    registry
+        .add_plugin(hoi_nodes::plugin)
+        .map_err(|e| e.to_string())?;
+    let set = format::load_text("pour.xml", None, POUR_TREE).map_err(|d| d.to_plain())?;
+    let clock = SimClock::new();
+    let mut tree = Tree::builder(Arc::new(registry))
+        .resources(resources)
+        .clock(Arc::new(clock.clone()))
+        .build(set)
+        .map_err(|d| d.to_plain())?;
+    let mut poses = NoisyPoseSource::new(seed ^ 0x5eed, args.noise);
+    fn lock(s: &Mutex<SimWorld>) -> Result<std::sync::MutexGuard<'_, SimWorld>, String> {
+        s.lock()
+            .map_err(|_| "the simulator's lock is poisoned".to_owned())
+    }
+    // Where the bottle is first seen: where it is put back.
+    let home = {
+        let w = lock(&sim)?;
+        let seen = poses.observe(&w);
+        seen.iter()
+            .find(|d| d.instance == "bottle#1")
+            .map(|d| d.pose)
+            .ok_or("bottle not seen")?
+    };
+    tree.set_entry("bottle_home_pose", PoseValue(home).into_value())
+        .map_err(|e| e.to_string())?;
+    let grasp_uid = tree
+        .nodes()
+        .iter()
+        .find(|n| n.name == "grasp")
+        .map(|n| n.uid)
+        .ok_or("no grasp node")?;
+    let mut grasped = false;
+    let mut status = Status::Running;
+    let max_ticks = 40_000 / TICK_MS;
+    let mut ticks = 0;
+    while ticks < max_ticks {
+        {
+            let w = lock(&sim)?;
+            let seen = poses.observe(&w);
+            drop(w);
+            write_object_poses(
+                &mut tree,
+                seen.iter().map(|d| (d.instance.as_str(), d.pose)),
+            )
+            .map_err(|e| e.to_string())?;
+        }
+        status = tree
+            .tick(TickMode::ExactlyOnce)
+            .map_err(|e| e.to_string())?;
+        if tree
+            .stats()
+            .get(grasp_uid as usize)
+            .is_some_and(|s| s.last_status == Status::Success)
+        {
+            grasped = true;
+        }
+        {
+            let mut w = lock(&sim)?;
+            for _ in 0..TICK_MS {
+                w.step();
+            }
+        }
+        clock.advance(Duration::from_millis(TICK_MS));
+        ticks += 1;
+        if status != Status::Running {
+            break;
+        }
+    }
+    // Let the liquid settle in the cup.
+    {
+        let mut w = lock(&sim)?;
+        w.run_for(0.5);
+    }
+    let w = lock(&sim)?;
+    let left = w.particles_inside("bottle").map_err(e)?;
+    let in_cup = w.particles_inside("cup#1").map_err(e)?;
+    let cup_end = w.object_pose("cup#1").ok_or("no cup")?.position;
+    let poured = total.saturating_sub(left);
+    let cup_hit = (cup_end - cup_start).norm() > 0.005;
+    let pour_success = total > 0
+        && poured as f64 >= 0.1 * total as f64
+        && in_cup as f64 >= 0.9 * poured as f64
+        && !cup_hit;
+    Ok(ArrangementResult {
+        index,
+        bottle_xy,
+        cup_xy,
+        grasped,
+        total,
+        poured,
+        in_cup,
+        cup_hit,
+        pour_success,
+        tree_status: format!("{status:?}"),
+        sim_s: w.time_s(),
+    })
+}
+
+/// Runs every arrangement (`jobs` at a time) and summarises them.
+pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
+    let jobs = args.jobs.clamp(1, 64);
+    let next = Mutex::new(0u32);
+    let results = Mutex::new(Vec::new());
+    let failure = Mutex::new(None::<String>);
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            scope.spawn(|| {
+                loop {
+                    let index = {
+                        let Ok(mut n) = next.lock() else { return };
+                        if *n >= args.arrangements {
+                            return;
+                        }
+                        *n += 1;
+                        *n - 1
+                    };
+                    match run_arrangement(args, index) {
+                        Ok(r) => {
+                            eprintln!(
+                                "arrangement {index}: grasped {} poured {}/{} in cup {} hit {} → {}",
+                                r.grasped, r.poured, r.total, r.in_cup, r.cup_hit, r.pour_success
+                            );
+                            if let Ok(mut v) = results.lock() {
+                                v.push(r);
+                            }
+                        }
+                        Err(e) => {
+                            if let Ok(mut f) = failure.lock() {
+                                *f = Some(e);
+                            }
+                            return;
+                        }
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = failure.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    let mut results = results.into_inner().map_err(|_| "poisoned".to_owned())?;
+    results.sort_by_key(|r| r.index);
+    let grasp_successes = results.iter().filter(|r| r.grasped).count() as u32;
+    let pour_successes = results.iter().filter(|r| r.pour_success).count() as u32;
+    let n = f64::from(args.arrangements.max(1));
+    Ok(EvalSummary {
+        arrangements: args.arrangements,
+        seed: args.seed,
+        noise_m: args.noise,
+        particles: args.particles,
+        grasp_successes,
+        pour_successes,
+        grasp_rate: f64::from(grasp_successes) / n,
+        pour_rate: f64::from(pour_successes) / n,
+        results,
+    })
+}
+
+/// Runs `hoi-bt skill eval`: prints the summary as one JSON object. Exit 0 when it ran.
+pub fn run_eval(args: &EvalArgs) -> miette::Result<ExitCode> {
+    if !(args.noise.is_finite() && args.noise >= 0.0) {
+        return Err(miette!(
+            "--noise {}: expected a finite σ ≥ 0 in m",
+            args.noise
+        ));
+    }
+    let summary = evaluate(args).map_err(|e| miette!("{e}"))?;
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| miette!("{e}"))?;
+    println!("{text}");
+    Ok(ExitCode::SUCCESS)
+}
