@@ -8,8 +8,9 @@ base coordinates — sampled at 100 Hz. `hoi-bt teach` (kinesthetic teaching in 
 is not built yet; when it is, it should replace this script.
 
 Geometry (see docs/skills.md): top grasp, TCP pointing down, 2 cm below the bottle's top
-(bottle centre + 6.5 cm). Pouring goes toward the robot (-x): the mouth ends 4 cm upstream
-(+x) of the cup axis and 3 cm above its rim at a 120 deg tilt about world y; the bottle starts
+(bottle centre + 6.5 cm). Pouring goes toward -y (from the bottle's side of the table): the
+mouth ends 4 cm upstream (+y) of the cup axis and 3 cm above its rim at a 120 deg tilt about
+world x (a tilt about y drives the wrist into its limits); the bottle starts
 upright, its mouth 8 cm further upstream and 5 cm higher, and reaches the pouring point during
 the first 60 deg of the tilt (as sim/src/pour.rs does).
 
@@ -25,8 +26,8 @@ GRASP_DZ = 0.065                           # TCP above the bottle centre
 MOUTH_ABOVE_TCP = 0.0195                   # along the bottle axis
 HOME = (0.307, 0.0, 0.487)
 DOWN = (0.0, 1.0, 0.0, 0.0)                # w, x, y, z: TCP z pointing down
-TILT_DEG = -120.0                          # about world y: the mouth tips toward -x
-POUR_OFFSET = 0.04                         # mouth upstream (+x) of the cup axis
+TILT_DEG = 120.0                           # about world x: the mouth tips toward -y
+POUR_OFFSET = 0.04                         # mouth upstream (+y) of the cup axis
 MOUTH_ABOVE_RIM = 0.03
 
 
@@ -39,9 +40,9 @@ def qmul(a, b):
             aw * bz + ax * by - ay * bx + az * bw)
 
 
-def rot_y(deg):
+def rot_x(deg):
     h = math.radians(deg) / 2
-    return (math.cos(h), 0.0, math.sin(h), 0.0)
+    return (math.cos(h), math.sin(h), 0.0, 0.0)
 
 
 def rotate(q, v):
@@ -102,8 +103,8 @@ def tcp_for_mouth(mouth, q):
 grasp = (add(BOTTLE, (0, 0, GRASP_DZ)), DOWN)
 above_grasp = (add(grasp[0], (0, 0, 0.12)), DOWN)
 rim = add(CUP, (0, 0, 0.045))
-mouth_final = add(rim, (POUR_OFFSET, 0, MOUTH_ABOVE_RIM))
-mouth_start = add(mouth_final, (0.08, 0, 0.05))
+mouth_final = add(rim, (0, POUR_OFFSET, MOUTH_ABOVE_RIM))
+mouth_start = add(mouth_final, (0, 0.08, 0.05))
 pre_pour = (tcp_for_mouth(mouth_start, DOWN), DOWN)
 home = (HOME, DOWN)
 
@@ -115,7 +116,7 @@ def pour_rows(reverse):
         angle = TILT_DEG * s
         travel = min(abs(angle) / 60.0, 1.0)
         mouth = tuple(a + (b - a) * travel for a, b in zip(mouth_start, mouth_final))
-        q = qmul(rot_y(angle), DOWN)
+        q = qmul(rot_x(angle), DOWN)
         rows.append((k / HZ, tcp_for_mouth(mouth, q), q))
     if reverse:
         rows = [(i / HZ, p, q) for i, (_, p, q) in enumerate(rows[::-1])]
@@ -133,7 +134,7 @@ write("go_home", segments([(grasp, 0), (above_grasp, 1.0), (home, 2.0)]))
 
 # The goal offsets in the goal object's frame (printed for docs/skills.md and the trees).
 cup_rel = lambda p: tuple(round(a - b, 4) for a, b in zip(p, CUP))
-final_q = qmul(rot_y(TILT_DEG), DOWN)
+final_q = qmul(rot_x(TILT_DEG), DOWN)
 print("grasp offset (bottle frame):", (0, 0, GRASP_DZ), DOWN)
 print("pre-pour offset (cup frame):", cup_rel(pre_pour[0]), DOWN)
 print("pour offset (cup frame):", cup_rel(tcp_for_mouth(mouth_final, final_q)),

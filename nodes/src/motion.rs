@@ -275,8 +275,14 @@ impl MotionCore {
             if robot.command_status(run.handle) != CommandStatus::Active {
                 Some("the arm command was stopped or replaced".to_owned())
             } else if t > run.timeout {
+                let tcp = robot.state().tcp;
                 robot.stop(run.handle);
-                Some(format!("timed out after {:.3} s", run.timeout))
+                Some(format!(
+                    "timed out after {:.3} s, {:.4} m and {:.4} rad from the goal",
+                    run.timeout,
+                    (tcp.position - run.goal.position).norm(),
+                    tcp.angle_to(&run.goal)
+                ))
             } else {
                 let state = robot.state();
                 let err = (state.tcp.position - run.goal.position).norm();

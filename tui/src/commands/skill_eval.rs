@@ -45,11 +45,11 @@ pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Pour
       <Gripper action="open"/>
       <DmpSkill skill="grab_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="3"/>
       <Gripper name="grasp" action="grasp" width="0.066" force="30"/>
-      <DmpSkill skill="move_to_cup" goal="{cup#2_pose}" offset="0.12;0;0.1055;0;1;0;0" duration="3.5"/>
-      <DmpSkill skill="pour" goal="{cup#2_pose}" offset="0.0569;0;0.0847;0;0.5;0;0.866025" duration="2" tolerance="0.015" angle_tolerance="0.1"/>
+      <DmpSkill skill="move_to_cup" goal="{cup#2_pose}" offset="0;0.12;0.1055;0;1;0;0" duration="3.5" tolerance="0.02"/>
+      <DmpSkill skill="pour" goal="{cup#2_pose}" offset="0;0.0569;0.0847;0.866025;-0.5;0;0" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
       <Sleep msec="1500"/>
-      <DmpSkill skill="tilt_back" goal="{cup#2_pose}" offset="0.12;0;0.1055;0;1;0;0" duration="2"/>
-      <DmpSkill skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="4"/>
+      <DmpSkill skill="tilt_back" goal="{cup#2_pose}" offset="0;0.12;0.1055;0;1;0;0" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
+      <DmpSkill skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="4" tolerance="0.02"/>
       <Gripper action="open"/>
       <DmpSkill skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
     </Sequence>
@@ -102,6 +102,10 @@ pub struct ArrangementResult {
     pub pour_success: bool,
     /// The tree's final status.
     pub tree_status: String,
+    /// The leaf that failed, if the tree failed.
+    pub failed_node: Option<String>,
+    /// Warnings the nodes logged (e.g. why a skill failed).
+    pub warnings: Vec<String>,
     /// Simulated seconds.
     pub sim_s: f64,
 }
@@ -127,6 +131,19 @@ pub struct EvalSummary {
     pub pour_rate: f64,
     /// Per arrangement.
     pub results: Vec<ArrangementResult>,
+}
+
+/// Collects the nodes' log messages.
+struct WarningSink(Arc<Mutex<Vec<String>>>);
+
+impl bt_engine::EventSink for WarningSink {
+    fn event(&mut self, event: &bt_engine::Event<'_>) {
+        if let bt_engine::Event::Log { time, message, .. } = event
+            && let Ok(mut w) = self.0.lock()
+        {
+            w.push(format!("{:.2} s: {message}", time.as_secs_f64()));
+        }
+    }
 }
 
 fn arrangement_seed(seed: u64, index: u32) -> u64 {
@@ -200,6 +217,8 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         .clock(Arc::new(clock.clone()))
         .build(set)
         .map_err(|d| d.to_plain())?;
+    let warnings = Arc::new(Mutex::new(Vec::new()));
+    tree.add_sink(Box::new(WarningSink(Arc::clone(&warnings))));
     let mut poses = NoisyPoseSource::new(seed ^ 0x5eed, args.noise);
     fn lock(s: &Mutex<SimWorld>) -> Result<std::sync::MutexGuard<'_, SimWorld>, String> {
         s.lock()
@@ -264,6 +283,12 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         let mut w = lock(&sim)?;
         w.run_for(0.5);
     }
+    let failed_node = tree
+        .nodes()
+        .iter()
+        .zip(tree.stats())
+        .find(|(n, s)| n.children.is_empty() && s.last_status == Status::Failure)
+        .map(|(n, _)| n.path.clone());
     let w = lock(&sim)?;
     let left = w.particles_inside("bottle").map_err(e)?;
     let in_cup = w.particles_inside("cup#1").map_err(e)?;
@@ -285,6 +310,8 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         cup_hit,
         pour_success,
         tree_status: format!("{status:?}"),
+        failed_node,
+        warnings: warnings.lock().map(|w| w.clone()).unwrap_or_default(),
         sim_s: w.time_s(),
     })
 }
