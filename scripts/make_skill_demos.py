@@ -9,7 +9,7 @@ is not built yet; when it is, it should replace this script.
 
 Geometry (see docs/skills.md): top grasp, TCP pointing down, 2 cm below the bottle's top
 (bottle centre + 6.5 cm). Pouring goes toward -y (from the bottle's side of the table): the
-mouth ends 4 cm upstream (+y) of the cup axis and 3 cm above its rim at a 120 deg tilt about
+mouth ends 4 cm upstream (+y) of the cup axis and 5 cm above its rim at a 120 deg tilt about
 world x (a tilt about y drives the wrist into its limits); the bottle starts
 upright, its mouth 8 cm further upstream and 5 cm higher, and reaches the pouring point during
 the first 60 deg of the tilt (as sim/src/pour.rs does).
@@ -28,7 +28,7 @@ HOME = (0.307, 0.0, 0.487)
 DOWN = (0.0, 1.0, 0.0, 0.0)                # w, x, y, z: TCP z pointing down
 TILT_DEG = 120.0                           # about world x: the mouth tips toward -y
 POUR_OFFSET = 0.04                         # mouth upstream (+y) of the cup axis
-MOUTH_ABOVE_RIM = 0.03
+MOUTH_ABOVE_RIM = 0.05
 
 
 def qmul(a, b):

@@ -12,7 +12,8 @@
 //!
 //! Grasp success: the gripper holds the bottle after the grasp. Pour success (robotics-notes
 //! §5): at least 10 % of the fill left the bottle, at least 90 % of what left is in the cup, and
-//! no bottle–cup collision (taken as the cup moving more than 5 mm).
+//! no bottle–cup collision (a point of the bottle's surface inside the cup's outer cylinder at
+//! any tick, as `sim/src/pour.rs` checks).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -45,10 +46,10 @@ pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Pour
       <Gripper action="open"/>
       <DmpSkill skill="grab_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="3"/>
       <Gripper name="grasp" action="grasp" width="0.066" force="30"/>
-      <DmpSkill skill="move_to_cup" goal="{cup#2_pose}" offset="0;0.12;0.1055;0;1;0;0" duration="3.5" tolerance="0.02"/>
-      <DmpSkill skill="pour" goal="{cup#2_pose}" offset="0;0.0569;0.0847;0.866025;-0.5;0;0" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
+      <DmpSkill skill="move_to_cup" goal="{cup#2_pose}" offset="0;0.12;0.1255;0;1;0;0" duration="3.5" tolerance="0.02"/>
+      <DmpSkill skill="pour" goal="{cup#2_pose}" offset="0;0.0569;0.1047;0.866025;-0.5;0;0" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
       <Sleep msec="1500"/>
-      <DmpSkill skill="tilt_back" goal="{cup#2_pose}" offset="0;0.12;0.1055;0;1;0;0" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
+      <DmpSkill skill="tilt_back" goal="{cup#2_pose}" offset="0;0.12;0.1255;0;1;0;0" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
       <DmpSkill skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="4" tolerance="0.02"/>
       <Gripper action="open"/>
       <DmpSkill skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
@@ -96,8 +97,12 @@ pub struct ArrangementResult {
     pub poured: usize,
     /// Balls in the cup at the end.
     pub in_cup: usize,
-    /// The cup moved more than 5 mm (a bottle–cup collision).
+    /// The bottle entered the cup's outer envelope at some tick (a bottle–cup collision).
     pub cup_hit: bool,
+    /// How far the cup moved in the end (m; liquid landing on it pushes it too).
+    pub cup_moved_m: f64,
+    /// When the cup first was 5 mm from where it stood (s), if it moved.
+    pub cup_moved_at_s: Option<f64>,
     /// The §5 rule.
     pub pour_success: bool,
     /// The tree's final status.
@@ -131,6 +136,24 @@ pub struct EvalSummary {
     pub pour_rate: f64,
     /// Per arrangement.
     pub results: Vec<ArrangementResult>,
+}
+
+/// Whether any of 24 × 12 points of the bottle's outer surface lies inside the cup's outer
+/// cylinder (below its rim), both given by their centre poses (as `sim/src/pour.rs` checks).
+fn bottle_enters_cup(bottle: &hoi_robot::Pose, cup: &hoi_robot::Pose) -> bool {
+    let b = CylinderSpec::liquid_bottle();
+    let c = CylinderSpec::cup();
+    let iso = bottle.to_isometry();
+    let inv = cup.to_isometry().inverse();
+    (0..12).any(|k| {
+        let z = -b.height / 2.0 + b.height * f64::from(k) / 11.0;
+        (0..24).any(|j| {
+            let phi = std::f64::consts::TAU * f64::from(j) / 24.0;
+            let p =
+                inv * (iso * nalgebra::Point3::new(b.radius * phi.cos(), b.radius * phi.sin(), z));
+            (p.x * p.x + p.y * p.y).sqrt() <= c.radius && p.z.abs() <= c.height / 2.0
+        })
+    })
 }
 
 /// Collects the nodes' log messages.
@@ -242,6 +265,8 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         .map(|n| n.uid)
         .ok_or("no grasp node")?;
     let mut grasped = false;
+    let mut cup_moved_at_s = None;
+    let mut cup_hit = false;
     let mut status = Status::Running;
     let max_ticks = 40_000 / TICK_MS;
     let mut ticks = 0;
@@ -271,6 +296,17 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
             for _ in 0..TICK_MS {
                 w.step();
             }
+            if let (Some(b), Some(c)) = (w.object_pose("bottle"), w.object_pose("cup#1"))
+                && bottle_enters_cup(&b, &c)
+            {
+                cup_hit = true;
+            }
+            if cup_moved_at_s.is_none()
+                && w.object_pose("cup#1")
+                    .is_some_and(|p| (p.position - cup_start).norm() > 0.005)
+            {
+                cup_moved_at_s = Some(w.time_s());
+            }
         }
         clock.advance(Duration::from_millis(TICK_MS));
         ticks += 1;
@@ -294,7 +330,7 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
     let in_cup = w.particles_inside("cup#1").map_err(e)?;
     let cup_end = w.object_pose("cup#1").ok_or("no cup")?.position;
     let poured = total.saturating_sub(left);
-    let cup_hit = (cup_end - cup_start).norm() > 0.005;
+    let cup_moved_m = (cup_end - cup_start).norm();
     let pour_success = total > 0
         && poured as f64 >= 0.1 * total as f64
         && in_cup as f64 >= 0.9 * poured as f64
@@ -308,6 +344,8 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         poured,
         in_cup,
         cup_hit,
+        cup_moved_m,
+        cup_moved_at_s,
         pour_success,
         tree_status: format!("{status:?}"),
         failed_node,
