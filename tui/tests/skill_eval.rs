@@ -1,0 +1,36 @@
+//! `hoi-bt skill eval` on 3 seeded arrangements (small liquid, for CI time).
+#![allow(clippy::unwrap_used)]
+
+use std::path::PathBuf;
+
+use hoi_bt::commands::skill_eval::{EvalArgs, evaluate};
+
+#[test]
+fn three_seeded_arrangements_grasp_the_bottle_and_report_the_pour() {
+    let args = EvalArgs {
+        arrangements: 3,
+        seed: 7,
+        noise: 0.005,
+        particles: 60,
+        skills: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../skills"),
+        jobs: 2,
+    };
+    let summary = evaluate(&args).unwrap();
+    assert_eq!(summary.results.len(), 3);
+    assert_eq!(summary.grasp_successes, 3, "{summary:#?}");
+    for r in &summary.results {
+        assert!((0.40..=0.60).contains(&r.bottle_xy[0]) && (0.10..=0.30).contains(&r.bottle_xy[1]));
+        assert!((0.40..=0.60).contains(&r.cup_xy[0]) && (-0.30..=-0.10).contains(&r.cup_xy[1]));
+        assert_eq!(r.total, 60);
+        assert!(r.in_cup <= r.poured || r.poured == 0);
+    }
+    // Seeded: the same arguments give the same outcome.
+    let again = evaluate(&args).unwrap();
+    let key = |s: &hoi_bt::commands::skill_eval::EvalSummary| {
+        s.results
+            .iter()
+            .map(|r| (r.poured, r.in_cup, r.grasped))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(key(&summary), key(&again));
+}
