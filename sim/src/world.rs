@@ -249,6 +249,12 @@ impl SimWorld {
             .ok_or_else(|| SimError::UnknownObject(name.to_owned()))
     }
 
+    /// The objects' names in the order they were added: the object named `object_names()[i]`
+    /// has track id `i + 1` in observations.
+    pub fn object_names(&self) -> Vec<&str> {
+        self.objects.iter().map(|o| o.name.as_str()).collect()
+    }
+
     /// World pose of the object named `name` (its centre, z along its axis).
     pub fn object_pose(&self, name: &str) -> Option<Pose> {
         let object = self.objects.iter().find(|o| o.name == name)?;
@@ -909,9 +915,14 @@ impl SimWorld {
                 }
                 let next = (self.gripper_width - GRIPPER_SPEED * dt).max(0.0);
                 let tcp = self.tcp_pose().to_isometry();
+                // Closing fingers push an object between them to the centre, so it is enclosed
+                // if it lies within the fully open span while the fingers are still wider than it.
+                let width = self.gripper_width;
                 let enclosed = self.objects.iter().enumerate().find_map(|(i, o)| {
                     let pose = body_pose(&self.physics, o.body)?;
-                    encloses(&tcp, self.gripper_width, o, &pose).then_some((i, 2.0 * o.spec.radius))
+                    let diameter = 2.0 * o.spec.radius;
+                    (width + 1e-9 >= diameter && encloses(&tcp, GRIPPER_MAX_WIDTH, o, &pose))
+                        .then_some((i, diameter))
                 });
                 match enclosed {
                     Some((index, diameter)) if next <= diameter => {

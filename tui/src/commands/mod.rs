@@ -10,6 +10,7 @@ pub mod nodes;
 pub mod run;
 pub mod sim;
 pub mod skill;
+pub mod skill_eval;
 pub mod test;
 pub mod validate;
 
