@@ -34,6 +34,31 @@
 //!
 //! Runtime error messages are BT.CPP's inner messages; BT.CPP prefixes them with
 //! `Error in script [<source>]\n` when a script node throws, which the caller may add.
+//!
+//! # Decisions where BT.CPP's behaviour cannot be, or is not, mirrored
+//! - BT.CPP stores a string assigned to a numeric entry as a `double` (entries created by
+//!   scripts) or through the port's converter (typed entries); here the number keeps the
+//!   entry's type (`Int` stays `Int`, a non-integer is an error), which the second case
+//!   matches. A string assigned to a custom-typed entry is handed to [`ScriptEnv::set`],
+//!   which converts it as the port's converter would.
+//! - A `Bool` entry (BT.CPP: an integer whose original type is `bool`) accepts numbers that
+//!   are exactly 0 or 1; BT.CPP would store any integer and fail on a later read.
+//! - `x := <expr>` on a missing `x`: BT.CPP creates an empty entry before evaluating the
+//!   right side (so `x := x` reports an uninitialised operand — mirrored) and leaves it
+//!   behind if the right side fails; here nothing is stored on failure.
+//! - An assignment whose target is not a name (`3 = 2`) parses, as in BT.CPP, and fails
+//!   when evaluated; [`Script::invalid_assignment_targets`] lets a loader reject it early.
+//! - Integer literals beyond `int64` evaluate to 0 (BT.CPP ignores `from_chars`'s error);
+//!   real literals out of `double`'s range are syntax errors (BT.CPP throws from the parser).
+//! - Expressions nested deeper than 512 levels are syntax errors (BT.CPP recurses
+//!   without limit). A non-ASCII character outside a string is one invalid token spanning
+//!   the whole character (BT.CPP reports its first byte).
+//! - Type names in messages are [`Value::type_name`]'s (`int`, `double`, `string`, `bool`,
+//!   custom names) instead of demangled C++ names.
+//! - [`Script::eval`] reports an empty final value as an error; [`Script::eval_maybe_empty`]
+//!   returns it as `None`, as BT.CPP's `Script` node (which ignores the value) needs.
+
+#![warn(missing_docs)]
 
 mod ast;
 mod eval;
@@ -188,6 +213,22 @@ impl Script {
         out
     }
 
+    /// The ranges of assignment targets that are not names (`3 = 2`, `a + b := 1`): BT.CPP
+    /// accepts them at load time and fails when they run.
+    pub fn invalid_assignment_targets(&self) -> Vec<SourceRange> {
+        let mut ranges = Vec::new();
+        for statement in &self.statements {
+            visit(statement, &mut |expr| {
+                if let ExprKind::Assign(_, target, _) = &expr.kind
+                    && !matches!(target.kind, ExprKind::Name(_))
+                {
+                    ranges.push(target.range);
+                }
+            });
+        }
+        ranges
+    }
+
     /// The names the script reads and the keys it assigns, in source order (a name may be
     /// an enum name: that is known only at run time).
     pub fn referenced_keys(&self) -> Vec<ReferencedKey> {
@@ -197,6 +238,34 @@ impl Script {
         }
         keys.sort_by_key(|k| k.range.offset);
         keys
+    }
+}
+
+/// Calls `f` on `expr` and every expression inside it.
+fn visit(expr: &Expr, f: &mut dyn FnMut(&Expr)) {
+    f(expr);
+    match &expr.kind {
+        ExprKind::Int(_)
+        | ExprKind::Real(_)
+        | ExprKind::Bool(_)
+        | ExprKind::Str(_)
+        | ExprKind::Name(_) => {}
+        ExprKind::Unary(_, operand) => visit(operand, f),
+        ExprKind::Binary(_, lhs, rhs) | ExprKind::Assign(_, lhs, rhs) => {
+            visit(lhs, f);
+            visit(rhs, f);
+        }
+        ExprKind::Compare(first, rest) => {
+            visit(first, f);
+            for (_, operand) in rest {
+                visit(operand, f);
+            }
+        }
+        ExprKind::Ternary(condition, then, otherwise) => {
+            visit(condition, f);
+            visit(then, f);
+            visit(otherwise, f);
+        }
     }
 }
 

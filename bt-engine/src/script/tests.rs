@@ -983,3 +983,22 @@ fn precondition_scripts() {
     ok(&mut env, "A=2");
     assert!(matches!(env.value("A"), Some(Value::Int(2))));
 }
+
+#[test]
+fn invalid_assignment_targets() {
+    let script = Script::parse("a := 1; 3 = 2; x ? (b + c := 1) : 0").unwrap();
+    let ranges = script.invalid_assignment_targets();
+    assert_eq!(
+        ranges,
+        vec![
+            SourceRange { offset: 8, len: 1 },
+            SourceRange { offset: 20, len: 5 },
+        ]
+    );
+    assert!(
+        Script::parse("a := b := 1")
+            .unwrap()
+            .invalid_assignment_targets()
+            .is_empty()
+    );
+}
