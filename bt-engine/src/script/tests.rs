@@ -1002,3 +1002,61 @@ fn invalid_assignment_targets() {
             .is_empty()
     );
 }
+
+/// The deepest accepted nesting parses and evaluates within a test thread's stack.
+#[test]
+fn deepest_accepted_nesting_evaluates() {
+    let mut env = MapEnv::default();
+    let parens = format!("{}1{}", "(".repeat(500), ")".repeat(500));
+    assert!(matches!(ok(&mut env, &parens), Value::Int(1)));
+    let negations = format!("{}1", "-".repeat(500));
+    assert!(is_double(&ok(&mut env, &negations), 1.0));
+    let sum = format!("{}1", "1+".repeat(500));
+    assert!(is_double(&ok(&mut env, &sum), 501.0));
+    let chain = format!("{}1", "v := ".repeat(500));
+    assert!(matches!(ok(&mut env, &chain), Value::Int(1)));
+    let ternaries = format!("{}3", "0 ? 1 : ".repeat(500));
+    assert!(matches!(ok(&mut env, &ternaries), Value::Int(3)));
+    let printed = Script::parse(&sum).unwrap().to_source();
+    assert_eq!(
+        Script::parse(&printed).unwrap(),
+        Script::parse(&sum).unwrap()
+    );
+}
+
+/// More tokenizer edge cases (`script_tokenizer.cpp`).
+#[test]
+fn tokenizer_edge_cases() {
+    // `3@`: the malformed number stops before `@` (not an identifier character).
+    assert_eq!(parse_error("3@").message, "Invalid token '3' at position 0");
+    assert_eq!(
+        parse_error("0x1g").message,
+        "Invalid token '0x1g' at position 0"
+    );
+    assert_eq!(
+        parse_error("65.e5").message,
+        "Invalid token '65.e5' at position 0"
+    );
+    // `1.5.3`: Real(1.5) then an invalid `.`.
+    assert_eq!(
+        parse_error("1.5.3").message,
+        "Invalid token '.' at position 3"
+    );
+    // `@` alone is an identifier; `a..b` is a concatenation.
+    assert!(matches!(
+        Script::parse("@").unwrap().statements()[0].kind,
+        ExprKind::Name(ref n) if n == "@"
+    ));
+    let mut env = MapEnv::default();
+    assert_eq!(ok(&mut env, "a:='x'; b:='y'; a..b").as_str(), Some("xy"));
+    // Whitespace is only space, tab, newline and carriage return.
+    assert!(Script::parse("a:=1;\u{b}b:=2").is_err());
+    // `trueish` and `false_` are identifiers, not booleans.
+    assert!(matches!(
+        Script::parse("trueish").unwrap().statements()[0].kind,
+        ExprKind::Name(_)
+    ));
+    // Operators need no spaces: `a:=-1`, `a<=-b`, `!a==b`.
+    assert!(is_double(&ok(&mut env, "c:=-1;c<=-1"), 1.0));
+    assert!(is_double(&ok(&mut env, "c:=1;c+=-2;c==-1"), 1.0));
+}
