@@ -37,11 +37,10 @@
 //! `Error in script [<source>]\n` when a script node throws, which the caller may add.
 //!
 //! # Decisions where BT.CPP's behaviour cannot be, or is not, mirrored
-//! - BT.CPP stores a string assigned to a numeric entry as a `double` (entries created by
-//!   scripts) or through the port's converter (typed entries); here the number keeps the
-//!   entry's type (`Int` stays `Int`, a non-integer is an error), which the second case
-//!   matches. A string assigned to a custom-typed entry is handed to [`ScriptEnv::set`],
-//!   which converts it as the port's converter would.
+//! - A string assigned to a numeric entry becomes a `double` (BT.CPP's `StringToDouble`, for
+//!   entries created by scripts); for entries a typed port declared, the environment's `set`
+//!   converts it into the port's type (BT.CPP's converter). A string assigned to a
+//!   custom-typed entry is handed to [`ScriptEnv::set`] unchanged.
 //! - A `Bool` entry (BT.CPP: an integer whose original type is `bool`) accepts numbers that
 //!   are exactly 0 or 1; BT.CPP would store any integer and fail on a later read.
 //! - `x := <expr>` on a missing `x`: BT.CPP creates an empty entry before evaluating the
