@@ -318,15 +318,8 @@ impl Blackboard {
                     None => {
                         if !ty.is_universal() {
                             if let Some(v) = &entry.value {
-                                let converted = convert(v, ty).map_err(|reason| {
-                                    BlackboardError::TypeMismatch {
-                                        key: key.to_string(),
-                                        expected: ty.name().to_string(),
-                                        found: v.type_name().to_string(),
-                                        value: v.to_literal(),
-                                        reason,
-                                    }
-                                })?;
+                                let converted = convert(v, ty)
+                                    .map_err(|reason| mismatch(key, ty.name(), v, reason))?;
                                 entry.value = Some(converted);
                             }
                             entry.ty = Some(ty.clone());
@@ -394,13 +387,7 @@ impl Blackboard {
             (_, Some(previous)) if lock_untyped => lock_to_previous(previous, value.clone()),
             _ => Ok(value.clone()),
         }
-        .map_err(|reason| BlackboardError::TypeMismatch {
-            key: key.to_string(),
-            expected: entry.type_name().to_string(),
-            found: value.type_name().to_string(),
-            value: value.to_literal(),
-            reason,
-        })?;
+        .map_err(|reason| mismatch(key, entry.type_name(), &value, reason))?;
         entry.value = Some(stored);
         entry.sequence += 1;
         entry.stamp = stamp;
@@ -447,6 +434,16 @@ impl Blackboard {
                 .iter()
                 .map(move |(k, e)| (ScopeId(i as u32), s.spec.path.as_str(), k.as_str(), e))
         })
+    }
+}
+
+fn mismatch(key: &str, expected: &str, value: &Value, reason: String) -> BlackboardError {
+    BlackboardError::TypeMismatch {
+        key: key.to_string(),
+        expected: expected.to_string(),
+        found: value.type_name().to_string(),
+        value: value.to_literal(),
+        reason,
     }
 }
 

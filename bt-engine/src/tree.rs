@@ -103,33 +103,42 @@ fn script_is_true(
 
 /// BT.CPP's `checkPreConditions`: `Some(status)` replaces the tick.
 fn check_preconditions(slots: &mut [Slot], env: &mut Env) -> Result<Option<Status>, NodeError> {
-    let Some(me) = slots.first() else {
-        return Ok(None);
-    };
-    let Some(conditions) = me.conditions.clone() else {
-        return Ok(None);
-    };
-    let (uid, scope, status) = (me.uid, me.scope, me.status);
-    for (i, script) in conditions.pre.iter().enumerate() {
-        let Some(script) = script else { continue };
-        let attr = PRE_CONDITIONS[i];
-        let is_while = i == 3;
-        if matches!(status, Status::Idle | Status::Skipped) {
-            let holds = script_is_true(env, scope, uid, script, attr)?;
-            match (i, holds) {
-                (0, true) => return Ok(Some(Status::Failure)),
-                (1, true) => return Ok(Some(Status::Success)),
-                (2, true) => return Ok(Some(Status::Skipped)),
-                (3, false) => return Ok(Some(Status::Skipped)),
-                _ => {}
+    // Decide while borrowing the node's scripts (no copy on this per-visit path); a false
+    // `_while` of a RUNNING node halts it afterwards, when the borrow has ended.
+    let halt_for_while = {
+        let Some(me) = slots.first() else {
+            return Ok(None);
+        };
+        let Some(conditions) = me.conditions.as_deref() else {
+            return Ok(None);
+        };
+        let (uid, scope, status) = (me.uid, me.scope, me.status);
+        let mut halt = false;
+        for (i, script) in conditions.pre.iter().enumerate() {
+            let Some(script) = script else { continue };
+            let attr = PRE_CONDITIONS[i];
+            if matches!(status, Status::Idle | Status::Skipped) {
+                let holds = script_is_true(env, scope, uid, script, attr)?;
+                match (i, holds) {
+                    (0, true) => return Ok(Some(Status::Failure)),
+                    (1, true) => return Ok(Some(Status::Success)),
+                    (2, true) => return Ok(Some(Status::Skipped)),
+                    (3, false) => return Ok(Some(Status::Skipped)),
+                    _ => {}
+                }
+            } else if status == Status::Running
+                && i == 3
+                && !script_is_true(env, scope, uid, script, attr)?
+            {
+                halt = true;
+                break;
             }
-        } else if status == Status::Running
-            && is_while
-            && !script_is_true(env, scope, uid, script, attr)?
-        {
-            halt_slot(slots, env);
-            return Ok(Some(Status::Skipped));
         }
+        halt
+    };
+    if halt_for_while {
+        halt_slot(slots, env);
+        return Ok(Some(Status::Skipped));
     }
     Ok(None)
 }
