@@ -8,9 +8,12 @@
 //!
 //! Other VidHOI predicates (`look_at`, `in_front_of`, …) are not produced yet.
 
+use nalgebra::{Isometry3, Vector2, Vector3};
 use serde::Serialize;
 
-use crate::camera::Observation;
+use crate::camera::{Observation, class_of};
+use crate::human::{GRAB_REACH, HAND_RADIUS, Human, HumanAction};
+use crate::world::{SimWorld, human_track_id};
 
 /// Largest torso–object horizontal distance for `next_to` (m).
 pub const NEXT_TO_DISTANCE: f64 = 0.6;
@@ -52,5 +55,230 @@ impl FrameRecord {
     /// The record as one JSON line (no trailing newline).
     pub fn to_json_line(&self) -> Result<String, serde_json::Error> {
         serde_json::to_string(self)
+    }
+}
+
+/// Ground-truth labels of a world state given by its humans and object poses (the rules
+/// above; object track ids are the index in `objects` plus one).
+pub fn labels_of(humans: &[Human], objects: &[ForecastObject]) -> Vec<HoiLabel> {
+    let mut out = Vec::new();
+    for human in humans {
+        for (i, object) in objects.iter().enumerate() {
+            let c = object.pose.translation.vector;
+            let distance = (Vector2::new(c.x, c.y) - human.position).norm();
+            let label = |interaction: &str| HoiLabel {
+                human: human_track_id(human.id),
+                object: i as u32 + 1,
+                object_class: class_of(&object.name).to_owned(),
+                interaction: interaction.to_owned(),
+            };
+            if distance <= NEXT_TO_DISTANCE {
+                out.push(label("next_to"));
+            }
+            if human.held.is_some_and(|(held, _)| held == i) {
+                out.push(label("hold"));
+            }
+        }
+    }
+    out
+}
+
+/// An object as the forecast moves it: its name, pose and radius.
+#[derive(Debug, Clone)]
+pub struct ForecastObject {
+    /// The world's name of the object (`cup#1`, `bottle`).
+    pub name: String,
+    /// Its centre pose.
+    pub pose: Isometry3<f64>,
+    /// Its radius (m), for the hand's grasp point.
+    pub radius: f64,
+    /// Liquid balls inside it now (a forecast keeps this count).
+    pub particles: usize,
+}
+
+/// Step of the forecast's kinematic integration (s).
+pub const FORECAST_DT: f64 = 0.005;
+
+/// The ground truth of the next `horizon_s` seconds, as the humans' scripts will make it:
+/// labels sampled every `sample_s` seconds after `world.time_s()` (the first sample at
+/// `now + sample_s`), as `(time_s, labels)`.
+///
+/// The humans' scripts are replayed kinematically — the same rules as the world's own
+/// stepping (walking, reaching, grabbing within [`GRAB_REACH`], carrying what is held) with a
+/// [`FORECAST_DT`] step — over objects that stay where they are unless a human carries them.
+/// What the robot will do is not forecast: containers keep their current fill, so a
+/// `wait_until_filled` ends only by its timeout (or at once when already filled). This is
+/// what the `sim-oracle` perception source needs for its horizons τ > 0: the state at t + τ.
+pub fn forecast_labels(
+    world: &SimWorld,
+    horizon_s: f64,
+    sample_s: f64,
+) -> Vec<(f64, Vec<HoiLabel>)> {
+    let mut humans: Vec<Human> = world.humans().to_vec();
+    let mut objects: Vec<ForecastObject> = world
+        .object_names()
+        .into_iter()
+        .filter_map(|name| {
+            Some(ForecastObject {
+                name: name.to_owned(),
+                pose: world.object_pose(name)?.to_isometry(),
+                radius: world.object_spec(name)?.radius,
+                particles: world.particles_inside(name).unwrap_or(0),
+            })
+        })
+        .collect();
+    let start = world.time_s();
+    let mut out = Vec::new();
+    if !(horizon_s.is_finite() && sample_s.is_finite() && sample_s > 0.0) {
+        return out;
+    }
+    let steps_per_sample = (sample_s / FORECAST_DT).round().max(1.0) as usize;
+    let samples = (horizon_s / sample_s).ceil().max(0.0) as usize;
+    let mut t = start;
+    for _ in 0..samples {
+        for _ in 0..steps_per_sample {
+            for h in &mut humans {
+                step_human(h, &mut objects, t, FORECAST_DT);
+            }
+            t += FORECAST_DT;
+        }
+        out.push((t, labels_of(&humans, &objects)));
+    }
+    out
+}
+
+fn grasp_point(object: &ForecastObject, human: &Human) -> Vector3<f64> {
+    let c = object.pose.translation.vector;
+    let toward = Vector2::new(human.position.x - c.x, human.position.y - c.y);
+    let dir = if toward.norm() > 1e-9 {
+        toward.normalize()
+    } else {
+        Vector2::x()
+    };
+    let r = object.radius + HAND_RADIUS;
+    Vector3::new(c.x + dir.x * r, c.y + dir.y * r, c.z)
+}
+
+/// One kinematic step of a human's script (the world's `step_humans`, without physics).
+fn step_human(h: &mut Human, objects: &mut [ForecastObject], now: f64, dt: f64) {
+    let index =
+        |objects: &[ForecastObject], name: &str| objects.iter().position(|o| o.name == name);
+    for _ in 0..8 {
+        let Some(action) = h.action().cloned() else {
+            break;
+        };
+        let elapsed = now - h.step_started_s;
+        let (done, instant) = match &action {
+            HumanAction::WalkTo { x, y, speed } => {
+                (h.walk_toward(&Vector2::new(*x, *y), *speed, dt), false)
+            }
+            HumanAction::Approach {
+                object,
+                distance,
+                speed,
+            } => match index(objects, object) {
+                Some(i) => {
+                    let c = objects[i].pose.translation.vector;
+                    let done = h.walk_toward(&Vector2::new(c.x + distance, c.y), *speed, dt);
+                    if done {
+                        h.heading = (c.y - h.position.y).atan2(c.x - h.position.x);
+                    }
+                    (done, false)
+                }
+                None => (true, false),
+            },
+            HumanAction::Wait { seconds } => (elapsed + dt > *seconds, false),
+            HumanAction::Reach { object } => match index(objects, object) {
+                Some(i) => {
+                    let target = grasp_point(&objects[i], h);
+                    (h.move_hand_toward(&target, dt), false)
+                }
+                None => (true, false),
+            },
+            HumanAction::Grab { object } => {
+                if let Some(i) = index(objects, object) {
+                    let within = (grasp_point(&objects[i], h) - h.hand).norm() <= GRAB_REACH;
+                    if within && h.held.is_none() {
+                        h.held = Some((i, h.hand_pose().inverse() * objects[i].pose));
+                    }
+                }
+                (true, true)
+            }
+            HumanAction::Release => {
+                h.held = None;
+                (true, true)
+            }
+            HumanAction::Retract => {
+                let rest = h.hand_rest();
+                (h.move_hand_toward(&rest, dt), false)
+            }
+            HumanAction::WaitUntilFilled {
+                object,
+                particles,
+                timeout_s,
+            } => {
+                let filled =
+                    index(objects, object).is_some_and(|i| objects[i].particles >= *particles);
+                (filled || elapsed + dt > *timeout_s, false)
+            }
+        };
+        if !done {
+            break;
+        }
+        h.step += 1;
+        h.step_started_s = now;
+        if !instant {
+            break;
+        }
+    }
+    if let Some((i, in_hand)) = h.held {
+        if let Some(o) = objects.get_mut(i) {
+            o.pose = h.hand_pose() * in_hand;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+    use crate::world::SimConfig;
+
+    /// The forecast made at 4 s of approach-grab says what the world's labels are 1, 3 and
+    /// 5 s later (the arm idles, so the humans' scripts alone decide).
+    #[test]
+    fn the_forecast_matches_the_world_later() {
+        let scenario = Scenario::approach_grab().unwrap();
+        let mut world = SimWorld::from_scenario(
+            &scenario,
+            SimConfig {
+                seed: 3,
+                ..SimConfig::default()
+            },
+        )
+        .unwrap();
+        world.run_for(7.0);
+        let forecast = forecast_labels(&world, 5.0, 0.1);
+        assert_eq!(forecast.len(), 50);
+        let mut checked = 0;
+        let mut positives = 0;
+        for k in [9usize, 19, 29, 39, 49] {
+            let (t, predicted) = &forecast[k];
+            world.run_for(t - world.time_s());
+            assert!((world.time_s() - t).abs() < 1e-6);
+            let actual = world.labels();
+            // Timing may differ by the forecast's coarser step: compare away from changes.
+            let near_change = forecast[k.saturating_sub(1)].1 != *predicted
+                || forecast.get(k + 1).is_some_and(|(_, l)| l != predicted);
+            if !near_change {
+                assert_eq!(&actual, predicted, "at {t} s");
+                checked += 1;
+                positives += actual.len();
+            }
+        }
+        assert!(
+            checked >= 3 && positives >= 2,
+            "{checked} checked, {positives} labels"
+        );
     }
 }

@@ -255,6 +255,11 @@ impl SimWorld {
         self.objects.iter().map(|o| o.name.as_str()).collect()
     }
 
+    /// Shape and mass of the object named `name`.
+    pub fn object_spec(&self, name: &str) -> Option<CylinderSpec> {
+        self.objects.iter().find(|o| o.name == name).map(|o| o.spec)
+    }
+
     /// World pose of the object named `name` (its centre, z along its axis).
     pub fn object_pose(&self, name: &str) -> Option<Pose> {
         let object = self.objects.iter().find(|o| o.name == name)?;

@@ -10,6 +10,7 @@
 pub mod app;
 pub mod commands;
 pub mod diagnostics;
+pub mod episode;
 pub mod inspector;
 pub mod reload;
 pub mod run_loop;

@@ -4,6 +4,11 @@
 //!
 //! The loop owns the [`Tree`]. Whatever ends the run, the tree is halted safely before
 //! [`RunLoop::run`] returns, so nothing is left running.
+//!
+//! With a [`WorldStepper`] (`hoi-bt run` over the simulator) the loop calls it before every
+//! tick (collect object poses and predictions; it may skip the tick while perception is
+//! lost) and after every tick (step the world at 1 kHz by one tick period, advancing the
+//! clock with it), and once at the end (bring the robot to a safe hold).
 
 use std::path::PathBuf;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, TryRecvError, channel};
@@ -78,6 +83,29 @@ impl End {
     }
 }
 
+/// Whether the tree ticks now (a [`WorldStepper`]'s answer before each tick).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Gate {
+    /// Tick the tree.
+    Tick,
+    /// Do not tick (e.g. the robot is held while perception is lost); time still passes.
+    Skip,
+}
+
+/// A world the loop steps between ticks (the simulator behind `hoi-bt run`): it owns the
+/// passing of simulated time when present, advancing the loop's clock with its own steps.
+pub trait WorldStepper: Send {
+    /// Before each tick: collect what the tree reads (object poses, perception) and say
+    /// whether the tree ticks.
+    fn before_tick(&mut self, tree: &mut Tree) -> Gate;
+    /// After each tick (or skipped tick): step the world by `dt`, advancing `clock` with it.
+    fn advance(&mut self, tree: &mut Tree, clock: &SimClock, dt: Duration);
+    /// Once the run ended (the tree already halted): bring the robot to a safe hold.
+    fn on_end(&mut self, tree: &mut Tree, clock: &SimClock, end: &End);
+    /// The stepper as `Any`, to read its concrete state after the run.
+    fn into_any(self: Box<Self>) -> Box<dyn std::any::Any>;
+}
+
 /// How the loop runs.
 #[derive(Debug, Clone)]
 pub struct RunConfig {
@@ -116,6 +144,7 @@ pub struct RunLoop {
     controls: Receiver<Control>,
     sender: Sender<Control>,
     breakpoints: Vec<HookId>,
+    world: Option<Box<dyn WorldStepper>>,
 }
 
 impl std::fmt::Debug for RunLoop {
@@ -168,7 +197,25 @@ impl RunLoop {
             controls,
             sender,
             breakpoints: Vec::new(),
+            world: None,
         }
+    }
+
+    /// Steps `world` between ticks: it collects the tree's inputs before each tick and owns
+    /// the passing of simulated time (see [`WorldStepper`]).
+    pub fn with_world(mut self, world: Box<dyn WorldStepper>) -> Self {
+        self.world = Some(world);
+        self
+    }
+
+    /// The world stepper, if any.
+    pub fn world(&self) -> Option<&dyn WorldStepper> {
+        self.world.as_deref()
+    }
+
+    /// Takes the world stepper out (after the run, to read its report).
+    pub fn take_world(&mut self) -> Option<Box<dyn WorldStepper>> {
+        self.world.take()
     }
 
     /// Re-loads from `file` on [`Control::ReloadNow`] and, with `watch`, whenever the file or
@@ -265,22 +312,31 @@ impl RunLoop {
                 }
             }
             step = false;
-            match self.tree.tick(TickMode::Once) {
-                Ok(s) if s.is_completed() => {
-                    if self.config.stay_after_finish {
-                        finished = Some(s);
-                    } else {
+            let gate = match &mut self.world {
+                Some(w) => w.before_tick(&mut self.tree),
+                None => Gate::Tick,
+            };
+            if gate == Gate::Tick {
+                match self.tree.tick(TickMode::Once) {
+                    Ok(s) if s.is_completed() => {
+                        if self.config.stay_after_finish {
+                            finished = Some(s);
+                        } else {
+                            observe(&self.tree, self.state(paused, &pacer, finished));
+                            break End::Finished(s);
+                        }
+                    }
+                    Ok(_) => {}
+                    Err(e) => {
                         observe(&self.tree, self.state(paused, &pacer, finished));
-                        break End::Finished(s);
+                        break End::NodeError(e.to_string());
                     }
                 }
-                Ok(_) => {}
-                Err(e) => {
-                    observe(&self.tree, self.state(paused, &pacer, finished));
-                    break End::NodeError(e.to_string());
-                }
             }
-            self.clock.advance(self.config.tick);
+            match &mut self.world {
+                Some(w) => w.advance(&mut self.tree, &self.clock, self.config.tick),
+                None => self.clock.advance(self.config.tick),
+            }
             observe(&self.tree, self.state(paused, &pacer, finished));
             // Pace: sleep until the next tick is due, waking for controls.
             if paused || finished.is_some() {
@@ -317,6 +373,9 @@ impl RunLoop {
         if self.tree.root_status() == Status::Running {
             self.tree.log(LogLevel::Info, "run ended; halting the tree");
             self.tree.halt();
+        }
+        if let Some(w) = &mut self.world {
+            w.on_end(&mut self.tree, &self.clock, &end);
         }
         observe(&self.tree, self.state(paused, &pacer, finished));
         end

@@ -1,0 +1,102 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  The HOI4ABOT bartender (paper appendix "Task Planning: Behavior Tree"), with DESIGN.md §1's
+  semantics pinned:
+
+  Repeat(∞) → Sequence[CollectMessages, CheckNotPoured, MainSelector],
+  MainSelector = Fallback[PourBranch, ApproachBranch, MoveAwayBranch, Idle].
+
+  - CollectMessages is the run loop's: predictions and object poses are collected before
+    every tick, also while a branch runs (`hoi-bt run` fills PerceptionState and the
+    `{<class>#<n>_pose}` entries).
+  - Repeat(∞) is KeepRunningUntilFailure: one cycle per tick. (BT.CPP's Repeat re-ticks a
+    child that succeeded synchronously in the same tick, which spins when Idle succeeds.)
+  - MainSelector is a plain (non-reactive) Fallback of plain Sequences: a branch, once
+    started, runs its motions to the end; a safety stop fails the running skill and with it
+    the branch. The next cycle chooses again.
+  - The approach branch fires on next_to at horizon `{horizon}` (τ = 0: detected; τ > 0:
+    anticipated); pouring always waits for a *detected* hold (horizon 0).
+  - A tilt that ends off its goal (a timeout) still counts as the pour (ForceSuccess): the
+    bottle is tilted back and returned, never tilted over the cup a second time.
+  - Served (poured, bottle back, arm home): the cycle fails and the tree returns SUCCESS; with
+    `serve_forever` it instead waits until no human is next to a cup, resets the flags and
+    waits for the next human.
+
+  Blackboard inputs (hoi-bt run trees/pour.xml, bb horizon=0, bb threshold=0.7):
+    horizon (s, default 3), threshold (default 0.5), serve_forever (default false).
+  The defaults are written only when the entry was not given (WasEntryUpdated fails on an
+  entry never written).
+-->
+<root BTCPP_format="4" main_tree_to_execute="Pour">
+  <BehaviorTree ID="Pour">
+    <Sequence name="bartender">
+      <Fallback name="horizon_given">
+        <WasEntryUpdated entry="horizon"/>
+        <Script name="default_horizon" code="horizon := 3.0"/>
+      </Fallback>
+      <Fallback name="threshold_given">
+        <WasEntryUpdated entry="threshold"/>
+        <Script name="default_threshold" code="threshold := 0.5"/>
+      </Fallback>
+      <Fallback name="serve_forever_given">
+        <WasEntryUpdated entry="serve_forever"/>
+        <Script name="default_serve_forever" code="serve_forever := false"/>
+      </Fallback>
+      <Script name="init_flags" code="poured := false; grabbed := false"/>
+      <Fallback name="serve">
+        <KeepRunningUntilFailure name="repeat_forever">
+          <Fallback name="cycle">
+            <Sequence name="serve_one">
+              <ScriptCondition name="check_not_poured" code="poured == false"/>
+              <Fallback name="main_selector">
+                <Sequence name="pour_branch">
+                  <ScriptCondition name="bottle_grabbed" code="grabbed == true"/>
+                  <HoiCondition name="hold_detected" object="cup" interaction="hold" horizon="0" threshold="{threshold}" dwell="0.3" instance="{cup}" pose="{cup_pose}"/>
+                  <DmpSkill name="move_to_cup" skill="move_to_cup" goal="{cup_pose}" offset="0;0.12;0.1255;0;1;0;0" duration="3.5" tolerance="0.02"/>
+                  <ForceSuccess name="tilt_done">
+                    <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0569;0.1047;0.866025;-0.5;0;0" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
+                  </ForceSuccess>
+                  <Sleep name="let_it_flow" msec="1500"/>
+                  <DmpSkill name="tilt_back" skill="tilt_back" goal="{cup_pose}" offset="0;0.12;0.1255;0;1;0;0" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
+                  <DmpSkill name="return_bottle" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="4" tolerance="0.02"/>
+                  <Gripper name="release_bottle" action="open"/>
+                  <DmpSkill name="go_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
+                  <Script name="mark_poured" code="poured := true; grabbed := false"/>
+                </Sequence>
+                <Sequence name="approach_branch">
+                  <ScriptCondition name="bottle_not_grabbed" code="grabbed == false"/>
+                  <HoiCondition name="approach_expected" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" dwell="0.3"/>
+                  <SetBlackboard name="remember_bottle_home" output_key="bottle_home_pose" value="{bottle#1_pose}"/>
+                  <Gripper name="open_gripper" action="open"/>
+                  <DmpSkill name="grab_bottle" skill="grab_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="3"/>
+                  <Gripper name="grasp" action="grasp" width="0.066" force="30"/>
+                  <Script name="mark_grabbed" code="grabbed := true"/>
+                </Sequence>
+                <Sequence name="move_away_branch">
+                  <ScriptCondition name="still_grabbed" code="grabbed == true"/>
+                  <HoiCondition name="approach_withdrawn" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" compare="below" dwell="1.0"/>
+                  <DmpSkill name="put_back" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="3" tolerance="0.02"/>
+                  <Gripper name="let_go" action="open"/>
+                  <DmpSkill name="back_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
+                  <Script name="mark_released" code="grabbed := false"/>
+                </Sequence>
+                <AlwaysSuccess name="idle"/>
+              </Fallback>
+            </Sequence>
+            <Sequence name="next_human">
+              <ScriptCondition name="serving_forever" code="serve_forever == true"/>
+              <Fallback name="wait_until_left">
+                <Sequence name="human_left">
+                  <HoiCondition name="nobody_at_a_cup" object="cup" interaction="next_to" horizon="0" threshold="{threshold}" compare="below" dwell="1.0"/>
+                  <Script name="reset_flags" code="poured := false; grabbed := false"/>
+                </Sequence>
+                <AlwaysSuccess name="wait"/>
+              </Fallback>
+            </Sequence>
+          </Fallback>
+        </KeepRunningUntilFailure>
+        <ScriptCondition name="served" code="poured == true"/>
+      </Fallback>
+    </Sequence>
+  </BehaviorTree>
+</root>
