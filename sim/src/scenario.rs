@@ -116,7 +116,7 @@ pub enum ScenarioError {
 
 /// The built-in scenarios, by name: the files of the workspace's `scenarios/` folder
 /// (`scenarios/NAME.yaml`), compiled in so the crate works from any directory.
-pub const BUILTIN_SCENARIOS: [(&str, &str); 4] = [
+pub const BUILTIN_SCENARIOS: [(&str, &str); 6] = [
     (
         "approach-grab",
         include_str!("../../scenarios/approach-grab.yaml"),
@@ -130,6 +130,11 @@ pub const BUILTIN_SCENARIOS: [(&str, &str); 4] = [
         "two-humans",
         include_str!("../../scenarios/two-humans.yaml"),
     ),
+    (
+        "two-humans-in-turn",
+        include_str!("../../scenarios/two-humans-in-turn.yaml"),
+    ),
+    ("two-cups", include_str!("../../scenarios/two-cups.yaml")),
 ];
 
 /// The default scenario's path, relative to the workspace root (DESIGN.md §6: the default

@@ -351,7 +351,9 @@ fn every_shipped_scenario_loads_and_records_its_first_frame() {
             "approach-grab",
             "approach-then-leave",
             "pass-by",
-            "two-humans"
+            "two-cups",
+            "two-humans",
+            "two-humans-in-turn"
         ]
     );
 }
