@@ -113,6 +113,18 @@ pub enum Event<'a> {
         /// The diagnostic, when it did not.
         diagnostic: Option<&'a str>,
     },
+    /// After a successful reload (its `reload`, `tree` and `status` events): which of the nodes
+    /// that were RUNNING kept running through the swap, and which were halted.
+    ReloadNodes {
+        /// Tick number.
+        tick: u64,
+        /// The file named by the `reload` event.
+        file: &'a str,
+        /// Paths of the nodes that kept running (unchanged, or above an unchanged one).
+        kept: &'a [String],
+        /// Paths (in the old tree) of the running nodes that were halted.
+        halted: &'a [String],
+    },
     /// A message: node errors, caught panics, forced results, breakpoints.
     Log {
         /// Tick number.
@@ -154,6 +166,7 @@ impl Event<'_> {
             Event::Blackboard { .. } => "blackboard",
             Event::TickEnd { .. } => "tick_end",
             Event::Reload { .. } => "reload",
+            Event::ReloadNodes { .. } => "reload_nodes",
             Event::Log { .. } => "log",
             Event::Custom { kind, .. } => kind,
         }
@@ -231,6 +244,18 @@ impl Event<'_> {
                 }
                 o
             }
+            Event::ReloadNodes {
+                tick,
+                file,
+                kept,
+                halted,
+            } => json!({
+                "event": "reload_nodes",
+                "tick": tick,
+                "file": file,
+                "kept": kept,
+                "halted": halted,
+            }),
             Event::Log {
                 tick,
                 time,

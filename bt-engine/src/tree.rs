@@ -909,6 +909,8 @@ pub struct Tree {
     /// The main tree the caller asked for (kept for hot reloads), if not the file's own.
     pub(crate) main_override: Option<String>,
     pub(crate) pending: Option<Box<Pending>>,
+    /// The changed file [`Tree::replace_from`] named for the pending replacement.
+    pending_file: Option<String>,
 }
 
 impl std::fmt::Debug for Tree {
@@ -1015,6 +1017,7 @@ impl TreeBuilder {
             main,
             main_override,
             pending: None,
+            pending_file: None,
         })
     }
 }
@@ -1194,10 +1197,28 @@ impl Tree {
         &mut self.env.resources
     }
 
-    /// Adds an event sink; it receives a `tree` event at once.
+    /// Adds an event sink; it receives a `tree` event at once, then a `blackboard` event for
+    /// every entry already written (`--bb` entries set before the build, say), so a trace
+    /// replays the blackboard from its start.
     pub fn add_sink(&mut self, mut sink: Box<dyn EventSink>) {
         let infos = self.env.infos.clone();
         sink.event(&Event::Tree { nodes: &infos });
+        for (_, scope, key, entry) in self.env.blackboard.all_entries() {
+            let Some(value) = entry.value() else { continue };
+            let stamp = entry.stamp();
+            sink.event(&Event::Blackboard {
+                tick: stamp.tick,
+                time: stamp.time,
+                key,
+                scope,
+                value,
+                type_name: entry.type_name(),
+                writer: stamp
+                    .writer
+                    .and_then(|u| infos.get(u as usize))
+                    .map(|i| i.path.as_str()),
+            });
+        }
         self.env.sinks.push(sink);
     }
 
@@ -1337,6 +1358,15 @@ impl Tree {
             });
         }
         self.pending = Some(Box::new(Pending { layout, set }));
+        self.pending_file = None;
+        Ok(())
+    }
+
+    /// [`Tree::replace`], naming the file whose change caused it (an include, say): the
+    /// `reload` and `reload_nodes` events carry `changed` instead of the main file's name.
+    pub fn replace_from(&mut self, set: TreeSet, changed: &str) -> Result<(), Diagnostics> {
+        self.replace(set)?;
+        self.pending_file = Some(changed.to_string());
         Ok(())
     }
 
@@ -1346,8 +1376,212 @@ impl Tree {
     }
 
     fn apply_pending(&mut self) {
-        if let Some(p) = self.pending.take() {
+        let Some(p) = self.pending.take() else {
+            return;
+        };
+        let file = self.pending_file.take();
+        if self.env.sinks.is_empty() {
             crate::reload::swap(self, *p);
+            return;
         }
+        let running_before: Vec<String> = self
+            .slots
+            .iter()
+            .zip(self.env.infos.iter())
+            .filter(|(s, _)| s.status == Status::Running)
+            .map(|(_, i)| i.path.clone())
+            .collect();
+        match &file {
+            Some(name) => {
+                // The swap names the main file; the sinks hear the changed one instead.
+                let sinks = Arc::new(std::sync::Mutex::new(std::mem::take(&mut self.env.sinks)));
+                self.env.sinks.push(Box::new(NameReloadFile {
+                    sinks: sinks.clone(),
+                    file: name.clone(),
+                }));
+                crate::reload::swap(self, *p);
+                self.env.sinks.clear();
+                self.env.sinks = match Arc::try_unwrap(sinks) {
+                    Ok(m) => m.into_inner().unwrap_or_else(|e| e.into_inner()),
+                    Err(shared) => shared
+                        .lock()
+                        .map(|mut v| std::mem::take(&mut *v))
+                        .unwrap_or_else(|e| std::mem::take(&mut *e.into_inner())),
+                };
+            }
+            None => crate::reload::swap(self, *p),
+        }
+        let running_now: std::collections::HashSet<&str> = self
+            .slots
+            .iter()
+            .zip(self.env.infos.iter())
+            .filter(|(s, _)| s.status == Status::Running)
+            .map(|(_, i)| i.path.as_str())
+            .collect();
+        let (kept, halted): (Vec<String>, Vec<String>) = running_before
+            .into_iter()
+            .partition(|p| running_now.contains(p.as_str()));
+        let file = file.unwrap_or_else(|| {
+            self.set
+                .main_doc()
+                .and_then(|d| self.set.sources.get(d.file))
+                .map(|f| f.name.clone())
+                .unwrap_or_default()
+        });
+        let ev = Event::ReloadNodes {
+            tick: self.env.tick,
+            file: &file,
+            kept: &kept,
+            halted: &halted,
+        };
+        self.env.emit(&ev);
+    }
+}
+
+/// Forwards events to the tree's sinks during a swap, naming `file` in the `reload` event.
+struct NameReloadFile {
+    sinks: Arc<std::sync::Mutex<Vec<Box<dyn EventSink>>>>,
+    file: String,
+}
+
+impl EventSink for NameReloadFile {
+    fn event(&mut self, event: &Event<'_>) {
+        let renamed;
+        let event = match event {
+            Event::Reload {
+                tick,
+                ok,
+                diagnostic,
+                ..
+            } => {
+                renamed = Event::Reload {
+                    tick: *tick,
+                    ok: *ok,
+                    file: &self.file,
+                    diagnostic: *diagnostic,
+                };
+                &renamed
+            }
+            other => other,
+        };
+        if let Ok(mut sinks) = self.sinks.lock() {
+            for s in sinks.iter_mut() {
+                s.event(event);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod reload_event_tests {
+    use std::sync::Arc;
+
+    use crate::event::EventLog;
+    use crate::{Registry, SimClock, Status, TickMode, Tree, format};
+
+    fn doc(body: &str) -> String {
+        format!(r#"<root BTCPP_format="4"><BehaviorTree ID="Main">{body}</BehaviorTree></root>"#)
+    }
+
+    fn tree(xml: &str) -> (Tree, EventLog) {
+        let set = format::load_text("main.xml", None, xml).unwrap();
+        let mut tree = Tree::builder(Arc::new(Registry::with_builtins()))
+            .clock(Arc::new(SimClock::new()))
+            .build(set)
+            .unwrap();
+        let log = EventLog::default();
+        tree.add_sink(Box::new(log.clone()));
+        (tree, log)
+    }
+
+    fn of(log: &EventLog, kind: &str) -> Vec<serde_json::Value> {
+        log.snapshot()
+            .into_iter()
+            .filter(|e| e["event"] == kind)
+            .collect()
+    }
+
+    const V1: &str = r#"<Parallel success_count="2" failure_count="1">
+        <Sequence name="arm"><TestAction id="a" running="-1"/></Sequence>
+        <Sequence name="eye"><TestAction id="b" running="-1"/></Sequence>
+      </Parallel>"#;
+
+    #[test]
+    fn reload_nodes_lists_the_running_nodes_kept_and_halted() {
+        let (mut t, log) = tree(&doc(V1));
+        assert_eq!(t.tick(TickMode::Once).unwrap(), Status::Running);
+        let v2 = doc(&V1.replace(r#"id="b" running="-1""#, r#"id="b" running="5""#));
+        t.replace(format::load_text("main.xml", None, &v2).unwrap())
+            .unwrap();
+        t.tick(TickMode::Once).unwrap();
+        let nodes = of(&log, "reload_nodes");
+        assert_eq!(nodes.len(), 1);
+        let strings = |k: &str| -> Vec<String> {
+            nodes[0][k]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_str().unwrap().to_string())
+                .collect()
+        };
+        let kept = strings("kept");
+        let halted = strings("halted");
+        assert!(kept.iter().any(|p| p.ends_with("/arm")), "{kept:?}");
+        assert!(
+            kept.iter().any(|p| p.ends_with("/arm/TestAction[0]")),
+            "{kept:?}"
+        );
+        assert!(halted.iter().any(|p| p.ends_with("/eye")), "{halted:?}");
+        assert!(!kept.iter().any(|p| p.contains("/eye")), "{kept:?}");
+        assert_eq!(nodes[0]["file"], "main.xml");
+        // The events come in order: reload, tree, …, reload_nodes.
+        let kinds: Vec<String> = log
+            .snapshot()
+            .iter()
+            .map(|e| e["event"].as_str().unwrap_or("").to_string())
+            .collect();
+        let r = kinds.iter().position(|k| k == "reload").unwrap();
+        let n = kinds.iter().position(|k| k == "reload_nodes").unwrap();
+        assert!(r < n);
+    }
+
+    #[test]
+    fn a_new_sink_hears_the_entries_written_before_it() {
+        let set = format::load_text("main.xml", None, &doc(V1)).unwrap();
+        let t = Tree::builder(Arc::new(Registry::with_builtins()))
+            .entry("threshold", crate::Value::Double(0.6))
+            .build(set)
+            .unwrap();
+        let mut t = t;
+        let log = EventLog::default();
+        t.add_sink(Box::new(log.clone()));
+        let events = log.snapshot();
+        assert_eq!(events[0]["event"], "tree");
+        assert_eq!(events[1]["event"], "blackboard");
+        assert_eq!(events[1]["key"], "threshold");
+        assert_eq!(events[1]["value"], 0.6);
+        assert_eq!(events[1]["tick"], 0);
+    }
+
+    #[test]
+    fn replace_from_names_the_changed_file_in_the_reload_event() {
+        let (mut t, log) = tree(&doc(V1));
+        t.tick(TickMode::Once).unwrap();
+        let set = format::load_text("main.xml", None, &doc(V1)).unwrap();
+        t.replace_from(set, "trees/sub/include.xml").unwrap();
+        t.tick(TickMode::Once).unwrap();
+        let reload = of(&log, "reload");
+        assert_eq!(reload[0]["file"], "trees/sub/include.xml");
+        assert_eq!(of(&log, "reload_nodes")[0]["file"], "trees/sub/include.xml");
+        assert_eq!(of(&log, "tree").len(), 2, "the sinks still get every event");
+        // A later plain replace names the main file again.
+        let set = format::load_text("main.xml", None, &doc(V1)).unwrap();
+        t.replace(set).unwrap();
+        t.tick(TickMode::Once).unwrap();
+        assert_eq!(of(&log, "reload")[1]["file"], "main.xml");
+        // Every running node was unchanged: all kept, none halted.
+        let last = of(&log, "reload_nodes");
+        assert_eq!(last[1]["halted"].as_array().map(Vec::len), Some(0));
+        assert_eq!(last[1]["kept"].as_array().map(Vec::len), Some(5));
     }
 }

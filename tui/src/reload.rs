@@ -47,10 +47,15 @@ pub enum ReloadOutcome {
 }
 
 type FileSet = Arc<Mutex<BTreeSet<PathBuf>>>;
+type FileList = Arc<Mutex<Vec<PathBuf>>>;
 
 /// Re-loads a tree file into a running [`Tree`], optionally whenever it changes on disk.
 pub struct Reloader {
     file: PathBuf,
+    /// Watched files that changed since the last re-load (absolute), in the order seen.
+    changed: FileList,
+    /// How the definition names each source file, by absolute path.
+    names: std::collections::BTreeMap<PathBuf, String>,
     rejected: Arc<Mutex<Option<String>>>,
     watched_files: FileSet,
     watched_dirs: BTreeSet<PathBuf>,
@@ -104,6 +109,8 @@ impl Reloader {
     pub fn new(file: PathBuf) -> Self {
         Reloader {
             file,
+            changed: Arc::new(Mutex::new(Vec::new())),
+            names: std::collections::BTreeMap::new(),
             rejected: Arc::new(Mutex::new(None)),
             watched_files: Arc::new(Mutex::new(BTreeSet::new())),
             watched_dirs: BTreeSet::new(),
@@ -130,16 +137,32 @@ impl Reloader {
         current: &TreeSet,
     ) -> Result<(), ReloadError> {
         let files = self.watched_files.clone();
+        let changed = self.changed.clone();
         let handler = move |result: DebounceEventResult| {
             let Ok(events) = result else { return };
-            let relevant = match files.lock() {
+            let hits: Vec<PathBuf> = match files.lock() {
                 Ok(watched) => events
                     .iter()
                     .flat_map(|e| e.paths.iter())
-                    .any(|p| watched.contains(p) || watched.contains(&absolute(p))),
-                Err(_) => false,
+                    .filter_map(|p| {
+                        if watched.contains(p) {
+                            Some(p.clone())
+                        } else {
+                            let a = absolute(p);
+                            watched.contains(&a).then_some(a)
+                        }
+                    })
+                    .collect(),
+                Err(_) => Vec::new(),
             };
-            if relevant {
+            if !hits.is_empty() {
+                if let Ok(mut c) = changed.lock() {
+                    for h in hits {
+                        if !c.contains(&h) {
+                            c.push(h);
+                        }
+                    }
+                }
                 let _ = controls.send(Control::FilesChanged);
             }
         };
@@ -149,6 +172,7 @@ impl Reloader {
                 source,
             })?;
         self.debouncer = Some(debouncer);
+        self.remember_names(&current.sources);
         let mut files = source_files(current);
         files.insert(absolute(&self.file));
         self.set_watched(files)
@@ -181,17 +205,51 @@ impl Reloader {
         Ok(())
     }
 
+    fn remember_names(&mut self, sources: &SourceMap) {
+        for (_, f) in sources.files().filter(|(_, f)| f.dir.is_some()) {
+            self.names
+                .insert(absolute(Path::new(&f.name)), f.name.clone());
+        }
+    }
+
+    /// The name for the `reload` event: the watched files that changed since the last
+    /// re-load, as the definition names them (an include, not always the main file), or the
+    /// tree file when nothing changed on disk (a reload asked for by hand).
+    pub fn changed_name(&self) -> String {
+        let changed: Vec<PathBuf> = self
+            .changed
+            .lock()
+            .map(|mut c| std::mem::take(&mut *c))
+            .unwrap_or_default();
+        if changed.is_empty() {
+            return self.file.display().to_string();
+        }
+        let names: Vec<String> = changed
+            .iter()
+            .map(|p| {
+                self.names
+                    .get(p)
+                    .cloned()
+                    .unwrap_or_else(|| p.display().to_string())
+            })
+            .collect();
+        names.join(", ")
+    }
+
     /// Re-loads the file into `tree`: on success the new definition is swapped in at the next
     /// tick; on error the old tree keeps running and a `reload` event with `ok:false` carries
-    /// the diagnostic.
+    /// the diagnostic. Either event names the file that changed (see
+    /// [`Reloader::changed_name`]).
     pub fn reload(&mut self, tree: &mut Tree) -> ReloadOutcome {
-        let name = self.file.display().to_string();
+        let name = self.changed_name();
         let result = bt_engine::format::load_file(&self.file).and_then(|set| {
             let files = source_files(&set);
-            tree.replace(set).map(|()| files)
+            let sources = set.sources.clone();
+            tree.replace_from(set, &name).map(|()| (files, sources))
         });
         match result {
-            Ok(mut files) => {
+            Ok((mut files, sources)) => {
+                self.remember_names(&sources);
                 files.insert(absolute(&self.file));
                 if let Err(e) = self.set_watched(files) {
                     tree.log(bt_engine::event::LogLevel::Warn, &e.to_string());
@@ -210,6 +268,7 @@ impl Reloader {
                     .map(|w| w.clone())
                     .unwrap_or_default();
                 files.extend(files_of(&d.sources));
+                self.remember_names(&d.sources);
                 if let Err(e) = self.set_watched(files) {
                     tree.log(bt_engine::event::LogLevel::Warn, &e.to_string());
                 }
@@ -256,5 +315,20 @@ mod tests {
         std::fs::write(&inc, inc_text.replace("AlwaysSuccess", "AlwaysFailure")).unwrap();
         let got = rx.recv_timeout(Duration::from_secs(20)).unwrap();
         assert_eq!(got, Control::FilesChanged);
+        // The reload names the include that changed, not the main file.
+        let registry = crate::App::new().registry().unwrap();
+        let mut tree = bt_engine::Tree::builder(registry).build(set).unwrap();
+        let log = bt_engine::event::EventLog::default();
+        tree.add_sink(Box::new(log.clone()));
+        tree.tick(bt_engine::TickMode::Once).unwrap();
+        assert_eq!(reloader.reload(&mut tree), ReloadOutcome::Accepted);
+        tree.tick(bt_engine::TickMode::Once).unwrap();
+        let events = log.snapshot();
+        let reload = events.iter().find(|e| e["event"] == "reload").unwrap();
+        let file = reload["file"].as_str().unwrap();
+        assert!(file.ends_with("sub/inc.xml"), "{file}");
+        assert!(events.iter().any(|e| e["event"] == "reload_nodes"));
+        // Asked for by hand (nothing changed since): the main file.
+        assert!(reloader.changed_name().ends_with("main.xml"));
     }
 }

@@ -210,3 +210,94 @@ fn inspector_shows_the_tree_pauses_steps_breaks_reloads_and_quits_cleanly() {
     assert!(logged.contains("\"reload\""), "{logged}");
     assert!(logged.contains("breakpoint set on"), "{logged}");
 }
+
+/// SGR parameters that set a foreground or background colour (not the defaults 39/49).
+fn colour_codes(screen_with_escapes: &str) -> Vec<String> {
+    let mut found = Vec::new();
+    for part in screen_with_escapes.split("\x1b[").skip(1) {
+        let Some(end) = part.find(|c: char| c.is_ascii_alphabetic()) else {
+            continue;
+        };
+        if !part[end..].starts_with('m') {
+            continue;
+        }
+        let params: Vec<u32> = part[..end]
+            .split(';')
+            .filter_map(|p| p.parse().ok())
+            .collect();
+        if params
+            .iter()
+            .any(|p| matches!(p, 30..=38 | 40..=48 | 90..=97 | 100..=107))
+        {
+            found.push(part[..end].to_string());
+        }
+    }
+    found
+}
+
+#[test]
+fn no_color_help_and_search_in_the_real_terminal() {
+    if Command::new("tmux").arg("-V").output().is_err() {
+        eprintln!("note: tmux is not installed; the pseudo-terminal test is skipped");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("tree.xml");
+    std::fs::write(&file, TREE).unwrap();
+    let exit = dir.path().join("exit");
+    let log = dir.path().join("inspector.log");
+    let shell = format!(
+        "NO_COLOR=1 {} run {} --log {}; echo EXIT=$? > {}",
+        env!("CARGO_BIN_EXE_hoi-bt"),
+        file.display(),
+        log.display(),
+        exit.display()
+    );
+    let tmux = Tmux {
+        socket: format!("hoi-bt-test-nc-{}", std::process::id()),
+    };
+    let out = tmux.cmd(&[
+        "new-session",
+        "-d",
+        "-s",
+        "inspector",
+        "-x",
+        "100",
+        "-y",
+        "30",
+        &shell,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    tmux.wait_screen("the tree", |s| {
+        s.contains("TestAction") && s.contains("RUNNING")
+    });
+    let escaped = String::from_utf8_lossy(
+        &tmux
+            .cmd(&["capture-pane", "-e", "-p", "-t", "inspector"])
+            .stdout,
+    )
+    .into_owned();
+    assert!(
+        colour_codes(&escaped).is_empty(),
+        "NO_COLOR=1 but colours were drawn: {:?}",
+        colour_codes(&escaped)
+    );
+    // `?` lists the keys.
+    tmux.keys("?");
+    let help = tmux.wait_screen("the keys", |s| s.contains("keys (? to close)"));
+    for k in ["pause / resume", "breakpoint", "search by name", "quit"] {
+        assert!(help.contains(k), "{k}:\n{help}");
+    }
+    tmux.keys("?");
+    // Search by name.
+    tmux.keys("/");
+    tmux.keys("check");
+    tmux.keys("Enter");
+    tmux.wait_screen("the search result", |s| s.contains("found `check`"));
+    tmux.keys("q");
+    assert_eq!(wait_file(&exit).trim(), "EXIT=0");
+}

@@ -25,6 +25,9 @@ pub enum Bench {
     /// Hot-reload latency, save to swap, over repeated edits:
     /// `{"edits","median_ms","max_ms","min_ms","debounce_ms","tick_ms"}`.
     Reload(super::bench_reload::ReloadArgs),
+    /// What the inspector costs a run: wall time per simulated second in a pseudo-terminal
+    /// against headless, same tree and arguments: `{"headless_ms_per_sim_s","inspector_ms_per_sim_s","overhead_pct",…}`.
+    Inspector(super::bench_inspector::InspectorArgs),
     /// Speed of the simulated world: `{"arm_rtf","scene_rtf","scene_rtf_idle_arm","pour_s",…}`.
     Sim(super::bench_sim::SimArgs),
 }
@@ -45,6 +48,7 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
         Bench::Tree(a) => bench_tree(a, app),
         Bench::Reload(a) => super::bench_reload::run(a, app),
         Bench::Sim(a) => super::bench_sim::run(a),
+        Bench::Inspector(a) => super::bench_inspector::run(a),
     }
 }
 

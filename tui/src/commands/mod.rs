@@ -1,12 +1,14 @@
 //! One module per `hoi-bt` subcommand; each has an `Args` (clap) and a `run`.
 
 pub mod bench;
+pub mod bench_inspector;
 pub mod bench_reload;
 pub mod bench_sim;
 pub mod convert;
 pub mod eval;
 pub mod fluency;
 pub mod nodes;
+pub mod replay;
 pub mod run;
 pub mod sim;
 pub mod skill;
@@ -52,6 +54,8 @@ pub enum Command {
     Skill(skill::Args),
     /// Run a scenario in the simulated world; record observations and ground-truth labels.
     Sim(sim::Args),
+    /// Open the inspector over a recorded trace (`run --trace FILE`): play, pause, seek, step.
+    Replay(replay::Args),
 }
 
 impl Command {
@@ -68,6 +72,7 @@ impl Command {
             Command::Fluency(args) => fluency::run(args),
             Command::Skill(args) => skill::run(args),
             Command::Sim(args) => sim::run(args),
+            Command::Replay(args) => replay::run(args),
         }
     }
 }

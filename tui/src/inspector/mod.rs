@@ -3,10 +3,14 @@
 //! steers the loop through its control channel. Breakpoints block the tree's thread in the
 //! break handler until the user continues.
 //!
-//! While the inspector owns the terminal, `log` and `reload` events go to a log file.
+//! While the inspector owns the terminal, `log`, `reload` and `reload_nodes` events go to a log
+//! file.
 
+pub mod panels;
+pub mod replay;
 pub mod state;
 pub mod view;
+pub mod world;
 
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -92,7 +96,10 @@ struct LogFileSink {
 
 impl EventSink for LogFileSink {
     fn event(&mut self, event: &Event<'_>) {
-        if matches!(event, Event::Log { .. } | Event::Reload { .. }) {
+        if matches!(
+            event,
+            Event::Log { .. } | Event::Reload { .. } | Event::ReloadNodes { .. }
+        ) {
             let _ = writeln!(self.out, "{}", event.to_json());
             let _ = self.out.flush();
         }
@@ -374,15 +381,18 @@ pub fn handle_key(
             }
         }
         KeyCode::Tab => ui.tab = ui.tab.next(),
-        KeyCode::Char('1') => ui.tab = Tab::Blackboard,
-        KeyCode::Char('2') => ui.tab = Tab::Events,
-        KeyCode::Char('3') => ui.tab = Tab::World,
+        KeyCode::Char(d @ '1'..='9') => {
+            if let Some(t) = d.to_digit(10).and_then(Tab::by_number) {
+                ui.tab = t;
+            }
+        }
         _ => {}
     }
     KeyResult::Continue
 }
 
-fn speed_index(s: Speed) -> usize {
+/// The index in [`SPEEDS`] of the first speed at least `s`.
+pub fn speed_index(s: Speed) -> usize {
     match s {
         Speed::Max => SPEEDS.len() - 1,
         Speed::Factor(x) => SPEEDS

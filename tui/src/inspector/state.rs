@@ -6,7 +6,12 @@ use std::collections::{BTreeSet, VecDeque};
 use std::sync::{Arc, Mutex};
 
 use bt_engine::event::LogLevel;
-use bt_engine::{Event, EventSink, Speed, Status, TreeSnapshot};
+use bt_engine::{Event, EventSink, Speed, Status, TreeSnapshot, Value};
+
+use super::world::{WORLD_KINDS, WorldState};
+
+/// The HOI view's threshold when the blackboard has no `threshold` entry.
+pub const DEFAULT_THRESHOLD: f64 = 0.5;
 
 /// How many event lines the inspector keeps.
 pub const FEED_CAPACITY: usize = 500;
@@ -44,6 +49,8 @@ pub struct Feed {
     pub dropped: u64,
     /// The diagnostic of the last rejected reload, until a reload succeeds.
     pub reload_error: Option<String>,
+    /// The latest `robot`, `scene` and `prediction` events.
+    pub world: WorldState,
 }
 
 impl Feed {
@@ -111,6 +118,40 @@ impl Feed {
                     None => message.to_string(),
                 },
             }),
+            Event::ReloadNodes {
+                tick, kept, halted, ..
+            } => {
+                let list = |v: &[String]| {
+                    if v.is_empty() {
+                        "none".to_string()
+                    } else {
+                        v.iter()
+                            .map(|p| p.rsplit('/').next().unwrap_or(p))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    }
+                };
+                self.push(EventLine {
+                    tick: *tick,
+                    kind: EventKind::Reloaded,
+                    text: format!("kept running: {}\nhalted: {}", list(kept), list(halted)),
+                });
+            }
+            Event::Custom {
+                kind,
+                tick,
+                time,
+                fields,
+            } => {
+                if !self.world.record(kind, *tick, time.as_secs_f64(), fields) {
+                    let why = self.world.last_error.clone().unwrap_or_default();
+                    self.push(EventLine {
+                        tick: *tick,
+                        kind: EventKind::Log(LogLevel::Warn),
+                        text: format!("ignored {why}"),
+                    });
+                }
+            }
             _ => {}
         }
     }
@@ -125,10 +166,15 @@ pub struct FeedSink {
 
 impl EventSink for FeedSink {
     fn event(&mut self, event: &Event<'_>) {
-        if matches!(
-            event,
-            Event::Status { .. } | Event::Reload { .. } | Event::Log { .. }
-        ) {
+        let wanted = match event {
+            Event::Status { .. }
+            | Event::Reload { .. }
+            | Event::ReloadNodes { .. }
+            | Event::Log { .. } => true,
+            Event::Custom { kind, .. } => WORLD_KINDS.contains(kind),
+            _ => false,
+        };
+        if wanted {
             if let Ok(mut f) = self.feed.lock() {
                 f.record(event);
             }
@@ -171,30 +217,47 @@ pub enum Tab {
     Blackboard,
     /// Event lines.
     Events,
-    /// Robot, HOI predictions and scene.
-    World,
+    /// The arm: active skill, TCP, gripper, safety.
+    Robot,
+    /// HOI predictions.
+    Hoi,
+    /// The top-down scene.
+    Scene,
 }
 
 impl Tab {
-    /// Every tab, in order.
-    pub const ALL: [Tab; 3] = [Tab::Blackboard, Tab::Events, Tab::World];
+    /// Every tab, in order (keys `1`…`5`).
+    pub const ALL: [Tab; 5] = [
+        Tab::Blackboard,
+        Tab::Events,
+        Tab::Robot,
+        Tab::Hoi,
+        Tab::Scene,
+    ];
 
-    /// The tab's title.
+    /// The tab's title in the tab bar (short: five fit beside the tree at 80 columns).
     pub fn title(self) -> &'static str {
         match self {
-            Tab::Blackboard => "Blackboard",
+            Tab::Blackboard => "BB",
             Tab::Events => "Events",
-            Tab::World => "World",
+            Tab::Robot => "Robot",
+            Tab::Hoi => "HOI",
+            Tab::Scene => "Scene",
         }
     }
 
     /// The next tab.
     pub fn next(self) -> Tab {
-        match self {
-            Tab::Blackboard => Tab::Events,
-            Tab::Events => Tab::World,
-            Tab::World => Tab::Blackboard,
-        }
+        let i = Tab::ALL.iter().position(|t| *t == self).unwrap_or(0);
+        Tab::ALL[(i + 1) % Tab::ALL.len()]
+    }
+
+    /// The tab a digit key picks (`1` = the first).
+    pub fn by_number(n: u32) -> Option<Tab> {
+        (n as usize)
+            .checked_sub(1)
+            .and_then(|i| Tab::ALL.get(i))
+            .copied()
     }
 }
 
@@ -233,6 +296,12 @@ pub struct InspectorState {
     pub breakpoints: BTreeSet<String>,
     /// A one-line message for the footer.
     pub message: Option<String>,
+    /// The latest robot, scene and prediction events.
+    pub world: WorldState,
+    /// Show each node's tick count (a replayed trace does not record them).
+    pub tick_counts: bool,
+    /// Where playback stands, when replaying a trace.
+    pub replay: Option<super::replay::ReplayView>,
 }
 
 impl InspectorState {
@@ -255,6 +324,9 @@ impl InspectorState {
             color,
             breakpoints: BTreeSet::new(),
             message: None,
+            world: WorldState::default(),
+            tick_counts: true,
+            replay: None,
         }
     }
 
@@ -276,6 +348,43 @@ impl InspectorState {
         self.events = feed.lines.iter().cloned().collect();
         self.dropped = feed.dropped;
         self.reload_error = feed.reload_error.clone();
+        if self.world != feed.world {
+            self.world = feed.world.clone();
+        }
+    }
+
+    /// The confidence threshold the HOI view marks: the root blackboard entry `threshold`
+    /// when it holds a number, else 0.5.
+    pub fn threshold(&self) -> f64 {
+        self.snapshot
+            .as_ref()
+            .and_then(|s| {
+                s.blackboard
+                    .iter()
+                    .find(|e| e.scope.is_empty() && e.key == "threshold")
+            })
+            .and_then(|e| match &e.value {
+                Some(Value::Double(d)) if d.is_finite() => Some(*d),
+                Some(Value::Int(i)) => Some(*i as f64),
+                Some(Value::Str(s)) => s.trim().parse::<f64>().ok().filter(|d| d.is_finite()),
+                _ => None,
+            })
+            .unwrap_or(DEFAULT_THRESHOLD)
+    }
+
+    /// Simulated time now, s: the newest of the snapshot and the world events.
+    pub fn now_s(&self) -> f64 {
+        let snap = self.snapshot.as_ref().map(|s| s.time.as_secs_f64());
+        let world = [
+            self.world.robot.as_ref().map(|r| r.time),
+            self.world.scene.as_ref().map(|r| r.time),
+            self.world.prediction.as_ref().map(|r| r.time),
+        ];
+        world
+            .into_iter()
+            .chain(std::iter::once(snap))
+            .flatten()
+            .fold(0.0, f64::max)
     }
 
     /// The status of node `uid`.

@@ -73,10 +73,183 @@ fn small_terminal_events_tab() {
 }
 
 #[test]
-fn small_terminal_world_tab_says_nothing_is_connected() {
+fn small_terminal_world_tabs_say_no_events_arrived() {
     let mut s = state_after(4);
-    s.tab = Tab::World;
+    for (tab, kind) in [
+        (Tab::Robot, "robot"),
+        (Tab::Hoi, "prediction"),
+        (Tab::Scene, "scene"),
+    ] {
+        s.tab = tab;
+        let text = render(&s, 80, 24);
+        assert!(text.contains(&format!("no `{kind}` events yet")), "{text}");
+    }
+    s.tab = Tab::Robot;
     insta::assert_snapshot!(render(&s, 80, 24));
+}
+
+/// Feeds `robot`, `scene` and `prediction` events, built per the run loop's schema
+/// (`notes/events.md`), through the inspector's sink, as the run loop's `emit_custom` would.
+fn feed_world(state: &mut InspectorState, with_command: bool) {
+    use bt_engine::{Event, EventSink};
+    use serde_json::json;
+
+    let feed = FeedSink::default();
+    let mut sink = feed.clone();
+    let mut emit = |kind: &str, tick: u64, time_ms: u64, fields: serde_json::Value| {
+        let serde_json::Value::Object(fields) = fields else {
+            unreachable!("fixtures are objects")
+        };
+        sink.event(&Event::Custom {
+            kind,
+            tick,
+            time: Duration::from_millis(time_ms),
+            fields: &fields,
+        });
+    };
+    let command = if with_command {
+        json!({"owner": 7, "node": "Main/guarded_task/serve_or_wait/Serve/serve/pour",
+               "kind": "dmp", "progress": 0.62})
+    } else {
+        serde_json::Value::Null
+    };
+    emit(
+        "robot",
+        120,
+        2400,
+        json!({"tcp": [0.452, -0.081, 0.312, 0.707, 0.0, 0.707, 0.0], "tcp_speed": 0.134,
+               "gripper_width": 0.041, "grasped": "bottle#1", "command": command,
+               "safety": "ok", "q": [0.0, -0.42, 0.05, -2.1, 0.02, 1.71, 0.79]}),
+    );
+    emit(
+        "scene",
+        120,
+        2400,
+        json!({"objects": [
+                  {"name": "cup#1", "class": "cup", "pose": [0.55, 0.20, 0.42, 1.0, 0.0, 0.0, 0.0]},
+                  {"name": "cup#2", "class": "cup", "pose": [0.62, -0.25, 0.42, 1.0, 0.0, 0.0, 0.0]},
+                  {"name": "bottle#1", "class": "bottle", "pose": [0.45, -0.08, 0.30, 1.0, 0.0, 0.0, 0.0]}],
+               "humans": [{"id": 1, "position": [1.25, 0.10, 0.0], "heading": 3.14159,
+                           "hand": [0.95, 0.15, 0.9], "holding": null}],
+               "liquid": {"in_bottle": 180, "in_cup": {"cup#1": 40}, "spilled": 2},
+               "table": {"center": [0.6, 0.0, 0.4], "half_extents": [0.3, 0.5, 0.02]}}),
+    );
+    emit(
+        "prediction",
+        118,
+        2360,
+        json!({"source": "sim-oracle", "health": "fresh", "predictions": [
+            {"human": 1, "object": "cup#2", "object_class": "cup", "interaction": "next_to",
+             "horizon_s": 3.0, "confidence": 0.31, "time": 2.1},
+            {"human": 1, "object": "cup#1", "object_class": "cup", "interaction": "next_to",
+             "horizon_s": 3.0, "confidence": 0.71, "time": 2.3},
+            {"human": 1, "object": "cup#1", "object_class": "cup", "interaction": "hold",
+             "horizon_s": 1.5, "confidence": 0.5, "time": 2.3}]}),
+    );
+    state.set_feed(&feed.feed.lock().unwrap());
+}
+
+#[test]
+fn small_terminal_robot_tab() {
+    let mut s = state_after(4);
+    feed_world(&mut s, true);
+    s.tab = Tab::Robot;
+    let text = render(&s, 80, 24);
+    assert!(text.contains("bottle#1"), "{text}");
+    assert!(text.contains("62%"), "{text}");
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn robot_without_a_command_says_so() {
+    let mut s = state_after(4);
+    feed_world(&mut s, false);
+    s.tab = Tab::Robot;
+    let text = render(&s, 80, 24);
+    assert!(text.contains("none (no active command)"), "{text}");
+}
+
+#[test]
+fn small_terminal_hoi_tab_marks_the_threshold() {
+    let mut s = state_after(4);
+    feed_world(&mut s, true);
+    s.tab = Tab::Hoi;
+    let text = render(&s, 80, 24);
+    // Default blackboard threshold 0.5: the most confident first, the mark in the 6th cell.
+    assert!(text.contains("threshold 0.50"), "{text}");
+    assert!(text.contains("█████┃█░░░ 0.71"), "{text}");
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn the_threshold_comes_from_the_blackboard_else_half() {
+    let mut s = state_after(4);
+    feed_world(&mut s, true);
+    assert_eq!(s.threshold(), 0.5);
+    if let Some(snap) = &mut s.snapshot {
+        for e in &mut snap.blackboard {
+            if e.key == "threshold" {
+                e.value = Some(Value::Double(0.8));
+            }
+        }
+    }
+    assert_eq!(s.threshold(), 0.8);
+    s.tab = Tab::Hoi;
+    let text = render(&s, 80, 24);
+    assert!(text.contains("threshold 0.80"), "{text}");
+    assert!(text.contains("███████░┃░ 0.71"), "{text}");
+    if let Some(snap) = &mut s.snapshot {
+        snap.blackboard.retain(|e| e.key != "threshold");
+    }
+    assert_eq!(s.threshold(), 0.5);
+}
+
+#[test]
+fn small_terminal_scene_tab() {
+    let mut s = state_after(4);
+    feed_world(&mut s, true);
+    s.tab = Tab::Scene;
+    let text = render(&s, 80, 24);
+    assert!(
+        text.contains("c1") && text.contains("H1") && text.contains("base"),
+        "{text}"
+    );
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn large_terminal_tiles_every_view_with_the_world() {
+    let mut s = state_after(4);
+    feed_world(&mut s, true);
+    let text = render(&s, 160, 48);
+    for title in [
+        "Tree",
+        "Blackboard",
+        "Events",
+        "Robot",
+        "HOI predictions",
+        "Scene",
+    ] {
+        assert!(text.contains(title), "{title} missing:\n{text}");
+    }
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn a_malformed_world_event_is_reported_not_fatal() {
+    use bt_engine::{Event, EventSink};
+    let feed = FeedSink::default();
+    let mut sink = feed.clone();
+    let fields = serde_json::Map::from_iter([("tcp".to_string(), serde_json::json!("x"))]);
+    sink.event(&Event::Custom {
+        kind: "robot",
+        tick: 3,
+        time: Duration::ZERO,
+        fields: &fields,
+    });
+    let f = feed.feed.lock().unwrap();
+    assert_eq!(f.world.rejected, 1);
+    assert!(f.lines.iter().any(|l| l.text.contains("ignored")));
 }
 
 #[test]
@@ -242,4 +415,81 @@ fn keys_steer_the_run_loop_and_the_view() {
     assert_eq!(rrx.try_recv().unwrap(), bt_engine::hooks::Resume::Continue);
     assert!(rx.try_recv().is_err());
     assert_eq!(key(&mut s, KeyCode::Char('q')), KeyResult::Quit);
+}
+
+#[test]
+fn help_lists_every_key_live_and_in_replay() {
+    let mut s = state_after(4);
+    s.show_help = true;
+    let text = render(&s, 80, 24);
+    for (k, what) in view::KEYS {
+        assert!(
+            text.contains(k) && text.contains(what),
+            "`{k}` missing:\n{text}"
+        );
+    }
+    s.replay = Some(super::replay::ReplayView {
+        at: Duration::from_secs(1),
+        end: Duration::from_secs(2),
+        playing: false,
+    });
+    let text = render(&s, 80, 24);
+    for (k, what) in view::REPLAY_KEYS {
+        assert!(
+            text.contains(k) && text.contains(what),
+            "`{k}` missing:\n{text}"
+        );
+    }
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn every_key_the_help_names_does_something() {
+    use ratatui::crossterm::event::KeyCode;
+
+    use super::handle_key;
+
+    // Each key of the live inspector, one per KEYS row: it changes the view state or sends
+    // a control (the rows are checked against the list so a new key needs a help line).
+    let (tx, rx) = std::sync::mpsc::channel();
+    let (rtx, _rrx) = std::sync::mpsc::channel();
+    let keys = [
+        KeyCode::Char(' '),
+        KeyCode::Char('s'),
+        KeyCode::Char('+'),
+        KeyCode::Char('r'),
+        KeyCode::Char('b'),
+        KeyCode::Char('f'),
+        KeyCode::Char('/'),
+    ];
+    let mut s = state_after(4);
+    for k in keys {
+        while rx.try_recv().is_ok() {}
+        let before = format!("{:?}", (&s.search_input, s.run.speed, &s.message));
+        handle_key(&mut s, k, &tx, &rtx);
+        let after = format!("{:?}", (&s.search_input, s.run.speed, &s.message));
+        assert!(
+            rx.try_recv().is_ok() || before != after,
+            "{k:?} did nothing"
+        );
+        s.search_input = None;
+    }
+    for (k, tab) in [
+        ('1', Tab::Blackboard),
+        ('3', Tab::Robot),
+        ('4', Tab::Hoi),
+        ('5', Tab::Scene),
+    ] {
+        handle_key(&mut s, KeyCode::Char(k), &tx, &rtx);
+        assert_eq!(s.tab, tab);
+    }
+    handle_key(&mut s, KeyCode::Tab, &tx, &rtx);
+    assert_eq!(s.tab, Tab::Blackboard);
+    handle_key(&mut s, KeyCode::Char('?'), &tx, &rtx);
+    assert!(s.show_help);
+    assert_eq!(
+        view::KEYS.len(),
+        14,
+        "a key was added or removed: update this test"
+    );
 }

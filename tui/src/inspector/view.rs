@@ -10,6 +10,7 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Cell, Clear, Paragraph, Row, Table, Tabs, Wrap};
 
+use super::panels;
 use super::state::{EventKind, InspectorState, Tab};
 
 /// Terminals at least this wide and tall tile every view; smaller ones use tabs.
@@ -31,9 +32,32 @@ pub const KEYS: &[(&str, &str)] = &[
     ("↑ ↓ / j k", "select"),
     ("← → / h l", "collapse / expand"),
     ("a", "follow the running node"),
-    ("tab / 1 2 3", "switch the side view"),
+    (
+        "tab / 1…5",
+        "switch the side view (80×24: board, events, robot, HOI, scene)",
+    ),
     ("?", "show / hide these keys"),
     ("q", "quit (halts the tree safely)"),
+];
+
+/// The keys of `hoi-bt replay`, as `?` shows them there.
+pub const REPLAY_KEYS: &[(&str, &str)] = &[
+    ("space / p", "play / pause"),
+    ("s / S", "step one tick forward / back"),
+    ("← / →", "seek 1 s back / forward"),
+    ("PgUp / PgDn", "seek 10 s back / forward"),
+    ("Home / End", "the start / the end of the trace"),
+    ("+ / -", "playback speed ×0.25 … ×8 … max (×64)"),
+    ("/ , n", "search by name / next match"),
+    ("↑ ↓ / j k", "select"),
+    ("h / l", "collapse / expand"),
+    ("a", "follow the running node"),
+    (
+        "tab / 1…5",
+        "switch the side view (80×24: board, events, robot, HOI, scene)",
+    ),
+    ("?", "show / hide these keys"),
+    ("q", "quit"),
 ];
 
 fn fg(state: &InspectorState, c: Color) -> Style {
@@ -83,6 +107,43 @@ fn speed_text(s: Speed) -> String {
     }
 }
 
+/// The inspector drawn on a `width × height` off-screen buffer, as plain text: one line per
+/// row, trailing blanks trimmed (`hoi-bt replay --dump-at`).
+pub fn render_text(state: &InspectorState, width: u16, height: u16) -> String {
+    let mut terminal =
+        match ratatui::Terminal::new(ratatui::backend::TestBackend::new(width, height)) {
+            Ok(t) => t,
+            Err(never) => match never {},
+        };
+    if let Err(never) = terminal.draw(|f| draw(f, state)) {
+        match never {}
+    }
+    let buffer = terminal.backend().buffer();
+    let mut out = String::new();
+    for y in 0..buffer.area.height {
+        let mut row = String::new();
+        let mut skip = 0usize;
+        for x in 0..buffer.area.width {
+            if skip > 0 {
+                skip -= 1;
+                continue;
+            }
+            let sym = buffer[(x, y)].symbol();
+            row.push_str(sym);
+            skip = unicode_width(sym).saturating_sub(1);
+        }
+        out.push_str(row.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+/// Columns a cell's symbol takes (wide characters fill the next cell with a blank).
+fn unicode_width(s: &str) -> usize {
+    use ratatui::text::Span;
+    Span::raw(s).width().max(1)
+}
+
 /// Draws the whole inspector.
 pub fn draw(frame: &mut Frame<'_>, state: &InspectorState) {
     let area = frame.area();
@@ -107,19 +168,26 @@ pub fn draw(frame: &mut Frame<'_>, state: &InspectorState) {
         None => body,
     };
     if area.width >= TILE_MIN.0 && area.height >= TILE_MIN.1 {
+        // Tiled: the tree over the events on the left; blackboard and robot, then HOI
+        // predictions and the scene on the right.
         let [left, right] =
-            Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)])
+            Layout::horizontal([Constraint::Percentage(45), Constraint::Percentage(55)])
                 .areas(body);
-        draw_tree_column(frame, left, state);
-        let [bb, ev, world] = Layout::vertical([
-            Constraint::Percentage(35),
-            Constraint::Percentage(40),
-            Constraint::Percentage(25),
-        ])
-        .areas(right);
-        draw_blackboard(frame, bb, state);
+        let [tree, ev] =
+            Layout::vertical([Constraint::Percentage(62), Constraint::Percentage(38)]).areas(left);
+        draw_tree_column(frame, tree, state);
         draw_events(frame, ev, state);
-        draw_world(frame, world, state);
+        let [top, bottom] =
+            Layout::vertical([Constraint::Percentage(45), Constraint::Percentage(55)]).areas(right);
+        let [bb, robot] =
+            Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(top);
+        let [hoi, scene] =
+            Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)])
+                .areas(bottom);
+        draw_blackboard(frame, bb, state);
+        panels::draw_robot(frame, robot, state);
+        panels::draw_predictions(frame, hoi, state);
+        panels::draw_scene(frame, scene, state);
     } else {
         let [left, right] =
             Layout::horizontal([Constraint::Percentage(55), Constraint::Percentage(45)])
@@ -136,13 +204,17 @@ pub fn draw(frame: &mut Frame<'_>, state: &InspectorState) {
         frame.render_widget(
             Tabs::new(titles)
                 .select(selected)
+                .padding("", "")
+                .divider(" ")
                 .highlight_style(Style::default().add_modifier(Modifier::REVERSED)),
             tabs,
         );
         match state.tab {
             Tab::Blackboard => draw_blackboard(frame, content, state),
             Tab::Events => draw_events(frame, content, state),
-            Tab::World => draw_world(frame, content, state),
+            Tab::Robot => panels::draw_robot(frame, content, state),
+            Tab::Hoi => panels::draw_predictions(frame, content, state),
+            Tab::Scene => panels::draw_scene(frame, content, state),
         }
     }
     draw_footer(frame, footer, state);
@@ -164,7 +236,17 @@ fn draw_header(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
         (Status::Idle, Some(done)) => done,
         _ => root,
     };
-    let mode = if let Some((path, _)) = &state.run.at_breakpoint {
+    let mode = if let Some(r) = &state.replay {
+        Span::styled(
+            format!(
+                " REPLAY {} {:.2} / {:.2} s ",
+                if r.playing { "▶" } else { "⏸" },
+                r.at.as_secs_f64(),
+                r.end.as_secs_f64()
+            ),
+            Style::default().add_modifier(Modifier::BOLD | Modifier::REVERSED),
+        )
+    } else if let Some((path, _)) = &state.run.at_breakpoint {
         Span::styled(
             format!(" BREAK before {path} "),
             fg(state, Color::Magenta).add_modifier(Modifier::BOLD | Modifier::REVERSED),
@@ -281,10 +363,12 @@ pub fn draw_tree(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
                 Style::default().add_modifier(Modifier::DIM),
             ));
         }
-        spans.push(Span::styled(
-            format!(" ×{}", stats.ticks),
-            Style::default().add_modifier(Modifier::DIM),
-        ));
+        if state.tick_counts {
+            spans.push(Span::styled(
+                format!(" ×{}", stats.ticks),
+                Style::default().add_modifier(Modifier::DIM),
+            ));
+        }
         let mut style = Style::default();
         if stats.status == Status::Running {
             style = style.add_modifier(Modifier::BOLD);
@@ -408,29 +492,13 @@ pub fn draw_events(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
     frame.render_widget(Paragraph::new(lines).block(block), area);
 }
 
-/// The robot, HOI-prediction and scene panel. Nothing feeds it until the simulator is
-/// connected; it says so instead of showing made-up data.
-pub fn draw_world(frame: &mut Frame<'_>, area: Rect, _state: &InspectorState) {
-    let block = Block::bordered().title(" Robot · HOI predictions · Scene ");
-    let text = vec![
-        Line::from("no robot/perception source connected"),
-        Line::from(""),
-        Line::from("This run has no simulated world: the arm,"),
-        Line::from("the HOI predictions and the scene appear"),
-        Line::from("here when a robot and a perception source"),
-        Line::from("are attached to the run."),
-    ];
-    frame.render_widget(
-        Paragraph::new(text).block(block).wrap(Wrap { trim: true }),
-        area,
-    );
-}
-
 fn draw_footer(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
     let line = if let Some(q) = &state.search_input {
         Line::from(format!("/{q}▏  (enter: find, esc: cancel)"))
     } else if let Some(m) = &state.message {
         Line::from(format!(" {m}"))
+    } else if state.replay.is_some() {
+        Line::from(" ? keys  space play  s/S step  ←/→ seek  Home/End  +/- speed  / search  q quit")
     } else {
         Line::from(
             " ? keys  space pause  s step  +/- speed  r reload  b break  f force  / search  q quit",
@@ -442,13 +510,18 @@ fn draw_footer(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
     );
 }
 
-fn draw_help(frame: &mut Frame<'_>, area: Rect, _state: &InspectorState) {
-    let width = area.width.min(70);
-    let height = (KEYS.len() as u16 + 2).min(area.height);
+fn draw_help(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
+    let keys = if state.replay.is_some() {
+        REPLAY_KEYS
+    } else {
+        KEYS
+    };
+    let width = area.width.min(78);
+    let height = (keys.len() as u16 + 2).min(area.height);
     let x = area.x + (area.width - width) / 2;
     let y = area.y + (area.height - height) / 2;
     let popup = Rect::new(x, y, width, height);
-    let lines: Vec<Line> = KEYS
+    let lines: Vec<Line> = keys
         .iter()
         .map(|(k, what)| {
             Line::from(vec![

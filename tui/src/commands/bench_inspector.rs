@@ -1,0 +1,265 @@
+//! `hoi-bt bench inspector TREE [-- RUN_ARGS…]`: what the inspector costs the run, as wall
+//! time per simulated second of `hoi-bt run TREE --speed max --seconds S RUN_ARGS…` with the
+//! inspector drawing at its frame rate in a pseudo-terminal (tmux) against the same run
+//! `--headless`. Each side is also run with `--seconds 0`, and that start-up time (process
+//! start, registry, terminal set-up, and noticing the end on the screen) is subtracted, so the
+//! figure is the cost per simulated second of ticking alone. Same tree, same arguments (pass the
+//! seed there), runs alternated; the median of `--runs` is reported.
+//!
+//! `--forever` wraps the tree's main tree in `KeepRunningUntilFailure(ForceSuccess(…))` so a
+//! short tree (trees/demo.xml finishes in about thirty ticks) runs for the whole `--seconds`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+use std::time::{Duration, Instant};
+
+/// Arguments of `hoi-bt bench inspector`.
+#[derive(Debug, clap::Args)]
+pub struct InspectorArgs {
+    /// The tree file.
+    pub file: PathBuf,
+    /// Simulated seconds per run.
+    #[arg(long, default_value_t = 2000.0)]
+    pub seconds: f64,
+    /// Runs per side (the median is reported).
+    #[arg(long, default_value_t = 3)]
+    pub runs: u32,
+    /// Repeat the tree until `--seconds` (for trees that finish early, such as trees/demo.xml).
+    #[arg(long)]
+    pub forever: bool,
+    /// The pseudo-terminal's size, `COLSxROWS`.
+    #[arg(long, default_value = "120x40")]
+    pub size: String,
+    /// More arguments for `hoi-bt run` (after `--`), the same on both sides.
+    #[arg(last = true)]
+    pub run_args: Vec<String>,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => (v[n / 2 - 1] + v[n / 2]) / 2.0,
+    }
+}
+
+/// The wrapper tree for `--forever`.
+fn forever_tree(file: &Path, dir: &Path) -> miette::Result<PathBuf> {
+    let set = bt_engine::format::load_file(file)
+        .map_err(|d| miette::miette!("{}", crate::diagnostics::render(&d)))?;
+    let main = set
+        .main_doc()
+        .and_then(|d| d.main_tree.clone())
+        .ok_or_else(|| miette::miette!("`{}` names no main_tree_to_execute", file.display()))?;
+    let abs = file
+        .canonicalize()
+        .map_err(|e| miette::miette!("cannot resolve `{}`: {e}", file.display()))?;
+    let text = format!(
+        r#"<root BTCPP_format="4" main_tree_to_execute="BenchForever">
+  <include path="{}"/>
+  <BehaviorTree ID="BenchForever">
+    <KeepRunningUntilFailure><ForceSuccess><SubTree ID="{main}" _autoremap="true"/></ForceSuccess></KeepRunningUntilFailure>
+  </BehaviorTree>
+</root>
+"#,
+        abs.display()
+    );
+    let out = dir.join("bench-forever.xml");
+    std::fs::write(&out, text)
+        .map_err(|e| miette::miette!("cannot write {}: {e}", out.display()))?;
+    Ok(out)
+}
+
+struct Side<'a> {
+    exe: &'a Path,
+    tree: &'a Path,
+    run_args: &'a [String],
+    size: (u16, u16),
+    socket: String,
+    log: PathBuf,
+}
+
+impl Side<'_> {
+    fn args(&self, seconds: f64, headless: bool) -> Vec<String> {
+        let mut a = vec![
+            "run".to_string(),
+            self.tree.display().to_string(),
+            "--speed".into(),
+            "max".into(),
+            "--seconds".into(),
+            format!("{seconds}"),
+        ];
+        if headless {
+            a.push("--headless".into());
+        } else {
+            a.push("--log".into());
+            a.push(self.log.display().to_string());
+        }
+        a.extend(self.run_args.iter().cloned());
+        a
+    }
+
+    /// Wall seconds of a headless run and its simulated seconds.
+    fn headless(&self, seconds: f64) -> miette::Result<(f64, f64)> {
+        let start = Instant::now();
+        let out = Command::new(self.exe)
+            .args(self.args(seconds, true))
+            .output()
+            .map_err(|e| miette::miette!("cannot start {}: {e}", self.exe.display()))?;
+        let wall = start.elapsed().as_secs_f64();
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        if !out.status.success() && out.status.code() != Some(1) {
+            return Err(miette::miette!(
+                "the headless run failed: {}",
+                String::from_utf8_lossy(&out.stderr)
+            ));
+        }
+        // "… after N ticks (X s simulated)"
+        let sim = stdout
+            .rsplit_once('(')
+            .and_then(|(_, r)| r.split_whitespace().next())
+            .and_then(|x| x.parse::<f64>().ok())
+            .unwrap_or(f64::NAN);
+        Ok((wall, sim))
+    }
+
+    fn tmux(&self, args: &[&str]) -> miette::Result<std::process::Output> {
+        Command::new("tmux")
+            .arg("-L")
+            .arg(&self.socket)
+            .args(args)
+            .output()
+            .map_err(|e| miette::miette!("tmux is needed for the pseudo-terminal: {e}"))
+    }
+
+    /// Wall seconds from starting the inspector until its header says the run ended.
+    fn inspector(&self, seconds: f64) -> miette::Result<f64> {
+        let mut cmd = vec![self.exe.display().to_string()];
+        cmd.extend(self.args(seconds, false));
+        let quoted: Vec<String> = cmd
+            .iter()
+            .map(|a| format!("'{}'", a.replace('\'', r"'\''")))
+            .collect();
+        let (cols, rows) = (self.size.0.to_string(), self.size.1.to_string());
+        let start = Instant::now();
+        let out = self.tmux(&[
+            "new-session",
+            "-d",
+            "-s",
+            "bench",
+            "-x",
+            &cols,
+            "-y",
+            &rows,
+            &quoted.join(" "),
+        ])?;
+        if !out.status.success() {
+            return Err(miette::miette!(
+                "tmux could not start the inspector: {}",
+                String::from_utf8_lossy(&out.stderr)
+            ));
+        }
+        let limit = Duration::from_secs_f64(600.0 + seconds);
+        let wall = loop {
+            let screen = self.tmux(&["capture-pane", "-p", "-t", "bench"])?;
+            let text = String::from_utf8_lossy(&screen.stdout);
+            let head = text.lines().next().unwrap_or("");
+            if head.contains("ENDED") || head.contains("FINISHED") {
+                break start.elapsed().as_secs_f64();
+            }
+            if !screen.status.success() {
+                return Err(miette::miette!(
+                    "the inspector exited before its run ended: {}",
+                    String::from_utf8_lossy(&screen.stderr)
+                ));
+            }
+            if start.elapsed() > limit {
+                let _ = self.tmux(&["kill-server"]);
+                return Err(miette::miette!(
+                    "the inspector's run did not end; screen:\n{text}"
+                ));
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        };
+        let _ = self.tmux(&["send-keys", "-t", "bench", "q"]);
+        let quit = Instant::now();
+        while self
+            .tmux(&["has-session", "-t", "bench"])
+            .map(|o| o.status.success())
+            .unwrap_or(false)
+            && quit.elapsed() < Duration::from_secs(10)
+        {
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        let _ = self.tmux(&["kill-server"]);
+        Ok(wall)
+    }
+}
+
+/// Runs the benchmark; prints one JSON line.
+pub fn run(args: InspectorArgs) -> miette::Result<ExitCode> {
+    if !(args.seconds.is_finite() && args.seconds > 0.0) {
+        return Err(miette::miette!("--seconds must be a positive number"));
+    }
+    if args.runs == 0 {
+        return Err(miette::miette!("--runs must be at least 1"));
+    }
+    let size = super::replay::parse_size(&args.size).map_err(|e| miette::miette!("{e}"))?;
+    let exe = std::env::current_exe().map_err(|e| miette::miette!("cannot find hoi-bt: {e}"))?;
+    let dir = std::env::temp_dir().join(format!("hoi-bt-bench-inspector-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| miette::miette!("{}: {e}", dir.display()))?;
+    let tree = if args.forever {
+        forever_tree(&args.file, &dir)?
+    } else {
+        args.file.clone()
+    };
+    let side = Side {
+        exe: &exe,
+        tree: &tree,
+        run_args: &args.run_args,
+        size,
+        socket: format!("hoi-bt-bench-{}", std::process::id()),
+        log: dir.join("inspector.log"),
+    };
+    let mut headless = Vec::new();
+    let mut inspector = Vec::new();
+    let mut headless_0 = Vec::new();
+    let mut inspector_0 = Vec::new();
+    let mut sim = f64::NAN;
+    for _ in 0..args.runs {
+        let (w0, _) = side.headless(0.0)?;
+        headless_0.push(w0);
+        let (w, s) = side.headless(args.seconds)?;
+        headless.push(w);
+        sim = s;
+        inspector_0.push(side.inspector(0.0)?);
+        inspector.push(side.inspector(args.seconds)?);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    if !(sim.is_finite() && sim > 0.0) {
+        return Err(miette::miette!(
+            "the run simulated no time; is the tree finishing at once? (try --forever)"
+        ));
+    }
+    let h = (median(headless.clone()) - median(headless_0.clone())).max(0.0) / sim;
+    let i = (median(inspector.clone()) - median(inspector_0.clone())).max(0.0) / sim;
+    let line = serde_json::json!({
+        "tree": args.file.display().to_string(),
+        "forever": args.forever,
+        "run_args": args.run_args,
+        "sim_seconds": sim,
+        "runs": args.runs,
+        "frame_ms": crate::inspector::FRAME.as_secs_f64() * 1000.0,
+        "pty": format!("tmux {}x{}", size.0, size.1),
+        "headless_wall_s": median(headless),
+        "headless_startup_s": median(headless_0),
+        "inspector_wall_s": median(inspector),
+        "inspector_startup_s": median(inspector_0),
+        "headless_ms_per_sim_s": h * 1000.0,
+        "inspector_ms_per_sim_s": i * 1000.0,
+        "overhead_pct": if h > 0.0 { (i / h - 1.0) * 100.0 } else { f64::NAN },
+    });
+    println!("{line}");
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,936 @@
+//! `hoi-bt replay TRACE`: the inspector over a recorded JSON-lines trace (the engine's
+//! [`bt_engine::TraceWriter`] format). The trace is read and checked whole first — a bad line is
+//! an error naming its line number — then every view is rebuilt from it: the `tree` event gives
+//! the structure, `status` and `blackboard` events the tree and blackboard views, `reload`,
+//! `log` and `status` the events view, and `robot`, `scene`, `prediction` the world panels.
+//!
+//! Playback moves between *positions*: the start (the structure and the entries written before
+//! the first tick), the end of every tick (`tick_end`), and the end of the trace. Seeking to a
+//! time goes to the last position at or before it; going back rebuilds from the start.
+
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+use bt_engine::def::{NodeKind, Span};
+use bt_engine::event::{EntrySnapshot, LogLevel, NodeStats};
+use bt_engine::{Event, NodeInfo, Speed, Status, TreeSnapshot, Value};
+use serde_json::{Map, Value as Json};
+
+use ratatui::crossterm::event::{self, Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
+use std::io::IsTerminal;
+
+use super::InspectorError;
+use super::state::{Feed, InspectorState};
+
+/// A trace line that is not a valid event.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("line {line}: {message}")]
+pub struct TraceError {
+    /// 1-based line number.
+    pub line: usize,
+    /// What is wrong with it.
+    pub message: String,
+}
+
+/// One checked trace line.
+#[derive(Debug, Clone)]
+pub enum Record {
+    /// The structure (first event, and after every successful reload).
+    Tree(Vec<NodeInfo>),
+    /// A status change.
+    Status {
+        /// Tick.
+        tick: u64,
+        /// Simulated time.
+        time: Duration,
+        /// Node uid (checked against the last `tree`).
+        uid: u32,
+        /// New status.
+        status: Status,
+        /// Previous status.
+        prev: Status,
+    },
+    /// A blackboard write.
+    Blackboard {
+        /// Tick.
+        tick: u64,
+        /// Scope (empty for the root).
+        scope: String,
+        /// Key.
+        key: String,
+        /// The value written.
+        value: Json,
+        /// The entry's type name.
+        type_name: String,
+        /// The writer's path.
+        writer: Option<String>,
+    },
+    /// The end of a tick.
+    TickEnd {
+        /// Tick.
+        tick: u64,
+        /// Simulated time.
+        time: Duration,
+    },
+    /// A reload attempt.
+    Reload {
+        /// Tick.
+        tick: u64,
+        /// Accepted?
+        ok: bool,
+        /// The file that changed.
+        file: String,
+        /// The diagnostic of a rejected one.
+        diagnostic: Option<String>,
+    },
+    /// Which running nodes a successful reload kept and halted.
+    ReloadNodes {
+        /// Tick.
+        tick: u64,
+        /// The file named.
+        file: String,
+        /// Kept running.
+        kept: Vec<String>,
+        /// Halted.
+        halted: Vec<String>,
+    },
+    /// A `log` event.
+    Log {
+        /// Tick.
+        tick: u64,
+        /// Simulated time.
+        time: Duration,
+        /// Severity.
+        level: LogLevel,
+        /// Message.
+        message: String,
+        /// The node's path.
+        path: Option<String>,
+    },
+    /// Any other kind (`robot`, `scene`, `prediction`, …): its fields without `event`,
+    /// `tick` and `time_s`.
+    Custom {
+        /// The `event` field.
+        kind: String,
+        /// Tick.
+        tick: u64,
+        /// Simulated time.
+        time: Duration,
+        /// The other fields.
+        fields: Map<String, Json>,
+    },
+}
+
+/// A whole trace, checked.
+#[derive(Debug, Clone)]
+pub struct Trace {
+    /// The records, in order.
+    pub records: Vec<Record>,
+    /// Playback positions: how many records are applied at each, and its simulated time.
+    pub positions: Vec<(usize, Duration)>,
+}
+
+fn err(line: usize, message: impl Into<String>) -> TraceError {
+    TraceError {
+        line,
+        message: message.into(),
+    }
+}
+
+fn field_u64(o: &Map<String, Json>, k: &str, kind: &str, line: usize) -> Result<u64, TraceError> {
+    match o.get(k) {
+        Some(v) => v.as_u64().ok_or_else(|| {
+            err(
+                line,
+                format!("`{kind}` event: `{k}` must be a non-negative integer, not {v}"),
+            )
+        }),
+        None => Err(err(line, format!("`{kind}` event without `{k}`"))),
+    }
+}
+
+fn field_str<'a>(
+    o: &'a Map<String, Json>,
+    k: &str,
+    kind: &str,
+    line: usize,
+) -> Result<&'a str, TraceError> {
+    match o.get(k) {
+        Some(Json::String(s)) => Ok(s),
+        Some(v) => Err(err(
+            line,
+            format!("`{kind}` event: `{k}` must be a string, not {v}"),
+        )),
+        None => Err(err(line, format!("`{kind}` event without `{k}`"))),
+    }
+}
+
+fn opt_str(o: &Map<String, Json>, k: &str) -> Option<String> {
+    o.get(k).and_then(Json::as_str).map(str::to_string)
+}
+
+/// `time_s` (optional: a missing one is 0; a bad one an error).
+fn field_time(o: &Map<String, Json>, kind: &str, line: usize) -> Result<Duration, TraceError> {
+    match o.get("time_s") {
+        None | Some(Json::Null) => Ok(Duration::ZERO),
+        Some(v) => v
+            .as_f64()
+            .filter(|t| t.is_finite() && *t >= 0.0)
+            .map(Duration::from_secs_f64)
+            .ok_or_else(|| {
+                err(
+                    line,
+                    format!("`{kind}` event: `time_s` must be a non-negative number, not {v}"),
+                )
+            }),
+    }
+}
+
+fn status_of(o: &Map<String, Json>, k: &str, line: usize) -> Result<Status, TraceError> {
+    let s = field_str(o, k, "status", line)?;
+    s.parse::<Status>()
+        .map_err(|e| err(line, format!("`status` event: {e}")))
+}
+
+fn parse_tree(o: &Map<String, Json>, line: usize) -> Result<Vec<NodeInfo>, TraceError> {
+    let Some(Json::Array(items)) = o.get("nodes") else {
+        return Err(err(line, "`tree` event without a `nodes` array"));
+    };
+    let mut nodes: Vec<NodeInfo> = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let Json::Object(n) = item else {
+            return Err(err(
+                line,
+                format!("`tree` event: node {i} is not an object"),
+            ));
+        };
+        let uid = field_u64(n, "uid", "tree", line)?;
+        if uid != i as u64 {
+            return Err(err(
+                line,
+                format!("`tree` event: node {i} has uid {uid} (nodes must be in uid order)"),
+            ));
+        }
+        let parent = match n.get("parent") {
+            None | Some(Json::Null) => None,
+            Some(p) => match p.as_u64() {
+                Some(p) if p < uid => Some(p as u32),
+                _ => {
+                    return Err(err(
+                        line,
+                        format!("`tree` event: node {uid} has parent {p}, which is not before it"),
+                    ));
+                }
+            },
+        };
+        let type_name = field_str(n, "type", "tree", line)?.to_string();
+        let kind = n
+            .get("kind")
+            .and_then(Json::as_str)
+            .and_then(NodeKind::from_element)
+            .unwrap_or(NodeKind::Action);
+        nodes.push(NodeInfo {
+            uid: uid as u32,
+            path: field_str(n, "path", "tree", line)?.to_string(),
+            name: opt_str(n, "name").unwrap_or_else(|| type_name.clone()),
+            type_name,
+            parent,
+            children: Vec::new(),
+            kind,
+            span: Span::default(),
+            def_hash: 0,
+        });
+        if let Some(p) = parent {
+            nodes[p as usize].children.push(uid as u32);
+        }
+    }
+    Ok(nodes)
+}
+
+impl Trace {
+    /// Reads and checks a JSON-lines trace. Blank lines are skipped.
+    pub fn parse(text: &str) -> Result<Trace, TraceError> {
+        let mut records = Vec::new();
+        let mut nodes_now: Option<usize> = None;
+        for (i, raw) in text.lines().enumerate() {
+            let line = i + 1;
+            if raw.trim().is_empty() {
+                continue;
+            }
+            let json: Json =
+                serde_json::from_str(raw).map_err(|e| err(line, format!("not JSON: {e}")))?;
+            let Json::Object(o) = json else {
+                return Err(err(line, "not a JSON object"));
+            };
+            let kind = match o.get("event") {
+                Some(Json::String(k)) => k.clone(),
+                _ => return Err(err(line, "no `event` field naming the event's kind")),
+            };
+            let record = match kind.as_str() {
+                "tree" => {
+                    let nodes = parse_tree(&o, line)?;
+                    nodes_now = Some(nodes.len());
+                    Record::Tree(nodes)
+                }
+                "status" => {
+                    let uid = field_u64(&o, "uid", "status", line)?;
+                    match nodes_now {
+                        None => {
+                            return Err(err(line, "a `status` event before the `tree` event"));
+                        }
+                        Some(n) if uid >= n as u64 => {
+                            return Err(err(
+                                line,
+                                format!("`status` event for node {uid}; the tree has {n} nodes"),
+                            ));
+                        }
+                        Some(_) => {}
+                    }
+                    Record::Status {
+                        tick: field_u64(&o, "tick", "status", line)?,
+                        time: field_time(&o, "status", line)?,
+                        uid: uid as u32,
+                        status: status_of(&o, "status", line)?,
+                        prev: if o.contains_key("prev") {
+                            status_of(&o, "prev", line)?
+                        } else {
+                            Status::Idle
+                        },
+                    }
+                }
+                "blackboard" => Record::Blackboard {
+                    tick: field_u64(&o, "tick", "blackboard", line)?,
+                    scope: opt_str(&o, "scope").unwrap_or_default(),
+                    key: field_str(&o, "key", "blackboard", line)?.to_string(),
+                    value: o.get("value").cloned().unwrap_or(Json::Null),
+                    type_name: opt_str(&o, "type").unwrap_or_default(),
+                    writer: opt_str(&o, "writer"),
+                },
+                "tick_end" => Record::TickEnd {
+                    tick: field_u64(&o, "tick", "tick_end", line)?,
+                    time: field_time(&o, "tick_end", line)?,
+                },
+                "reload" => Record::Reload {
+                    tick: field_u64(&o, "tick", "reload", line)?,
+                    ok: match o.get("ok") {
+                        Some(Json::Bool(b)) => *b,
+                        _ => return Err(err(line, "`reload` event without a boolean `ok`")),
+                    },
+                    file: opt_str(&o, "file").unwrap_or_default(),
+                    diagnostic: opt_str(&o, "diagnostic"),
+                },
+                "reload_nodes" => {
+                    let list = |k: &str| -> Result<Vec<String>, TraceError> {
+                        match o.get(k) {
+                            None => Ok(Vec::new()),
+                            Some(Json::Array(a)) => a
+                                .iter()
+                                .map(|v| {
+                                    v.as_str().map(str::to_string).ok_or_else(|| {
+                                        err(
+                                            line,
+                                            format!(
+                                                "`reload_nodes` event: `{k}` holds {v}, not a path"
+                                            ),
+                                        )
+                                    })
+                                })
+                                .collect(),
+                            Some(v) => Err(err(
+                                line,
+                                format!("`reload_nodes` event: `{k}` must be a list, not {v}"),
+                            )),
+                        }
+                    };
+                    Record::ReloadNodes {
+                        tick: field_u64(&o, "tick", "reload_nodes", line)?,
+                        file: opt_str(&o, "file").unwrap_or_default(),
+                        kept: list("kept")?,
+                        halted: list("halted")?,
+                    }
+                }
+                "log" => Record::Log {
+                    tick: field_u64(&o, "tick", "log", line)?,
+                    time: field_time(&o, "log", line)?,
+                    level: match o.get("level").and_then(Json::as_str) {
+                        Some("warn") => LogLevel::Warn,
+                        Some("error") => LogLevel::Error,
+                        _ => LogLevel::Info,
+                    },
+                    message: field_str(&o, "message", "log", line)?.to_string(),
+                    path: opt_str(&o, "path"),
+                },
+                _ => {
+                    let tick = match o.get("tick") {
+                        Some(_) => field_u64(&o, "tick", &kind, line)?,
+                        None => 0,
+                    };
+                    let time = field_time(&o, &kind, line)?;
+                    let mut fields = o;
+                    for k in ["event", "tick", "time_s"] {
+                        fields.remove(k);
+                    }
+                    Record::Custom {
+                        kind,
+                        tick,
+                        time,
+                        fields,
+                    }
+                }
+            };
+            records.push(record);
+        }
+        if !records.iter().any(|r| matches!(r, Record::Tree(_))) {
+            return Err(err(
+                text.lines().count().max(1),
+                "the trace has no `tree` event (a trace starts with one)",
+            ));
+        }
+        let positions = positions_of(&records);
+        Ok(Trace { records, positions })
+    }
+
+    /// The simulated time of the last position.
+    pub fn duration(&self) -> Duration {
+        self.positions.last().map(|p| p.1).unwrap_or_default()
+    }
+
+    /// The last position at or before `t`.
+    pub fn position_at(&self, t: Duration) -> usize {
+        self.positions.iter().rposition(|p| p.1 <= t).unwrap_or(0)
+    }
+}
+
+fn record_tick(r: &Record) -> Option<u64> {
+    match r {
+        Record::Tree(_) => None,
+        Record::Status { tick, .. }
+        | Record::Blackboard { tick, .. }
+        | Record::TickEnd { tick, .. }
+        | Record::Reload { tick, .. }
+        | Record::ReloadNodes { tick, .. }
+        | Record::Log { tick, .. }
+        | Record::Custom { tick, .. } => Some(*tick),
+    }
+}
+
+fn positions_of(records: &[Record]) -> Vec<(usize, Duration)> {
+    // The start: everything before the first tick's events.
+    let start = records
+        .iter()
+        .position(|r| record_tick(r).is_some_and(|t| t > 0) || matches!(r, Record::TickEnd { .. }))
+        .unwrap_or(records.len());
+    let mut positions = vec![(start, Duration::ZERO)];
+    let mut last_time = Duration::ZERO;
+    for (i, r) in records.iter().enumerate() {
+        if let Record::TickEnd { time, .. } = r {
+            last_time = *time;
+            positions.push((i + 1, *time));
+        }
+    }
+    if positions.last().map(|p| p.0) != Some(records.len()) {
+        positions.push((records.len(), last_time));
+    }
+    positions
+}
+
+/// The views' state rebuilt from records.
+#[derive(Debug, Default)]
+struct Rebuilt {
+    tick: u64,
+    time: Duration,
+    nodes: Vec<NodeInfo>,
+    stats: Vec<NodeStats>,
+    blackboard: BTreeMap<(String, String), EntrySnapshot>,
+    feed: Feed,
+}
+
+impl Rebuilt {
+    fn apply(&mut self, r: &Record) {
+        match r {
+            Record::Tree(nodes) => {
+                self.stats = vec![NodeStats::default(); nodes.len()];
+                self.nodes = nodes.clone();
+            }
+            Record::Status {
+                tick,
+                time,
+                uid,
+                status,
+                prev,
+            } => {
+                if let Some(s) = self.stats.get_mut(*uid as usize) {
+                    s.status = *status;
+                    s.changed_at = *tick;
+                    if *status != Status::Idle {
+                        s.last_status = *status;
+                    }
+                }
+                if let Some(node) = self.nodes.get(*uid as usize) {
+                    self.feed.record(&Event::Status {
+                        tick: *tick,
+                        time: *time,
+                        node,
+                        status: *status,
+                        prev: *prev,
+                    });
+                }
+            }
+            Record::Blackboard {
+                tick,
+                scope,
+                key,
+                value,
+                type_name,
+                writer,
+            } => {
+                self.blackboard.insert(
+                    (scope.clone(), key.clone()),
+                    EntrySnapshot {
+                        scope: scope.clone(),
+                        key: key.clone(),
+                        type_name: type_name.clone(),
+                        value: Some(Value::from_json(value)),
+                        writer: writer.clone(),
+                        tick: *tick,
+                    },
+                );
+            }
+            Record::TickEnd { tick, time } => {
+                self.tick = *tick;
+                self.time = *time;
+            }
+            Record::Reload {
+                tick,
+                ok,
+                file,
+                diagnostic,
+            } => self.feed.record(&Event::Reload {
+                tick: *tick,
+                ok: *ok,
+                file,
+                diagnostic: diagnostic.as_deref(),
+            }),
+            Record::ReloadNodes {
+                tick,
+                file,
+                kept,
+                halted,
+            } => self.feed.record(&Event::ReloadNodes {
+                tick: *tick,
+                file,
+                kept,
+                halted,
+            }),
+            Record::Log {
+                tick,
+                time,
+                level,
+                message,
+                path,
+            } => self.feed.record(&Event::Log {
+                tick: *tick,
+                time: *time,
+                level: *level,
+                message,
+                path: path.as_deref(),
+            }),
+            Record::Custom {
+                kind,
+                tick,
+                time,
+                fields,
+            } => self.feed.record(&Event::Custom {
+                kind,
+                tick: *tick,
+                time: *time,
+                fields,
+            }),
+        }
+    }
+
+    fn snapshot(&self) -> TreeSnapshot {
+        TreeSnapshot {
+            tick: self.tick,
+            time: self.time,
+            nodes: self.nodes.clone(),
+            stats: self.stats.clone(),
+            blackboard: self.blackboard.values().cloned().collect(),
+        }
+    }
+}
+
+/// Where playback stands, as the header shows it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReplayView {
+    /// Simulated time of the current position.
+    pub at: Duration,
+    /// The trace's length in simulated time.
+    pub end: Duration,
+    /// Playing (else paused).
+    pub playing: bool,
+}
+
+/// Plays a [`Trace`]: the current position, play/pause, speed, seek and step.
+#[derive(Debug)]
+pub struct Player {
+    trace: Trace,
+    /// The current position (index into the trace's positions).
+    position: usize,
+    applied: usize,
+    rebuilt: Rebuilt,
+    playing: bool,
+    speed: Speed,
+    /// Wall-clock anchor of playback: (wall instant, simulated time there).
+    anchor: Option<(Instant, Duration)>,
+}
+
+/// How many simulated seconds per wall second `max` plays at in a replay.
+pub const MAX_REPLAY_FACTOR: f64 = 64.0;
+
+impl Player {
+    /// A paused player at the trace's start.
+    pub fn new(trace: Trace) -> Self {
+        let mut p = Player {
+            trace,
+            position: 0,
+            applied: 0,
+            rebuilt: Rebuilt::default(),
+            playing: false,
+            speed: Speed::Factor(1.0),
+            anchor: None,
+        };
+        p.go_to(0);
+        p
+    }
+
+    /// The trace.
+    pub fn trace(&self) -> &Trace {
+        &self.trace
+    }
+
+    /// The current position's index.
+    pub fn position(&self) -> usize {
+        self.position
+    }
+
+    /// Simulated time at the current position.
+    pub fn time(&self) -> Duration {
+        self.trace
+            .positions
+            .get(self.position)
+            .map(|p| p.1)
+            .unwrap_or_default()
+    }
+
+    /// Moves to position `index` (clamped), rebuilding from the start when going back.
+    pub fn go_to(&mut self, index: usize) {
+        let index = index.min(self.trace.positions.len().saturating_sub(1));
+        let want = self.trace.positions.get(index).map(|p| p.0).unwrap_or(0);
+        if want < self.applied {
+            self.rebuilt = Rebuilt::default();
+            self.applied = 0;
+        }
+        for r in &self.trace.records[self.applied..want] {
+            self.rebuilt.apply(r);
+        }
+        self.applied = want;
+        self.position = index;
+        self.anchor = None;
+    }
+
+    /// Seeks to the last position at or before `t`.
+    pub fn seek(&mut self, t: Duration) {
+        let i = self.trace.position_at(t);
+        self.go_to(i);
+    }
+
+    /// Seeks by `delta_s` simulated seconds (negative: back).
+    pub fn seek_by(&mut self, delta_s: f64) {
+        let t = (self.time().as_secs_f64() + delta_s).max(0.0);
+        if delta_s > 0.0 {
+            // Forward by at least one position.
+            let i = self.trace.position_at(Duration::from_secs_f64(t));
+            self.go_to(i.max(self.position + 1));
+        } else {
+            self.seek(Duration::from_secs_f64(t));
+        }
+    }
+
+    /// One tick forward (`+1`) or back (`-1`); pauses.
+    pub fn step(&mut self, forward: bool) {
+        self.playing = false;
+        if forward {
+            self.go_to(self.position + 1);
+        } else {
+            self.go_to(self.position.saturating_sub(1));
+        }
+    }
+
+    /// Play or pause; playing at the end starts again from the start.
+    pub fn toggle(&mut self) {
+        self.playing = !self.playing;
+        if self.playing && self.position + 1 >= self.trace.positions.len() {
+            self.go_to(0);
+        }
+        self.anchor = None;
+    }
+
+    /// Whether it is playing.
+    pub fn playing(&self) -> bool {
+        self.playing
+    }
+
+    /// The playback speed.
+    pub fn speed(&self) -> Speed {
+        self.speed
+    }
+
+    /// Sets the playback speed.
+    pub fn set_speed(&mut self, s: Speed) {
+        self.speed = s;
+        self.anchor = None;
+    }
+
+    /// Advances playback to wall time `now` (call once a frame); stops at the end.
+    pub fn advance(&mut self, now: Instant) {
+        if !self.playing {
+            return;
+        }
+        let (wall, sim) = *self.anchor.get_or_insert((now, self.time()));
+        let factor = match self.speed {
+            Speed::Max => MAX_REPLAY_FACTOR,
+            Speed::Factor(f) => f,
+        };
+        let target = sim + now.saturating_duration_since(wall).mul_f64(factor.max(0.0));
+        let i = self.trace.position_at(target).max(self.position);
+        if i != self.position {
+            let anchor = self.anchor;
+            self.go_to(i);
+            self.anchor = anchor;
+        }
+        if self.position + 1 >= self.trace.positions.len() {
+            self.playing = false;
+            self.anchor = None;
+        }
+    }
+
+    /// Puts the current position into `ui` (snapshot, feed, world, header).
+    pub fn show(&self, ui: &mut InspectorState) {
+        ui.set_snapshot(self.rebuilt.snapshot());
+        ui.set_feed(&self.rebuilt.feed);
+        ui.run.paused = !self.playing;
+        ui.run.speed = self.speed;
+        ui.tick_counts = false;
+        ui.replay = Some(ReplayView {
+            at: self.time(),
+            end: self.trace.duration(),
+            playing: self.playing,
+        });
+    }
+}
+
+/// Applies one key in a replay; `true` to quit. Keys: see [`super::view::REPLAY_KEYS`].
+pub fn handle_key(player: &mut Player, ui: &mut InspectorState, code: KeyCode) -> bool {
+    if let Some(input) = &mut ui.search_input {
+        match code {
+            KeyCode::Esc => ui.search_input = None,
+            KeyCode::Enter => {
+                ui.search = input.clone();
+                ui.search_input = None;
+                let q = ui.search.clone();
+                ui.message = Some(if ui.find_next() {
+                    format!("found `{q}` (n: next)")
+                } else {
+                    format!("no node matches `{q}`")
+                });
+            }
+            KeyCode::Backspace => {
+                input.pop();
+            }
+            KeyCode::Char(c) => input.push(c),
+            _ => {}
+        }
+        return false;
+    }
+    ui.message = None;
+    match code {
+        KeyCode::Char('q') => return true,
+        KeyCode::Char('?') => ui.show_help = !ui.show_help,
+        KeyCode::Esc => ui.show_help = false,
+        KeyCode::Char(' ') | KeyCode::Char('p') => player.toggle(),
+        KeyCode::Char('s') => player.step(true),
+        KeyCode::Char('S') => player.step(false),
+        KeyCode::Right => player.seek_by(1.0),
+        KeyCode::Left => player.seek_by(-1.0),
+        KeyCode::PageDown => player.seek_by(10.0),
+        KeyCode::PageUp => player.seek_by(-10.0),
+        KeyCode::Home => player.go_to(0),
+        KeyCode::End => player.go_to(usize::MAX),
+        KeyCode::Char('+') | KeyCode::Char('=') => {
+            let i = super::speed_index(player.speed());
+            player.set_speed(super::SPEEDS[(i + 1).min(super::SPEEDS.len() - 1)]);
+        }
+        KeyCode::Char('-') => {
+            let i = super::speed_index(player.speed());
+            player.set_speed(super::SPEEDS[i.saturating_sub(1)]);
+        }
+        KeyCode::Char('/') => ui.search_input = Some(String::new()),
+        KeyCode::Char('n') if !ui.find_next() => ui.message = Some("no match".to_string()),
+        KeyCode::Up | KeyCode::Char('k') => ui.move_selection(-1),
+        KeyCode::Down | KeyCode::Char('j') => ui.move_selection(1),
+        KeyCode::Char('h') => ui.set_collapsed(true),
+        KeyCode::Char('l') | KeyCode::Enter => ui.set_collapsed(false),
+        KeyCode::Char('a') => {
+            ui.follow = !ui.follow;
+            if ui.follow {
+                ui.follow_running();
+            }
+        }
+        KeyCode::Tab => ui.tab = ui.tab.next(),
+        KeyCode::Char(d @ '1'..='9') => {
+            if let Some(t) = d.to_digit(10).and_then(super::state::Tab::by_number) {
+                ui.tab = t;
+            }
+        }
+        _ => {}
+    }
+    false
+}
+
+/// Opens the inspector over `player` in the terminal until `q`.
+pub fn run_terminal(mut player: Player, name: &str) -> Result<(), InspectorError> {
+    if !std::io::stdout().is_terminal() {
+        return Err(InspectorError::NotATerminal);
+    }
+    let mut terminal = ratatui::try_init()?;
+    let mut ui = InspectorState::new(name, super::color_wanted());
+    let result = (|| -> Result<(), InspectorError> {
+        loop {
+            player.advance(Instant::now());
+            player.show(&mut ui);
+            terminal.draw(|frame| super::view::draw(frame, &ui))?;
+            let deadline = Instant::now() + super::FRAME;
+            while let Some(left) = deadline.checked_duration_since(Instant::now()) {
+                if !event::poll(left)? {
+                    break;
+                }
+                if let TermEvent::Key(key) = event::read()? {
+                    if key.kind != KeyEventKind::Press {
+                        continue;
+                    }
+                    let ctrl_c = key.modifiers.contains(KeyModifiers::CONTROL)
+                        && key.code == KeyCode::Char('c');
+                    if ctrl_c || handle_key(&mut player, &mut ui, key.code) {
+                        return Ok(());
+                    }
+                    player.show(&mut ui);
+                }
+            }
+        }
+    })();
+    ratatui::restore();
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TRACE: &str = r#"{"event":"tree","nodes":[{"uid":0,"path":"Main/Sequence[0]","type":"Sequence","name":"job","parent":null,"kind":"Control"},{"uid":1,"path":"Main/job/work","type":"TestAction","name":"work","parent":0,"kind":"Action"}]}
+{"event":"blackboard","tick":0,"time_s":0.0,"key":"threshold","value":0.6,"type":"double","writer":null}
+{"event":"status","tick":1,"time_s":0.0,"uid":0,"path":"Main/job","type":"Sequence","name":"job","status":"RUNNING","prev":"IDLE"}
+{"event":"status","tick":1,"time_s":0.0,"uid":1,"path":"Main/job/work","type":"TestAction","name":"work","status":"RUNNING","prev":"IDLE"}
+{"event":"tick_end","tick":1,"time_s":0.0,"status":"RUNNING"}
+
+{"event":"robot","tick":2,"time_s":0.02,"tcp":[0.4,0,0.3,1,0,0,0],"gripper_width":0.08,"grasped":null,"command":null,"safety":"ok","q":[]}
+{"event":"tick_end","tick":2,"time_s":0.02,"status":"RUNNING"}
+{"event":"status","tick":3,"time_s":0.04,"uid":1,"path":"Main/job/work","type":"TestAction","name":"work","status":"SUCCESS","prev":"RUNNING"}
+{"event":"status","tick":3,"time_s":0.04,"uid":0,"path":"Main/job","type":"Sequence","name":"job","status":"SUCCESS","prev":"RUNNING"}
+{"event":"tick_end","tick":3,"time_s":1.04,"status":"SUCCESS"}
+"#;
+
+    #[test]
+    fn positions_are_the_start_every_tick_end_and_the_end() {
+        let t = Trace::parse(TRACE).unwrap();
+        assert_eq!(t.records.len(), 10);
+        let times: Vec<f64> = t.positions.iter().map(|p| p.1.as_secs_f64()).collect();
+        assert_eq!(times, vec![0.0, 0.0, 0.02, 1.04]);
+        assert_eq!(t.positions[0].0, 2); // tree + the entry written before tick 1
+        assert_eq!(t.position_at(Duration::from_millis(500)), 2);
+    }
+
+    #[test]
+    fn seeking_back_and_forth_rebuilds_the_same_views() {
+        let mut p = Player::new(Trace::parse(TRACE).unwrap());
+        let mut ui = InspectorState::new("t.jsonl", false);
+        p.show(&mut ui);
+        assert_eq!(ui.status(1), Status::Idle);
+        assert_eq!(ui.threshold(), 0.6);
+        p.seek(Duration::from_secs(5));
+        p.show(&mut ui);
+        assert_eq!(ui.status(0), Status::Success);
+        assert!(ui.world.robot.is_some());
+        p.step(false);
+        p.show(&mut ui);
+        assert_eq!(ui.status(1), Status::Running);
+        assert_eq!(ui.snapshot.as_ref().map(|s| s.tick), Some(2));
+        p.go_to(0);
+        p.show(&mut ui);
+        assert!(ui.world.robot.is_none());
+        assert_eq!(ui.status(0), Status::Idle);
+    }
+
+    #[test]
+    fn playing_follows_the_wall_clock_and_stops_at_the_end() {
+        let mut p = Player::new(Trace::parse(TRACE).unwrap());
+        let t0 = Instant::now();
+        p.toggle();
+        p.advance(t0);
+        p.advance(t0 + Duration::from_millis(30));
+        assert_eq!(p.position(), 2);
+        p.advance(t0 + Duration::from_secs(2));
+        assert_eq!(p.position(), 3);
+        assert!(!p.playing());
+    }
+
+    #[test]
+    fn bad_lines_name_their_line_number() {
+        let cases = [
+            ("{\"event\":\"tree\",\"nodes\":[]}\nnot json", 2, "not JSON"),
+            ("[1,2]", 1, "not a JSON object"),
+            ("{\"tick\":1}", 1, "no `event`"),
+            (
+                "{\"event\":\"status\",\"tick\":1,\"uid\":0,\"status\":\"RUNNING\"}",
+                1,
+                "before the `tree`",
+            ),
+            (
+                "{\"event\":\"tree\",\"nodes\":[{\"uid\":0,\"path\":\"M/a\",\"type\":\"A\",\"parent\":null}]}\n\n{\"event\":\"status\",\"tick\":1,\"uid\":4,\"status\":\"RUNNING\"}",
+                3,
+                "the tree has 1 nodes",
+            ),
+            (
+                "{\"event\":\"tree\",\"nodes\":[{\"uid\":0,\"path\":\"M/a\",\"type\":\"A\",\"parent\":null}]}\n{\"event\":\"status\",\"tick\":1,\"uid\":0,\"status\":\"RUNING\"}",
+                2,
+                "not a node status",
+            ),
+            (
+                "{\"event\":\"tick_end\",\"tick\":-1}",
+                1,
+                "non-negative integer",
+            ),
+            (
+                "{\"event\":\"tree\",\"nodes\":[{\"uid\":0,\"path\":\"M/a\",\"type\":\"A\",\"parent\":3}]}",
+                1,
+                "not before it",
+            ),
+            ("", 1, "no `tree` event"),
+        ];
+        for (text, line, what) in cases {
+            let e = Trace::parse(text).unwrap_err();
+            assert_eq!(e.line, line, "{text}: {e}");
+            assert!(e.to_string().contains(what), "{text}: {e}");
+        }
+    }
+}
