@@ -11,6 +11,8 @@
 pub mod health;
 pub mod ids;
 pub mod interaction;
+#[cfg(feature = "model")]
+pub mod model;
 pub mod oracle;
 pub mod prediction;
 pub mod replay;

@@ -12,6 +12,7 @@ pub mod sim;
 pub mod skill;
 pub mod skill_eval;
 pub mod test;
+pub mod train;
 pub mod validate;
 
 use std::process::ExitCode;
@@ -52,6 +53,8 @@ pub enum Command {
     Skill(skill::Args),
     /// Run a scenario in the simulated world; record observations and ground-truth labels.
     Sim(sim::Args),
+    /// Make the simulated HOI data set (`--generate`) or train the HOI4ABOT model on it.
+    Train(train::Args),
 }
 
 impl Command {
@@ -68,6 +71,7 @@ impl Command {
             Command::Fluency(args) => fluency::run(args),
             Command::Skill(args) => skill::run(args),
             Command::Sim(args) => sim::run(args),
+            Command::Train(args) => train::run(args),
         }
     }
 }

@@ -111,37 +111,11 @@ pub fn run(args: Args) -> miette::Result<ExitCode> {
     };
     let write_error = |e: std::io::Error| miette!("cannot write `{}`: {e}", args.record.display());
 
-    let camera = PinholeCamera::default_view();
-    let total_ticks = (seconds / SIM_DT).round() as u64;
-    let ticks_per_frame = ((1.0 / args.fps) / SIM_DT).round().max(1.0) as u64;
-    let mut frames = 0u64;
-    let mut labels = 0usize;
-    let mut interactions: Vec<(String, usize)> = Vec::new();
-    loop {
-        if world.tick() % ticks_per_frame == 0 {
-            let record = FrameRecord {
-                frame: frames,
-                observation: world.observe(&camera),
-                labels: world.labels(),
-            };
-            labels += record.labels.len();
-            for l in &record.labels {
-                match interactions.iter_mut().find(|(i, _)| *i == l.interaction) {
-                    Some((_, n)) => *n += 1,
-                    None => interactions.push((l.interaction.clone(), 1)),
-                }
-            }
-            let line = record
-                .to_json_line()
-                .map_err(|e| miette!("cannot encode frame {frames}: {e}"))?;
-            writeln!(out, "{line}").map_err(write_error)?;
-            frames += 1;
-        }
-        if world.tick() >= total_ticks {
-            break;
-        }
-        world.step();
-    }
+    let recorded = record_frames(&mut world, seconds, args.fps, &mut out).map_err(|e| match e {
+        RecordError::Encode(frame, e) => miette!("cannot encode frame {frame}: {e}"),
+        RecordError::Write(e) => write_error(e),
+    })?;
+    let (frames, labels, interactions) = (recorded.frames, recorded.labels, recorded.interactions);
     out.flush().map_err(write_error)?;
     drop(out);
 
@@ -176,6 +150,74 @@ pub fn run(args: Args) -> miette::Result<ExitCode> {
         println!("{summary}");
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// What [`record_frames`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Recorded {
+    /// Frames written.
+    pub frames: u64,
+    /// Labels written, over all frames.
+    pub labels: usize,
+    /// Labels per predicate, in order of first appearance.
+    pub interactions: Vec<(String, usize)>,
+}
+
+/// Why [`record_frames`] stopped.
+#[derive(Debug)]
+pub enum RecordError {
+    /// A frame (by number) could not be encoded as JSON.
+    Encode(u64, serde_json::Error),
+    /// The output could not be written.
+    Write(std::io::Error),
+}
+
+/// Runs `world` for `seconds` simulated seconds with the robot's default camera and writes one
+/// JSON line ([`FrameRecord`]) per camera frame, `fps` frames per second, the first at the
+/// world's current tick when it falls on a frame. `hoi-bt sim --record` and the data generator
+/// of `hoi-bt train --generate` both record through this.
+pub fn record_frames(
+    world: &mut SimWorld,
+    seconds: f64,
+    fps: f64,
+    out: &mut dyn Write,
+) -> Result<Recorded, RecordError> {
+    let camera = PinholeCamera::default_view();
+    let total_ticks = (seconds / SIM_DT).round() as u64;
+    let ticks_per_frame = ((1.0 / fps) / SIM_DT).round().max(1.0) as u64;
+    let mut frames = 0u64;
+    let mut labels = 0usize;
+    let mut interactions: Vec<(String, usize)> = Vec::new();
+    loop {
+        if world.tick() % ticks_per_frame == 0 {
+            let record = FrameRecord {
+                frame: frames,
+                observation: world.observe(&camera),
+                labels: world.labels(),
+            };
+            labels += record.labels.len();
+            for l in &record.labels {
+                match interactions.iter_mut().find(|(i, _)| *i == l.interaction) {
+                    Some((_, n)) => *n += 1,
+                    None => interactions.push((l.interaction.clone(), 1)),
+                }
+            }
+            let line = record
+                .to_json_line()
+                .map_err(|e| RecordError::Encode(frames, e))?;
+            writeln!(out, "{line}").map_err(RecordError::Write)?;
+            frames += 1;
+        }
+        if world.tick() >= total_ticks {
+            break;
+        }
+        world.step();
+    }
+    Ok(Recorded {
+        frames,
+        labels,
+        interactions,
+    })
 }
 
 /// Reads and checks the scenario; returns it and the name of where it came from.

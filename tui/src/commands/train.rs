@@ -1,0 +1,284 @@
+//! `hoi-bt train`: makes the simulated data set (`--generate DIR`) and trains the HOI4ABOT model
+//! on it (`--data DIR --config small --out FILE`).
+//!
+//! # The data set
+//!
+//! `hoi-bt train --generate DIR --split train|held-out --episodes N --seed S` runs N variations of
+//! the pouring scene in the simulator and records each (`hoi-bt sim --record`'s format, 2 frames
+//! per second) as `DIR/episode-NNNN.jsonl`, with `DIR/episodes.json` listing every episode's
+//! variation. A variation draws, from `S + episode`: the layout (one cup, or two cups side by
+//! side), the kind (`approach-grab`: walk to a cup, take it, wait, take it away;
+//! `approach-then-leave`: walk to a cup, hesitate, leave without it; `pass-by`: walk past the
+//! table at 0.7–1.6 m, never next to anything), which cup, the start point and the walking
+//! speed. The held-out split draws its walking speeds and start points from bands the training
+//! split never uses ([`Band`]), and its seeds differ: unseen seeds, speeds and paths.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use hoi_sim::human::HumanAction;
+use hoi_sim::scenario::{HumanScript, ObjectKind, ObjectPlacement, Scenario, SplitMix64};
+use hoi_sim::{SimConfig, SimWorld};
+use miette::{IntoDiagnostic, miette};
+use serde::Serialize;
+
+use crate::commands::sim::{RecordError, record_frames};
+
+/// Frames per second of the generated records (two recorded frames per key frame).
+pub const GENERATED_FPS: f64 = 2.0;
+
+/// Arguments of `hoi-bt train`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Make a data set in this folder instead of training.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["data", "out"])]
+    pub generate: Option<PathBuf>,
+    /// Which bands of walking speed and start point to draw from (with `--generate`).
+    #[arg(long, value_enum, default_value_t = Split::Train)]
+    pub split: Split,
+    /// Episodes to generate.
+    #[arg(long, value_name = "N", default_value_t = 160)]
+    pub episodes: usize,
+    /// Seed: of the first generated episode (episode i uses seed + i), or of training.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub seed: u64,
+    /// The training data: a folder of `*.jsonl` records.
+    #[arg(long, value_name = "DIR", required_unless_present = "generate")]
+    pub data: Option<PathBuf>,
+    /// Where to write the weights (safetensors).
+    #[arg(long, value_name = "FILE", required_unless_present = "generate")]
+    pub out: Option<PathBuf>,
+}
+
+/// The two splits of the generated data.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Split {
+    /// Training bands.
+    Train,
+    /// Held-out bands (unseen speeds and start points).
+    HeldOut,
+}
+
+/// Unions of intervals a value is drawn from, uniformly by length.
+#[derive(Debug, Clone, Copy)]
+pub struct Band(&'static [(f64, f64)]);
+
+impl Band {
+    /// A uniform draw over the union.
+    pub fn draw(&self, rng: &mut SplitMix64) -> f64 {
+        let total: f64 = self.0.iter().map(|(a, b)| b - a).sum();
+        let mut u = rng.uniform(0.0, total);
+        for (a, b) in self.0 {
+            if u < b - a {
+                return a + u;
+            }
+            u -= b - a;
+        }
+        self.0.last().map_or(0.0, |(_, b)| *b)
+    }
+}
+
+/// Approach speeds (m/s) of the training split.
+pub const TRAIN_APPROACH_SPEEDS: Band = Band(&[(0.22, 0.28), (0.32, 0.38), (0.42, 0.48)]);
+/// Approach speeds (m/s) of the held-out split: between the training bands.
+pub const HELD_OUT_APPROACH_SPEEDS: Band = Band(&[(0.28, 0.32), (0.38, 0.42)]);
+/// |y| of the start point (m), training split.
+pub const TRAIN_START_Y: Band = Band(&[(1.0, 1.4), (1.8, 2.2)]);
+/// |y| of the start point (m), held-out split.
+pub const HELD_OUT_START_Y: Band = Band(&[(1.4, 1.8)]);
+
+/// One generated episode's variation, as `episodes.json` lists it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Variation {
+    /// The record file, relative to the data folder.
+    pub file: String,
+    /// The simulator seed (placements).
+    pub seed: u64,
+    /// The split it was drawn for.
+    pub split: Split,
+    /// `approach-grab`, `approach-then-leave` or `pass-by`.
+    pub kind: String,
+    /// Cups on the table.
+    pub cups: usize,
+    /// The cup the human walks to (approach kinds) or `null`.
+    pub target: Option<String>,
+    /// Track id of that cup.
+    pub target_track: Option<u32>,
+    /// Start point (m).
+    pub start: [f64; 2],
+    /// Walking speed toward the table (m/s).
+    pub speed: f64,
+    /// Episode length (s).
+    pub seconds: f64,
+}
+
+/// The scenario of episode `seed` in `split`, and its description.
+pub fn variation(seed: u64, split: Split) -> (Scenario, Variation) {
+    let mut rng = SplitMix64::new(seed ^ 0x5eed_da7a);
+    let two_cups = rng.uniform(0.0, 1.0) < 0.5;
+    let mut objects = vec![ObjectPlacement {
+        name: "bottle".into(),
+        kind: ObjectKind::SolidBottle,
+        at: [0.42, 0.0],
+        jitter: [0.02, 0.02],
+        liquid: 0,
+    }];
+    let cup = |name: &str, y: f64| ObjectPlacement {
+        name: name.into(),
+        kind: ObjectKind::Cup,
+        at: [0.6, y],
+        jitter: [0.03, 0.03],
+        liquid: 0,
+    };
+    if two_cups {
+        objects.push(cup("cup#1", -0.25));
+        objects.push(cup("cup#2", 0.25));
+    } else {
+        objects.push(cup("cup#1", -0.15));
+    }
+    let kind_draw = rng.uniform(0.0, 1.0);
+    let kind = if kind_draw < 0.45 {
+        "approach-grab"
+    } else if kind_draw < 0.7 {
+        "approach-then-leave"
+    } else {
+        "pass-by"
+    };
+    let (speeds, ys) = match split {
+        Split::Train => (TRAIN_APPROACH_SPEEDS, TRAIN_START_Y),
+        Split::HeldOut => (HELD_OUT_APPROACH_SPEEDS, HELD_OUT_START_Y),
+    };
+    let side = if rng.uniform(0.0, 1.0) < 0.5 { -1.0 } else { 1.0 };
+    let start_x = rng.uniform(3.0, 4.2);
+    let start_y = side * ys.draw(&mut rng);
+    let exit = [rng.uniform(3.2, 4.2), -side * rng.uniform(1.2, 2.2)];
+    let exit_speed = rng.uniform(0.4, 0.6);
+    let (target, target_track) = if kind == "pass-by" {
+        (None, None)
+    } else if two_cups && rng.uniform(0.0, 1.0) < 0.5 {
+        (Some("cup#2".to_owned()), Some(3))
+    } else {
+        (Some("cup#1".to_owned()), Some(2))
+    };
+    let (script, start, speed, seconds) = match target.clone() {
+        Some(object) => {
+            let speed = speeds.draw(&mut rng);
+            let wait = rng.uniform(1.0, 4.0);
+            let to_table = ((start_x - 1.1).powi(2) + start_y.powi(2)).sqrt() / speed;
+            let mut script = vec![HumanAction::Approach {
+                object: object.clone(),
+                distance: 0.5,
+                speed,
+            }];
+            if kind == "approach-grab" {
+                script.push(HumanAction::Reach {
+                    object: object.clone(),
+                });
+                script.push(HumanAction::Grab { object });
+                script.push(HumanAction::Wait { seconds: wait });
+                script.push(HumanAction::Retract);
+            } else {
+                script.push(HumanAction::Wait { seconds: wait });
+            }
+            script.push(HumanAction::WalkTo {
+                x: exit[0],
+                y: exit[1],
+                speed: exit_speed,
+            });
+            let seconds = (to_table + wait + 12.0).min(40.0).ceil();
+            (script, [start_x, start_y], speed, seconds)
+        }
+        None => {
+            let x = rng.uniform(1.3, 2.2);
+            let speed = speeds.draw(&mut rng) + 0.2;
+            let script = vec![HumanAction::WalkTo {
+                x,
+                y: -side * 3.0,
+                speed,
+            }];
+            let seconds = (6.0 / speed).ceil();
+            (script, [x, side * 3.0], speed, seconds)
+        }
+    };
+    let scenario = Scenario {
+        name: format!("{kind}-{seed}"),
+        duration_s: seconds,
+        table_top_z: 0.2,
+        objects,
+        humans: vec![HumanScript {
+            id: 1,
+            start,
+            script,
+        }],
+    };
+    let description = Variation {
+        file: format!("episode-{seed:06}.jsonl"),
+        seed,
+        split,
+        kind: kind.to_owned(),
+        cups: if two_cups { 2 } else { 1 },
+        target,
+        target_track,
+        start,
+        speed,
+        seconds,
+    };
+    (scenario, description)
+}
+
+/// Writes the data set of `args` (`--generate`).
+fn generate(dir: &Path, args: &Args) -> miette::Result<ExitCode> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| miette!("cannot create `{}`: {e}", dir.display()))?;
+    let mut listed = Vec::with_capacity(args.episodes);
+    for i in 0..args.episodes {
+        let seed = args.seed + i as u64;
+        let (scenario, description) = variation(seed, args.split);
+        let mut world = SimWorld::from_scenario(
+            &scenario,
+            SimConfig {
+                seed,
+                ..SimConfig::default()
+            },
+        )
+        .map_err(|e| miette!("episode {seed}: cannot build the scene: {e}"))?;
+        let path = dir.join(&description.file);
+        let file = File::create(&path)
+            .map_err(|e| miette!("cannot create `{}`: {e}", path.display()))?;
+        let mut out = BufWriter::new(file);
+        let recorded = record_frames(&mut world, scenario.duration_s, GENERATED_FPS, &mut out)
+            .map_err(|e| match e {
+                RecordError::Encode(frame, e) => miette!("episode {seed} frame {frame}: {e}"),
+                RecordError::Write(e) => miette!("cannot write `{}`: {e}", path.display()),
+            })?;
+        out.flush().into_diagnostic()?;
+        eprintln!(
+            "[{}/{}] {} {} ({} frames, {} labels)",
+            i + 1,
+            args.episodes,
+            description.file,
+            description.kind,
+            recorded.frames,
+            recorded.labels
+        );
+        listed.push(description);
+    }
+    let manifest = serde_json::to_string_pretty(&listed).into_diagnostic()?;
+    std::fs::write(dir.join("episodes.json"), manifest).into_diagnostic()?;
+    println!(
+        "{}",
+        serde_json::json!({ "generated": listed.len(), "dir": dir.display().to_string(), "split": args.split })
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Runs `hoi-bt train`.
+pub fn run(args: Args) -> miette::Result<ExitCode> {
+    if let Some(dir) = args.generate.clone() {
+        return generate(&dir, &args);
+    }
+    Err(miette!("training needs the model (not built yet)"))
+}
