@@ -17,6 +17,8 @@ pub mod oracle;
 pub mod prediction;
 pub mod replay;
 mod rng;
+#[cfg(feature = "model")]
+pub mod sim_model;
 pub mod stream;
 pub mod wire;
 

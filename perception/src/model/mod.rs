@@ -8,3 +8,8 @@ pub mod record;
 pub mod synthetic_encoder;
 pub mod training;
 pub mod evaluation;
+pub mod hoi4abot;
+pub mod batch;
+pub mod trainer;
+pub mod weights;
+pub mod predictor;

@@ -1,6 +1,6 @@
 //! The synthetic frame encoder: what stands in for DINOv2 on simulated observations.
 //!
-//! A frame is cut into a `grid × grid` lattice of patches over the image (the same lattice the
+//! A frame is cut into a `rows × columns` lattice of patches over the image (the same lattice the
 //! Patch Merger pools over). Each patch token is
 //!
 //! ```text
@@ -12,8 +12,8 @@
 //! entity's appearance id, so one person or cup looks the same in every frame), `f_k(e)` its
 //! pose features (persons: hand height and reach, centred on the hand's rest position and
 //! scaled to about unit range; zero for objects) and `u_k` seeded Gaussian directions, one per
-//! pose feature. `n[p]` is Gaussian noise keyed by (seed, frame time, patch), so the same seed and
-//! the same observation give the same tokens. The cls token is the mean of the patch tokens.
+//! pose feature. `n` is Gaussian noise drawn from a stream keyed by (seed, frame time), so the
+//! same seed and the same observation give the same tokens. The cls token is the mean of the patch tokens.
 //!
 //! Only what the camera reports about the current frame enters: boxes, appearance ids and pose
 //! features. Nothing about a human's script, intent or future does.
@@ -26,8 +26,8 @@ use crate::rng::{mix64, unit};
 /// Settings of the synthetic encoder.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SyntheticEncoderConfig {
-    /// Patches per side (the token lattice is `grid × grid`).
-    pub grid: usize,
+    /// The patch lattice, (rows, columns); tokens are row-major.
+    pub grid: (usize, usize),
     /// Token width (the model's feature width).
     pub dim: usize,
     /// Standard deviation of the per-patch noise.
@@ -41,8 +41,8 @@ pub struct SyntheticEncoderConfig {
 }
 
 impl SyntheticEncoderConfig {
-    /// The simulator's 640×480 camera on a `grid × grid` lattice of `dim`-wide tokens, noise 0.1.
-    pub fn for_sim_camera(grid: usize, dim: usize, seed: u64) -> Self {
+    /// The simulator's 640×480 camera on a `grid` lattice of `dim`-wide tokens, noise 0.1.
+    pub fn for_sim_camera(grid: (usize, usize), dim: usize, seed: u64) -> Self {
         Self {
             grid,
             dim,
@@ -57,7 +57,7 @@ impl SyntheticEncoderConfig {
 /// Tokens of one frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EncodedFrame {
-    /// `grid² × dim` patch tokens, row-major (patch index `row · grid + column`).
+    /// `rows · columns × dim` patch tokens, row-major (patch `row · columns + column`).
     pub patches: Vec<f32>,
     /// The `dim`-wide cls token.
     pub cls: Vec<f32>,
@@ -65,8 +65,8 @@ pub struct EncodedFrame {
 
 /// Turns one frame of observations into patch tokens and a cls token.
 pub trait FrameEncoder {
-    /// Patches per side.
-    fn grid(&self) -> usize;
+    /// The patch lattice (rows, columns).
+    fn grid(&self) -> (usize, usize);
     /// Token width.
     fn dim(&self) -> usize;
     /// The tokens of `frame`.
@@ -156,7 +156,7 @@ impl SyntheticEncoder {
         v
     }
 
-    /// The fraction of every patch the box covers (`grid²`, row-major), for a box in pixels.
+    /// The fraction of every patch the box covers (row-major), for a box in pixels.
     pub fn coverage(&self, bbox: [f64; 4]) -> Vec<f32> {
         coverage(
             normalised_box(bbox, self.config.image_width, self.config.image_height),
@@ -164,14 +164,14 @@ impl SyntheticEncoder {
         )
     }
 
-    /// The tokens of `frame` as tensors: patches `(grid², dim)` and cls `(dim)`.
+    /// The tokens of `frame` as tensors: patches `(rows · columns, dim)` and cls `(dim)`.
     pub fn encode_tensors(
         &self,
         frame: &Observation,
         device: &Device,
     ) -> candle_core::Result<(Tensor, Tensor)> {
         let encoded = self.encode(frame);
-        let n = self.config.grid * self.config.grid;
+        let n = self.config.grid.0 * self.config.grid.1;
         Ok((
             Tensor::from_vec(encoded.patches, (n, self.config.dim), device)?,
             Tensor::from_vec(encoded.cls, self.config.dim, device)?,
@@ -180,7 +180,7 @@ impl SyntheticEncoder {
 }
 
 impl FrameEncoder for SyntheticEncoder {
-    fn grid(&self) -> usize {
+    fn grid(&self) -> (usize, usize) {
         self.config.grid
     }
 
@@ -190,7 +190,7 @@ impl FrameEncoder for SyntheticEncoder {
 
     fn encode(&self, frame: &Observation) -> EncodedFrame {
         let (grid, dim) = (self.config.grid, self.config.dim);
-        let n = grid * grid;
+        let n = grid.0 * grid.1;
         let mut patches = vec![0f32; n * dim];
         for entity in &frame.entities {
             let vector = self.entity_vector(entity);
@@ -204,8 +204,9 @@ impl FrameEncoder for SyntheticEncoder {
         }
         // Frame times are multiples of the simulator's 1 ms step: key the noise by the millisecond.
         let frame_key = mix64((frame.time_s * 1000.0).round() as i64 as u64);
-        for (i, x) in patches.iter_mut().enumerate() {
-            *x += self.config.noise_std * gaussian(self.config.seed, frame_key, i as u64, LANE_NOISE);
+        let mut noise = NormalStream::new(mix64(self.config.seed ^ frame_key ^ LANE_NOISE));
+        for x in patches.iter_mut() {
+            *x += self.config.noise_std * noise.next();
         }
         let mut cls = vec![0f32; dim];
         for p in 0..n {
@@ -227,25 +228,62 @@ pub fn normalised_box(bbox: [f64; 4], width: f64, height: f64) -> [f64; 4] {
     ]
 }
 
-/// The fraction of every cell of a `grid × grid` lattice over the unit square that the
+/// The fraction of every cell of a `(rows, columns)` lattice over the unit square that the
 /// normalised box covers (row-major): 2-D average pooling of the box's indicator.
-pub fn coverage(unit_box: [f64; 4], grid: usize) -> Vec<f32> {
-    let g = grid as f64;
-    let overlap = |lo: f64, hi: f64, cell: usize| {
+pub fn coverage(unit_box: [f64; 4], grid: (usize, usize)) -> Vec<f32> {
+    let (rows, cols) = grid;
+    let overlap = |lo: f64, hi: f64, cell: usize, cells: usize| {
+        let g = cells as f64;
         let (a, b) = (cell as f64 / g, (cell + 1) as f64 / g);
         ((hi.min(b) - lo.max(a)).max(0.0) * g) as f32
     };
-    let mut out = vec![0f32; grid * grid];
-    for row in 0..grid {
-        let fy = overlap(unit_box[1], unit_box[3], row);
+    let mut out = vec![0f32; rows * cols];
+    for row in 0..rows {
+        let fy = overlap(unit_box[1], unit_box[3], row, rows);
         if fy == 0.0 {
             continue;
         }
-        for col in 0..grid {
-            out[row * grid + col] = fy * overlap(unit_box[0], unit_box[2], col);
+        for col in 0..cols {
+            out[row * cols + col] = fy * overlap(unit_box[0], unit_box[2], col, cols);
         }
     }
     out
+}
+
+/// Standard normal numbers from a SplitMix64 stream (Box–Muller, both outputs used).
+#[derive(Debug, Clone)]
+struct NormalStream {
+    state: u64,
+    spare: Option<f32>,
+}
+
+impl NormalStream {
+    fn new(seed: u64) -> Self {
+        Self {
+            state: seed,
+            spare: None,
+        }
+    }
+
+    fn uniform(&mut self) -> f64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn next(&mut self) -> f32 {
+        if let Some(s) = self.spare.take() {
+            return s;
+        }
+        let u1 = self.uniform().max(1e-12);
+        let u2 = self.uniform();
+        let r = (-2.0 * u1.ln()).sqrt();
+        let phi = std::f64::consts::TAU * u2;
+        self.spare = Some((r * phi.sin()) as f32);
+        (r * phi.cos()) as f32
+    }
 }
 
 #[cfg(test)]
@@ -274,17 +312,19 @@ mod tests {
     fn config(noise: f32) -> SyntheticEncoderConfig {
         SyntheticEncoderConfig {
             noise_std: noise,
-            ..SyntheticEncoderConfig::for_sim_camera(4, 8, 7)
+            ..SyntheticEncoderConfig::for_sim_camera((4, 4), 8, 7)
         }
     }
 
     #[test]
     fn coverage_is_the_covered_fraction_of_each_cell() {
         // The left half of the top row, and half of the second cell.
-        let c = coverage([0.0, 0.0, 0.375, 0.25], 4);
+        let c = coverage([0.0, 0.0, 0.375, 0.25], (4, 4));
         assert_eq!(&c[..4], &[1.0, 0.5, 0.0, 0.0]);
         assert!(c[4..].iter().all(|x| *x == 0.0));
-        let total: f32 = coverage([0.1, 0.2, 0.7, 0.9], 4).iter().sum();
+        let total: f32 = coverage([0.1, 0.2, 0.7, 0.9], (4, 4)).iter().sum();
+        // A 2 × 4 lattice: a row is half the image high, so the box covers half a cell.
+        assert_eq!(&coverage([0.0, 0.0, 0.25, 0.25], (2, 4))[..5], &[0.5, 0.0, 0.0, 0.0, 0.0]);
         assert!((total - 0.6 * 0.7 * 16.0).abs() < 1e-5);
     }
 

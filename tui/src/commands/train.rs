@@ -1,5 +1,8 @@
 //! `hoi-bt train`: makes the simulated data set (`--generate DIR`) and trains the HOI4ABOT model
-//! on it (`--data DIR --config small --out FILE`).
+//! on it (`--data DIR --config small --out FILE`; `hoi_perception::model::trainer`: Hydra
+//! two-stage training, class-balanced focal BCE, AdamW, ST-Gaze's schedule, clipping), printing
+//! progress and loss to stderr and a JSON summary to stdout. The weights file's metadata holds
+//! the command and seed that made it.
 //!
 //! # The data set
 //!
@@ -50,6 +53,9 @@ pub struct Args {
     /// Where to write the weights (safetensors).
     #[arg(long, value_name = "FILE", required_unless_present = "generate")]
     pub out: Option<PathBuf>,
+    /// Training settings.
+    #[command(flatten)]
+    pub settings: TrainSettings,
 }
 
 /// The two splits of the generated data.
@@ -280,5 +286,138 @@ pub fn run(args: Args) -> miette::Result<ExitCode> {
     if let Some(dir) = args.generate.clone() {
         return generate(&dir, &args);
     }
-    Err(miette!("training needs the model (not built yet)"))
+    match (&args.data, &args.out) {
+        (Some(data), Some(out)) => train_model(data, out, &args),
+        _ => Err(miette!("give --generate DIR, or --data DIR and --out FILE")),
+    }
+}
+
+/// Training settings (with `--data`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct TrainSettings {
+    /// The model preset: `small` (trained here), `tiny` (tests) or `paper`.
+    #[arg(long, default_value = "small")]
+    pub config: String,
+    /// Epochs of stage 1 (backbone + τ = 0 head).
+    #[arg(long, value_name = "N", default_value_t = 24)]
+    pub detection_epochs: usize,
+    /// Epochs of stage 2 (τ > 0 heads, backbone frozen).
+    #[arg(long, value_name = "N", default_value_t = 12)]
+    pub anticipation_epochs: usize,
+    /// Windows per epoch (drawn by the change-focused sampler).
+    #[arg(long, value_name = "N", default_value_t = 1024)]
+    pub epoch_size: usize,
+    /// Windows per batch.
+    #[arg(long, value_name = "N", default_value_t = 16)]
+    pub batch_size: usize,
+    /// Peak learning rate of ST-Gaze's schedule (ST-Gaze: 1e-4).
+    #[arg(long, value_name = "LR", default_value_t = 1e-4)]
+    pub peak_lr: f64,
+    /// Global gradient-norm clipping threshold (ST-Gaze: 0.01).
+    #[arg(long, value_name = "NORM", default_value_t = 0.01)]
+    pub clip_norm: f64,
+}
+
+/// Trains on `--data` and writes `--out`.
+fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode> {
+    use hoi_perception::model::dataset::{all_windows, read_episodes};
+    use hoi_perception::model::trainer::{TrainOptions, train};
+    use hoi_perception::model::weights::{ModelSetup, save};
+
+    let s = &args.settings;
+    let started = std::time::Instant::now();
+    let episodes = read_episodes(data).map_err(|e| miette!("{e}"))?;
+    let windows = all_windows(&episodes, 1);
+    if windows.is_empty() {
+        return Err(miette!("{}: no window with 5 s of history and a pair in view", data.display()));
+    }
+    let setup = ModelSetup::seeded(&s.config, args.seed).map_err(|e| miette!("{e}"))?;
+    let options = TrainOptions {
+        detection_epochs: s.detection_epochs,
+        anticipation_epochs: s.anticipation_epochs,
+        epoch_size: s.epoch_size,
+        batch_size: s.batch_size,
+        peak_learning_rate: s.peak_lr,
+        weight_decay: 1e-2,
+        clip_norm: s.clip_norm,
+        seed: args.seed,
+    };
+    eprintln!(
+        "training `{}` ({} parameters) on {} episodes, {} windows ({} changing)",
+        s.config,
+        setup.config.parameter_count(),
+        episodes.len(),
+        windows.len(),
+        windows.iter().filter(|w| w.changes).count()
+    );
+    let mut running = None::<f32>;
+    let trained = train(&setup, &episodes, &windows, &options, |p| {
+        let avg = running.map_or(p.loss, |r| 0.95 * r + 0.05 * p.loss);
+        running = Some(avg);
+        if p.batch + 1 == p.batches || p.batch % 16 == 0 {
+            eprint!(
+                "\rstage {} epoch {:>2} batch {:>3}/{} lr {:.2e} loss {:.5} (avg {:.5}) |g| {:.3} {:>5.0} s   ",
+                p.stage,
+                p.epoch,
+                p.batch + 1,
+                p.batches,
+                p.learning_rate,
+                p.loss,
+                avg,
+                p.grad_norm,
+                started.elapsed().as_secs_f64()
+            );
+        }
+        if p.batch + 1 == p.batches {
+            eprintln!();
+        }
+    })
+    .map_err(|e| miette!("training failed: {e}"))?;
+    let command = format!(
+        "hoi-bt train --data {} --config {} --out {} --seed {} --detection-epochs {} --anticipation-epochs {} --epoch-size {} --batch-size {} --peak-lr {} --clip-norm {}",
+        data.display(),
+        s.config,
+        out.display(),
+        args.seed,
+        s.detection_epochs,
+        s.anticipation_epochs,
+        s.epoch_size,
+        s.batch_size,
+        s.peak_lr,
+        s.clip_norm
+    );
+    let seconds = started.elapsed().as_secs_f64();
+    let losses: Vec<String> = trained
+        .epoch_losses
+        .iter()
+        .map(|(stage, l)| format!("{stage}:{l:.5}"))
+        .collect();
+    save(
+        out,
+        &trained.varmap,
+        &setup,
+        &[
+            ("command", command.clone()),
+            ("seed", args.seed.to_string()),
+            ("episodes", episodes.len().to_string()),
+            ("windows", windows.len().to_string()),
+            ("train_seconds", format!("{seconds:.0}")),
+            ("epoch_losses", losses.join(",")),
+        ],
+    )
+    .map_err(|e| miette!("cannot write `{}`: {e}", out.display()))?;
+    println!(
+        "{}",
+        serde_json::json!({
+            "out": out.display().to_string(),
+            "command": command,
+            "config": s.config,
+            "parameters": setup.config.parameter_count(),
+            "episodes": episodes.len(),
+            "windows": windows.len(),
+            "seconds": seconds,
+            "epoch_losses": trained.epoch_losses.iter().map(|(s, l)| serde_json::json!([s, l])).collect::<Vec<_>>(),
+        })
+    );
+    Ok(ExitCode::SUCCESS)
 }

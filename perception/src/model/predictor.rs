@@ -1,0 +1,90 @@
+//! Running a trained model: probabilities of the simulator's predicates at every horizon for
+//! the pairs of recorded windows or of live clips.
+
+use candle_core::{Device, Tensor};
+
+use crate::model::batch::{clips_to_batch, predicate_columns};
+use crate::model::dataset::{Episode, WindowSample};
+use crate::model::evaluation::WindowPrediction;
+use crate::model::hoi4abot::Model;
+use crate::model::record::Observation;
+use crate::model::synthetic_encoder::SyntheticEncoder;
+use crate::model::weights::{ModelSetup, WeightsError};
+
+/// A model with its encoder and class table.
+#[derive(Debug, Clone)]
+pub struct Predictor {
+    model: Model,
+    encoder: SyntheticEncoder,
+    setup: ModelSetup,
+    columns: Tensor,
+    device: Device,
+}
+
+impl Predictor {
+    /// A predictor for `model` built with `setup`.
+    pub fn new(model: Model, setup: ModelSetup) -> Result<Self, WeightsError> {
+        let device = Device::Cpu;
+        let columns = Tensor::new(predicate_columns(setup.config.classes).as_slice(), &device)?;
+        Ok(Self {
+            encoder: setup.frame_encoder(),
+            model,
+            setup,
+            columns,
+            device,
+        })
+    }
+
+    /// The setup.
+    pub fn setup(&self) -> &ModelSetup {
+        &self.setup
+    }
+
+    /// Per clip, per pair, per horizon, per simulator predicate: the probability. A clip is its
+    /// key frames (oldest first) and its (person, object) track pairs.
+    pub fn predict_clips(
+        &self,
+        clips: &[(Vec<&Observation>, Vec<(u32, u32)>)],
+    ) -> Result<Vec<WindowPrediction>, WeightsError> {
+        let batch = clips_to_batch(clips, &self.encoder, &self.setup.classes, &self.device)?;
+        if batch.pairs.is_empty() {
+            return Ok(clips.iter().map(|_| Vec::new()).collect());
+        }
+        let probabilities = self
+            .model
+            .forward(&batch)?
+            .probabilities()?
+            .index_select(&self.columns, 2)?
+            .to_vec3::<f32>()?; // (heads, P, C)
+        let mut out = Vec::with_capacity(clips.len());
+        let mut pair = 0;
+        for (_, pairs) in clips {
+            let mut clip = Vec::with_capacity(pairs.len());
+            for _ in pairs {
+                clip.push(probabilities.iter().map(|head| head[pair].clone()).collect());
+                pair += 1;
+            }
+            out.push(clip);
+        }
+        Ok(out)
+    }
+
+    /// The predictions for recorded windows of `episodes`.
+    pub fn predict_windows(
+        &self,
+        episodes: &[Episode],
+        windows: &[&WindowSample],
+    ) -> Result<Vec<WindowPrediction>, WeightsError> {
+        let clips: Vec<(Vec<&Observation>, Vec<(u32, u32)>)> = windows
+            .iter()
+            .map(|w| {
+                let e = &episodes[w.episode];
+                (
+                    w.frames.iter().map(|&i| &e.frames[i].observation).collect(),
+                    w.pairs.iter().map(|p| (p.human, p.object)).collect(),
+                )
+            })
+            .collect();
+        self.predict_clips(&clips)
+    }
+}

@@ -1,0 +1,183 @@
+//! `sim-model`: the HOI4ABOT model fed by the simulator's camera observations (feature
+//! `model`), the default source when weights are present.
+//!
+//! The run loop hands every camera frame to [`SimModelSource::observe`] (the simulator's
+//! `Observation` converts through JSON: both have the same fields) together with the tracked
+//! objects' poses. At each [`Perception::step`] with a frame newer than the last one predicted
+//! from, the source builds a window of [`WINDOW_FRAMES`] key frames one second apart ending at
+//! the newest frame (the recorded frame nearest to each key time; while less than five seconds
+//! have been observed, the oldest frame stands in for the missing ones), scores every
+//! (person, object) pair in view at the newest frame and reports, for each, the probability of
+//! `next_to` and `hold` at τ = 0, 1, 3, 5 s, stamped with the newest frame's time. Health is
+//! fresh while predictions keep coming (the [`HealthThresholds`] by the time of the last
+//! prediction).
+
+use std::collections::VecDeque;
+use std::path::Path;
+use std::time::Duration;
+
+use crate::health::{Health, HealthThresholds};
+use crate::ids::TrackId;
+use crate::model::dataset::{HORIZONS_S, SIM_PREDICATES, WINDOW_FRAMES, pairs_in_view};
+use crate::model::predictor::Predictor;
+use crate::model::record::Observation;
+use crate::model::weights::{WeightsError, load};
+use crate::prediction::{HoiPrediction, PerceptionFrame, TrackedObject};
+use crate::{Perception, SourceStats};
+
+/// Where the application looks for the shipped weights (relative to the workspace root).
+pub const DEFAULT_WEIGHTS_PATH: &str = "models/hoi4abot-sim.safetensors";
+
+/// How far (s) a key time may be from the frame that stands for it.
+const KEY_FRAME_TOLERANCE_S: f64 = 0.3;
+
+/// The `sim-model` source ([module docs](self)).
+pub struct SimModelSource {
+    predictor: Predictor,
+    health: HealthThresholds,
+    history: VecDeque<Observation>,
+    objects: Vec<TrackedObject>,
+    predictions: Vec<HoiPrediction>,
+    predicted_from: Option<f64>,
+    last_update: Option<Duration>,
+    stats: SourceStats,
+}
+
+impl SimModelSource {
+    /// A source over a loaded predictor.
+    pub fn new(predictor: Predictor, health: HealthThresholds) -> Self {
+        Self {
+            predictor,
+            health,
+            history: VecDeque::new(),
+            objects: Vec::new(),
+            predictions: Vec::new(),
+            predicted_from: None,
+            last_update: None,
+            stats: SourceStats::default(),
+        }
+    }
+
+    /// A source over the weights file at `path` (written by `hoi-bt train`).
+    pub fn from_weights(path: &Path, health: HealthThresholds) -> Result<Self, WeightsError> {
+        let loaded = load(path, &candle_core::Device::Cpu)?;
+        Ok(Self::new(Predictor::new(loaded.model, loaded.setup)?, health))
+    }
+
+    /// The shipped weights ([`DEFAULT_WEIGHTS_PATH`] under `root`) when the file exists:
+    /// `None` without it, so the caller falls back to another source.
+    pub fn from_default_weights(
+        root: &Path,
+        health: HealthThresholds,
+    ) -> Option<Result<Self, WeightsError>> {
+        let path = root.join(DEFAULT_WEIGHTS_PATH);
+        path.is_file().then(|| Self::from_weights(&path, health))
+    }
+
+    /// One camera frame (time on the simulated clock) and the objects' poses at that time.
+    /// Frames must come in time order; an older or equal time replaces nothing and is ignored.
+    pub fn observe(&mut self, observation: Observation, objects: Vec<TrackedObject>) {
+        if self
+            .history
+            .back()
+            .is_some_and(|last| observation.time_s <= last.time_s)
+        {
+            return;
+        }
+        let horizon = observation.time_s - (WINDOW_FRAMES as f64 - 1.0) - 1.0;
+        self.history.push_back(observation);
+        while self.history.len() > 2 && self.history[1].time_s <= horizon {
+            self.history.pop_front();
+        }
+        self.objects = objects;
+    }
+
+    /// The key frames of the window ending at the newest frame, oldest first.
+    fn key_frames(&self) -> Option<Vec<&Observation>> {
+        let newest = self.history.back()?;
+        let oldest = self.history.front()?;
+        Some(
+            (0..WINDOW_FRAMES)
+                .map(|k| {
+                    let t = newest.time_s - (WINDOW_FRAMES - 1 - k) as f64;
+                    self.history
+                        .iter()
+                        .min_by(|a, b| (a.time_s - t).abs().total_cmp(&(b.time_s - t).abs()))
+                        .filter(|f| (f.time_s - t).abs() <= KEY_FRAME_TOLERANCE_S)
+                        .unwrap_or(oldest)
+                })
+                .collect(),
+        )
+    }
+
+    fn predict(&mut self) {
+        let Some(frames) = self.key_frames() else {
+            return;
+        };
+        let newest = frames[WINDOW_FRAMES - 1];
+        let pairs = pairs_in_view(newest);
+        let time = Duration::from_secs_f64(newest.time_s.max(0.0));
+        let classes: Vec<String> = pairs
+            .iter()
+            .map(|(_, o)| newest.entity(*o).map_or(String::new(), |e| e.class.clone()))
+            .collect();
+        let newest_time = newest.time_s;
+        match self.predictor.predict_clips(&[(frames, pairs.clone())]) {
+            Ok(out) => {
+                let mut predictions = Vec::new();
+                for (((human, object), class), by_horizon) in
+                    pairs.iter().zip(&classes).zip(out.into_iter().flatten())
+                {
+                    for (tau, probs) in HORIZONS_S.iter().zip(by_horizon) {
+                        for (interaction, p) in SIM_PREDICATES.iter().zip(probs) {
+                            predictions.push(HoiPrediction {
+                                time,
+                                human: TrackId(*human),
+                                object: TrackId(*object),
+                                object_class: class.clone(),
+                                interaction: interaction.clone(),
+                                horizon_s: *tau,
+                                confidence: f64::from(p),
+                            });
+                        }
+                    }
+                }
+                self.stats.messages += 1;
+                self.stats.predictions += predictions.len() as u64;
+                self.predictions = predictions;
+                self.last_update = Some(time);
+            }
+            Err(e) => {
+                self.stats.malformed += 1;
+                self.stats.problem(format!("model at t = {newest_time:.3} s: {e}"));
+            }
+        }
+        self.predicted_from = Some(newest_time);
+    }
+}
+
+impl Perception for SimModelSource {
+    fn name(&self) -> String {
+        "sim-model".into()
+    }
+
+    fn step(&mut self, now: Duration) -> PerceptionFrame {
+        let newest = self.history.back().map(|f| f.time_s);
+        if newest.is_some() && newest != self.predicted_from {
+            self.predict();
+        }
+        PerceptionFrame {
+            time: now,
+            predictions: self.predictions.clone(),
+            objects: self.objects.clone(),
+        }
+    }
+
+    fn health(&self, now: Duration) -> Health {
+        self.health.classify(self.last_update, now)
+    }
+
+    fn stats(&self) -> SourceStats {
+        self.stats.clone()
+    }
+}
