@@ -11,6 +11,9 @@
 pub mod health;
 pub mod ids;
 pub mod interaction;
+/// The HOI4ABOT model in candle (feature `model`).
+#[cfg(feature = "model")]
+pub mod model;
 pub mod oracle;
 pub mod prediction;
 pub mod replay;

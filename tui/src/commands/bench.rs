@@ -27,6 +27,9 @@ pub enum Bench {
     Reload(super::bench_reload::ReloadArgs),
     /// Speed of the simulated world: `{"arm_rtf","scene_rtf","scene_rtf_idle_arm","pour_s",…}`.
     Sim(super::bench_sim::SimArgs),
+    /// HOI4ABOT forward-pass speed (candle, CPU), median ms per call for each pair count:
+    /// `{"config","variant","frames","threads","results":[{"pairs","median_ms",…}]}`.
+    Model(super::bench_model::ModelArgs),
 }
 
 /// Arguments of `hoi-bt bench tree`.
@@ -45,6 +48,7 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
         Bench::Tree(a) => bench_tree(a, app),
         Bench::Reload(a) => super::bench_reload::run(a, app),
         Bench::Sim(a) => super::bench_sim::run(a),
+        Bench::Model(a) => super::bench_model::run(a),
     }
 }
 

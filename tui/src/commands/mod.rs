@@ -1,6 +1,7 @@
 //! One module per `hoi-bt` subcommand; each has an `Args` (clap) and a `run`.
 
 pub mod bench;
+pub mod bench_model;
 pub mod bench_reload;
 pub mod bench_sim;
 pub mod convert;

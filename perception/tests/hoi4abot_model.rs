@@ -1,0 +1,199 @@
+//! HOI4ABOT in candle: parameter counts, input validation, gradients and Hydra freezing.
+#![cfg(feature = "model")]
+
+use candle_core::{DType, Device, Tensor};
+use candle_nn::{AdamW, Optimizer, ParamsAdamW, VarBuilder, VarMap};
+use hoi_perception::model::{
+    Config, Model, ModelError, PairBatch, TrainStage, VarRole, Variant, trainable_vars, var_role,
+};
+
+fn build(cfg: &Config) -> (VarMap, Model) {
+    let varmap = VarMap::new();
+    let vb = VarBuilder::from_varmap(&varmap, DType::F32, &Device::Cpu);
+    let model = Model::new(cfg, vb).expect("model builds");
+    (varmap, model)
+}
+
+fn counts(varmap: &VarMap) -> (usize, usize) {
+    let data = varmap.data().lock().expect("varmap lock");
+    let mut trainable = 0;
+    let mut buffers = 0;
+    for (name, var) in data.iter() {
+        match var_role(name) {
+            VarRole::Backbone | VarRole::Head(_) => trainable += var.elem_count(),
+            VarRole::Buffer => buffers += var.elem_count(),
+            VarRole::Unknown => panic!("unexpected variable {name}"),
+        }
+    }
+    (trainable, buffers)
+}
+
+#[test]
+fn the_paper_config_has_58_052_936_parameters() {
+    let cfg = Config::paper();
+    assert_eq!(cfg.parameter_count(), 58_052_936);
+    let (varmap, _model) = build(&cfg);
+    // The Fourier Gaussian (2 × 192) is a buffer.
+    assert_eq!(counts(&varmap), (58_052_936, 384));
+}
+
+#[test]
+fn counted_parameters_match_the_built_variables_for_every_preset_and_variant() {
+    for cfg in [Config::small(), Config::tiny()] {
+        for variant in [Variant::Dual, Variant::Stacked, Variant::Single] {
+            let cfg = cfg.clone().with_variant(variant);
+            let (varmap, _) = build(&cfg);
+            assert_eq!(counts(&varmap).0, cfg.parameter_count(), "{variant:?}");
+        }
+    }
+}
+
+fn random_batch(cfg: &Config, humans: usize, objects: usize, frames: usize) -> PairBatch {
+    let dev = Device::Cpu;
+    let d = cfg.feature_dim;
+    let boxes = |n: usize| {
+        let corner = Tensor::rand(0f32, 0.5, (n, frames, 2), &dev).expect("rand");
+        let size = Tensor::rand(0.1f32, 0.5, (n, frames, 2), &dev).expect("rand");
+        Tensor::cat(&[&corner, &(&corner + &size).expect("add")], 2).expect("cat")
+    };
+    PairBatch::single_clip(
+        Tensor::randn(0f32, 1.0, (frames, cfg.patches(), d), &dev).expect("randn"),
+        Tensor::randn(0f32, 1.0, (frames, d), &dev).expect("randn"),
+        boxes(humans),
+        boxes(objects),
+        Tensor::randn(0f32, 1.0, (objects, cfg.semantic_dim), &dev).expect("randn"),
+    )
+    .expect("batch")
+}
+
+#[test]
+fn inconsistent_inputs_are_rejected() {
+    let cfg = Config::tiny();
+    let (_, model) = build(&cfg);
+    let mut batch = random_batch(&cfg, 1, 2, 3);
+    batch.pairs[0].object = 5;
+    assert!(matches!(
+        model.forward(&batch),
+        Err(ModelError::InvalidInput(_))
+    ));
+    let mut batch = random_batch(&cfg, 1, 2, 3);
+    batch.object_clips[1] = 1;
+    assert!(matches!(
+        model.forward(&batch),
+        Err(ModelError::InvalidInput(_))
+    ));
+    let wrong = Config {
+        feature_dim: 10,
+        ..Config::tiny()
+    };
+    let batch = random_batch(&wrong, 1, 1, 3);
+    assert!(matches!(
+        model.forward(&batch),
+        Err(ModelError::InvalidInput(_))
+    ));
+}
+
+#[test]
+fn an_unusable_config_is_rejected() {
+    let cfg = Config {
+        heads: 3,
+        ..Config::tiny()
+    };
+    let vb = VarBuilder::zeros(DType::F32, &Device::Cpu);
+    assert!(matches!(
+        Model::new(&cfg, vb),
+        Err(ModelError::InvalidConfig(_))
+    ));
+}
+
+fn loss(model: &Model, batch: &PairBatch, target: &Tensor) -> Tensor {
+    let logits = model.forward_t(batch, true).expect("forward").logits;
+    (logits - target)
+        .expect("sub")
+        .sqr()
+        .expect("sqr")
+        .mean_all()
+        .expect("mean")
+}
+
+#[test]
+fn every_trainable_variable_gets_a_gradient() {
+    for variant in [Variant::Dual, Variant::Stacked, Variant::Single] {
+        let cfg = Config {
+            dropout: 0.0,
+            ..Config::tiny().with_variant(variant)
+        };
+        let (varmap, model) = build(&cfg);
+        let batch = random_batch(&cfg, 2, 2, 3);
+        let target = Tensor::ones(
+            (cfg.horizons_s.len(), 4, cfg.classes),
+            DType::F32,
+            &Device::Cpu,
+        )
+        .expect("target");
+        let grads = loss(&model, &batch, &target).backward().expect("backward");
+        let data = varmap.data().lock().expect("lock");
+        for (name, var) in data.iter() {
+            let grad = grads.get(var.as_tensor());
+            match var_role(name) {
+                VarRole::Buffer => assert!(grad.is_none() || name.starts_with("buffers.")),
+                _ => {
+                    let norm = grad
+                        .unwrap_or_else(|| panic!("{variant:?}: no gradient for {name}"))
+                        .sqr()
+                        .and_then(|g| g.sum_all())
+                        .and_then(|g| g.to_scalar::<f32>())
+                        .expect("norm");
+                    assert!(norm > 0.0, "{variant:?}: zero gradient for {name}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn hydra_stage_two_trains_the_heads_and_leaves_the_backbone_frozen() {
+    let cfg = Config::tiny();
+    let (varmap, model) = build(&cfg);
+    let batch = random_batch(&cfg, 1, 3, 3);
+    let target = Tensor::ones(
+        (cfg.horizons_s.len(), 3, cfg.classes),
+        DType::F32,
+        &Device::Cpu,
+    )
+    .expect("target");
+    let backbone_before: Vec<Vec<f32>> = trainable_vars(&varmap, TrainStage::Detection)
+        .iter()
+        .map(|v| v.flatten_all().and_then(|t| t.to_vec1()).expect("values"))
+        .collect();
+    let heads = trainable_vars(&varmap, TrainStage::Anticipation);
+    assert_eq!(
+        heads.len(),
+        2 * (cfg.horizons_s.len() - 1),
+        "weight and bias per τ > 0 head"
+    );
+    let mut opt = AdamW::new(
+        heads,
+        ParamsAdamW {
+            lr: 1e-2,
+            ..Default::default()
+        },
+    )
+    .expect("adamw");
+    let first = loss(&model, &batch, &target)
+        .to_scalar::<f32>()
+        .expect("loss");
+    for _ in 0..20 {
+        opt.backward_step(&loss(&model, &batch, &target))
+            .expect("step");
+    }
+    let last = loss(&model, &batch, &target)
+        .to_scalar::<f32>()
+        .expect("loss");
+    assert!(last < first, "loss fell: {first} → {last}");
+    let backbone_after: Vec<Vec<f32>> = trainable_vars(&varmap, TrainStage::Detection)
+        .iter()
+        .map(|v| v.flatten_all().and_then(|t| t.to_vec1()).expect("values"))
+        .collect();
+    assert_eq!(backbone_before, backbone_after);
+}
