@@ -81,6 +81,10 @@ fn check(name: &str, variant: Variant) {
     let model = Model::new(&cfg, vb).expect("model loads the reference weights");
     let batch = batch(&input);
     let (out, trace) = model.forward_traced(&batch).expect("traced forward");
+    assert_eq!(
+        out.logits.dims(),
+        [cfg.horizons_s.len(), batch.pairs.len(), cfg.classes]
+    );
     let mut expected_names: Vec<&String> = expected.keys().collect();
     expected_names.sort();
     let mut names: Vec<&String> = trace.keys().collect();
@@ -94,6 +98,13 @@ fn check(name: &str, variant: Variant) {
     let fast = model.forward(&batch).expect("forward");
     let diff = max_abs_diff(&fast.logits, &expected["logits"]);
     assert!(diff <= TOLERANCE, "{name}: fast logits max |Δ| = {diff}");
+    // So does the training path (differentiable LayerNorm and softmax; tiny has no dropout).
+    let train = model.forward_t(&batch, true).expect("training forward");
+    let diff = max_abs_diff(&train.logits, &expected["logits"]);
+    assert!(
+        diff <= TOLERANCE,
+        "{name}: training-path logits max |Δ| = {diff}"
+    );
     assert_eq!(
         fast.logits.dims(),
         [cfg.horizons_s.len(), batch.pairs.len(), cfg.classes]
@@ -117,10 +128,11 @@ fn single_matches_the_pytorch_reference() {
 
 #[test]
 fn a_wrong_weight_is_detected() {
-    // The comparison can fail: perturb one weight and the logits move beyond tolerance.
+    // The comparison can fail: perturb one weight (a uniform shift of a block output would be
+    // removed by the next LayerNorm, so a projection weight) and the logits move.
     let all = golden();
     let mut weights = section(&all, "dual/weights/");
-    let key = "backbone.human_blender.1.fc2.bias";
+    let key = "backbone.object_blender.0.value.weight";
     weights.insert(key.to_string(), (&weights[key] + 0.01).expect("perturb"));
     let model = Model::new(
         &Config::tiny(),

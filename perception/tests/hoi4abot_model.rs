@@ -135,8 +135,13 @@ fn every_trainable_variable_gets_a_gradient() {
         let data = varmap.data().lock().expect("lock");
         for (name, var) in data.iter() {
             let grad = grads.get(var.as_tensor());
+            // Single: the human window's q and cls tokens never reach the classified last token
+            // (no self-attention), so they are inert.
+            let inert = variant == Variant::Single
+                && (name.contains("human_query") || name.contains("cls_proj"));
             match var_role(name) {
                 VarRole::Buffer => assert!(grad.is_none() || name.starts_with("buffers.")),
+                _ if inert => {}
                 _ => {
                     let norm = grad
                         .unwrap_or_else(|| panic!("{variant:?}: no gradient for {name}"))

@@ -48,6 +48,8 @@ pub enum Variant {
     /// T + 2 tokens.
     Stacked,
     /// The Human Blender alone: the human window attends to the (unblended) object window.
+    /// Without self-attention the window's `q` and cls tokens never reach the classified last
+    /// token, so in this variant they are inert (kept for a uniform weights layout).
     Single,
 }
 
