@@ -11,6 +11,7 @@
 pub mod health;
 pub mod ids;
 pub mod interaction;
+/// The HOI4ABOT model in candle (feature `model`).
 #[cfg(feature = "model")]
 pub mod model;
 pub mod oracle;
