@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod bench_inspector;
+pub mod bench_model;
 pub mod bench_reload;
 pub mod bench_sim;
 pub mod convert;
@@ -14,6 +15,7 @@ pub mod sim;
 pub mod skill;
 pub mod skill_eval;
 pub mod test;
+pub mod train;
 pub mod validate;
 
 use std::process::ExitCode;
@@ -56,6 +58,8 @@ pub enum Command {
     Sim(sim::Args),
     /// Open the inspector over a recorded trace (`run --trace FILE`): play, pause, seek, step.
     Replay(replay::Args),
+    /// Make the simulated HOI data set (`--generate`) or train the HOI4ABOT model on it.
+    Train(train::Args),
 }
 
 impl Command {
@@ -73,6 +77,7 @@ impl Command {
             Command::Skill(args) => skill::run(args),
             Command::Sim(args) => sim::run(args),
             Command::Replay(args) => replay::run(args),
+            Command::Train(args) => train::run(args),
         }
     }
 }
