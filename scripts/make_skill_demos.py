@@ -7,12 +7,14 @@ bottle standing at (0.50, 0.20) and cup at (0.50, -0.20) on a table whose top is
 base coordinates — sampled at 100 Hz. `hoi-bt teach` (kinesthetic teaching in the simulator)
 is not built yet; when it is, it should replace this script.
 
-Geometry (see docs/skills.md): top grasp, TCP pointing down, 2 cm below the bottle's top
-(bottle centre + 6.5 cm). Pouring goes toward -y (from the bottle's side of the table): the
-mouth ends 4 cm upstream (+y) of the cup axis and 5 cm above its rim at a 120 deg tilt about
-world x (a tilt about y drives the wrist into its limits); the bottle starts
-upright, its mouth 8 cm further upstream and 5 cm higher, and reaches the pouring point during
-the first 60 deg of the tilt (as sim/src/pour.rs does).
+Geometry (see docs/skills.md): a side grasp from the upstream side — the hand comes from +y,
+its approach axis pointing -y and 30 deg down, the fingers closing along world x — with the
+TCP on the bottle's axis 2 cm below its top (bottle centre + 6.5 cm). (A top grasp puts the
+hand beyond the mouth: tilted, the palm hung into the cup and pressed on it.) Pouring goes
+toward -y by a tilt of 120 deg about world x, the hand above the bottle: the mouth ends 4 cm
+upstream (+y) of the cup axis and 5 cm above its rim; the bottle starts upright, its mouth
+8 cm further upstream and 5 cm higher, and reaches the pouring point during the first 60 deg
+of the tilt (as sim/src/pour.rs does).
 
 Run from the repository root: python3 scripts/make_skill_demos.py
 """
@@ -26,6 +28,7 @@ GRASP_DZ = 0.065                           # TCP above the bottle centre
 MOUTH_ABOVE_TCP = 0.0195                   # along the bottle axis
 HOME = (0.307, 0.0, 0.487)
 DOWN = (0.0, 1.0, 0.0, 0.0)                # w, x, y, z: TCP z pointing down
+APPROACH_DOWN_DEG = 30.0                   # side grasp: approach -y, tilted this much down
 TILT_DEG = 120.0                           # about world x: the mouth tips toward -y
 POUR_OFFSET = 0.04                         # mouth upstream (+y) of the cup axis
 MOUTH_ABOVE_RIM = 0.05
@@ -95,17 +98,52 @@ def write(name, rows):
             f.write(f"{t:.2f}," + ",".join(f"{v:.6f}" for v in (*p, *q)) + "\n")
 
 
+def quat_from_matrix(m):
+    """Unit quaternion (w, x, y, z) of a rotation matrix given by rows."""
+    tr = m[0][0] + m[1][1] + m[2][2]
+    if tr > 0:
+        w = math.sqrt(1.0 + tr) / 2
+        return (w, (m[2][1] - m[1][2]) / (4 * w), (m[0][2] - m[2][0]) / (4 * w),
+                (m[1][0] - m[0][1]) / (4 * w))
+    i = max(range(3), key=lambda k: m[k][k])
+    j, k = (i + 1) % 3, (i + 2) % 3
+    r = math.sqrt(1.0 + m[i][i] - m[j][j] - m[k][k])
+    q = [0.0, 0.0, 0.0, 0.0]
+    q[0] = (m[k][j] - m[j][k]) / (2 * r)
+    q[1 + i] = r / 2
+    q[1 + j] = (m[j][i] + m[i][j]) / (2 * r)
+    q[1 + k] = (m[k][i] + m[i][k]) / (2 * r)
+    if q[0] < 0:
+        q = [-v for v in q]
+    return tuple(q)
+
+
+def side_grasp():
+    a = math.radians(APPROACH_DOWN_DEG)
+    z = (0.0, -math.cos(a), -math.sin(a))          # approach
+    y = (1.0, 0.0, 0.0)                            # fingers close along world x
+    x = (y[1] * z[2] - y[2] * z[1], y[2] * z[0] - y[0] * z[2], y[0] * z[1] - y[1] * z[0])
+    return quat_from_matrix([[x[0], y[0], z[0]], [x[1], y[1], z[1]], [x[2], y[2], z[2]]])
+
+
+SIDE = side_grasp()
+
+
 def tcp_for_mouth(mouth, q):
-    axis = rotate(q, (0.0, 0.0, -1.0))  # the bottle's axis is the TCP's -z
+    # The bottle's axis is world z turned as the hand turned from the side grasp.
+    rel = qmul(q, (SIDE[0], -SIDE[1], -SIDE[2], -SIDE[3]))
+    axis = rotate(rel, (0.0, 0.0, 1.0))
     return tuple(m - MOUTH_ABOVE_TCP * a for m, a in zip(mouth, axis))
 
 
-grasp = (add(BOTTLE, (0, 0, GRASP_DZ)), DOWN)
-above_grasp = (add(grasp[0], (0, 0, 0.12)), DOWN)
+grasp = (add(BOTTLE, (0, 0, GRASP_DZ)), SIDE)
+approach = rotate(SIDE, (0.0, 0.0, 1.0))
+pre_grasp = (tuple(p - 0.10 * a for p, a in zip(grasp[0], approach)), SIDE)
+above_grasp = (add(grasp[0], (0, 0, 0.12)), SIDE)
 rim = add(CUP, (0, 0, 0.045))
 mouth_final = add(rim, (0, POUR_OFFSET, MOUTH_ABOVE_RIM))
 mouth_start = add(mouth_final, (0, 0.08, 0.05))
-pre_pour = (tcp_for_mouth(mouth_start, DOWN), DOWN)
+pre_pour = (tcp_for_mouth(mouth_start, SIDE), SIDE)
 home = (HOME, DOWN)
 
 
@@ -116,26 +154,27 @@ def pour_rows(reverse):
         angle = TILT_DEG * s
         travel = min(abs(angle) / 60.0, 1.0)
         mouth = tuple(a + (b - a) * travel for a, b in zip(mouth_start, mouth_final))
-        q = qmul(rot_x(angle), DOWN)
+        q = qmul(rot_x(angle), SIDE)
         rows.append((k / HZ, tcp_for_mouth(mouth, q), q))
     if reverse:
         rows = [(i / HZ, p, q) for i, (_, p, q) in enumerate(rows[::-1])]
     return rows
 
 
-write("grab_bottle", segments([(home, 0), (above_grasp, 2.0), (grasp, 1.5)]))
+write("grab_bottle", segments([(home, 0), (pre_grasp, 2.0), (grasp, 1.5)]))
 write("move_to_cup", segments([(grasp, 0), (above_grasp, 1.0),
-                               ((add(pre_pour[0], (0, 0, 0.05)), DOWN), 2.0), (pre_pour, 1.0)]))
+                               ((add(pre_pour[0], (0, 0, 0.05)), SIDE), 2.0), (pre_pour, 1.0)]))
 write("pour", pour_rows(False))
 write("tilt_back", pour_rows(True))
-write("place_bottle", segments([(pre_pour, 0), ((add(pre_pour[0], (0, 0, 0.05)), DOWN), 1.0),
+write("place_bottle", segments([(pre_pour, 0), ((add(pre_pour[0], (0, 0, 0.05)), SIDE), 1.0),
                                 (above_grasp, 2.0), (grasp, 1.5)]))
-write("go_home", segments([(grasp, 0), (above_grasp, 1.0), (home, 2.0)]))
+write("go_home", segments([(grasp, 0), (pre_grasp, 1.0), (home, 2.0)]))
 
 # The goal offsets in the goal object's frame (printed for docs/skills.md and the trees).
 cup_rel = lambda p: tuple(round(a - b, 4) for a, b in zip(p, CUP))
-final_q = qmul(rot_x(TILT_DEG), DOWN)
-print("grasp offset (bottle frame):", (0, 0, GRASP_DZ), DOWN)
-print("pre-pour offset (cup frame):", cup_rel(pre_pour[0]), DOWN)
+final_q = qmul(rot_x(TILT_DEG), SIDE)
+r6 = lambda q: tuple(round(v, 6) for v in q)
+print("grasp offset (bottle frame):", (0, 0, GRASP_DZ), r6(SIDE))
+print("pre-pour offset (cup frame):", cup_rel(pre_pour[0]), r6(SIDE))
 print("pour offset (cup frame):", cup_rel(tcp_for_mouth(mouth_final, final_q)),
       tuple(round(v, 6) for v in final_q))

@@ -223,13 +223,21 @@ impl MotionCore {
         let owner = owner(ctx);
         let refused = {
             let mut robot = lock(&shared)?;
-            if let Reachability::Unreachable(reason) = robot.reachability(&inputs.goal) {
+            let reach = robot.reachability(&inputs.goal);
+            if let Reachability::Unreachable(reason) = reach {
                 Some(format!("goal unreachable: {reason}"))
             } else {
                 let start = robot.state().tcp;
                 let (mut trajectory, duration) = make(&start, &inputs.goal)?;
                 let (pose, _) = trajectory.sample(0.0)?;
-                let first = target(pose, Vector6::zeros(), inputs.stiffness);
+                let mut first = target(pose, Vector6::zeros(), inputs.stiffness);
+                // The nullspace term pulls toward the goal's posture (the inverse kinematics
+                // nearest the current one), not the posture the controller started in: a
+                // far-away nullspace posture leaks through the damped projector and holds the
+                // TCP off its goal (measured: 7 mm and 0.074 rad at rest after grab_bottle).
+                if let Reachability::Reachable(q_goal) = reach {
+                    first = first.with_nullspace_posture(q_goal);
+                }
                 let issued = match robot.command_arm(owner, first) {
                     Err(CommandRefused::SetpointJump { .. }) => {
                         robot.command_arm(owner, filtered(first))

@@ -93,8 +93,12 @@ pub const PANDA_CAPSULES: [([f32; 3], [f32; 3], f32); PANDA_DOF + 1] = [
 ];
 
 /// Hand capsule in the hand frame: across the palm (the fingers move along the hand's y axis).
+/// The hand body ends where the fingers start, 5.84 cm along the hand's z axis (the fingertips,
+/// 4.5 cm long, reach the TCP at 10.34 cm), so the capsule's surface stops there: a side grasp
+/// of a 6.6 cm bottle with its axis at the TCP leaves 1.2 cm between palm and bottle, as on the
+/// real hand.
 pub const PANDA_HAND_CAPSULE: ([f32; 3], [f32; 3], f32) =
-    ([0.0, -0.08, 0.05], [0.0, 0.08, 0.05], 0.03);
+    ([0.0, -0.08, 0.0334], [0.0, 0.08, 0.0334], 0.025);
 
 /// Handles of the arm's bodies in a rapier world.
 #[derive(Debug, Clone)]

@@ -93,6 +93,19 @@ fn set_particle_frozen(physics: &mut PhysicsWorld, body: RigidBodyHandle, frozen
     }
 }
 
+/// Contact impulses on one object by what touches it ([`SimWorld::contact_impulses`]; N·s).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ContactImpulses {
+    /// From the arm's links (including the hand).
+    pub arm: f64,
+    /// From other named objects.
+    pub objects: Vec<(String, f64)>,
+    /// From liquid balls.
+    pub liquid: f64,
+    /// From fixed bodies (tables, floor).
+    pub fixed: f64,
+}
+
 /// Track id of a human: `100 +` the scenario's id (objects count from 1 in the order added).
 pub fn human_track_id(id: u32) -> u32 {
     100 + id
@@ -111,6 +124,7 @@ pub struct SimWorld {
     tick: u64,
     seed: u64,
     external_force: Vector3<f64>,
+    external_torque: Vector3<f64>,
     last_output: Option<ImpedanceOutput>,
     objects: Vec<SimObject>,
     gripper_width: f64,
@@ -153,6 +167,7 @@ impl SimWorld {
             tick: 0,
             seed: config.seed,
             external_force: Vector3::zeros(),
+            external_torque: Vector3::zeros(),
             last_output: None,
             objects: Vec::new(),
             gripper_width: GRIPPER_MAX_WIDTH,
@@ -205,6 +220,14 @@ impl SimWorld {
     /// the hand; zero removes it.
     pub fn set_external_tcp_force(&mut self, force: Vector3<f64>) {
         self.external_force = force;
+    }
+
+    /// A constant external wrench on the hand from now on: `force` (N, world frame) at the TCP
+    /// and `torque` (Nm, world frame) about it — a person guiding the hand, as in kinesthetic
+    /// teaching; zeros remove it. Replaces any force set by [`Self::set_external_tcp_force`].
+    pub fn set_external_tcp_wrench(&mut self, force: Vector3<f64>, torque: Vector3<f64>) {
+        self.external_force = force;
+        self.external_torque = torque;
     }
 
     /// Adds a fixed table: a box centred at `center` with half extents `half_extents` (m).
@@ -339,6 +362,55 @@ impl SimWorld {
                     .interior_contains(&(inverse * nalgebra::Point3::from(*p)).coords)
             })
             .count())
+    }
+
+    /// The contact impulses (N·s, this step's solver impulses summed over every manifold) on the
+    /// object `name`, by what touches it: arm links, other objects (by name), liquid balls, and
+    /// fixed bodies (table, floor). A diagnostic for what pushes an object.
+    pub fn contact_impulses(&self, name: &str) -> Result<ContactImpulses, SimError> {
+        let object = &self.objects[self.object_index(name)?];
+        let mut out = ContactImpulses::default();
+        let Some(rb) = self.physics.bodies.get(object.body) else {
+            return Ok(out);
+        };
+        let particle_bodies: std::collections::HashSet<RigidBodyHandle> = self
+            .liquids
+            .iter()
+            .flat_map(|l| l.particles.iter().copied())
+            .collect();
+        for own in rb.colliders() {
+            for pair in self.physics.contact_pairs_with(*own) {
+                let impulse = f64::from(pair.total_impulse_magnitude());
+                if impulse == 0.0 {
+                    continue;
+                }
+                let other = if pair.collider1 == *own {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                let Some(other_body) = self.physics.colliders.get(other).and_then(|c| c.parent())
+                else {
+                    continue;
+                };
+                if other_body == object.body {
+                    continue;
+                }
+                if self.arm.links.contains(&other_body) {
+                    out.arm += impulse;
+                } else if particle_bodies.contains(&other_body) {
+                    out.liquid += impulse;
+                } else if let Some(o) = self.objects.iter().find(|o| o.body == other_body) {
+                    match out.objects.iter_mut().find(|(n, _)| *n == o.name) {
+                        Some((_, v)) => *v += impulse,
+                        None => out.objects.push((o.name.clone(), impulse)),
+                    }
+                } else {
+                    out.fixed += impulse;
+                }
+            }
+        }
+        Ok(out)
     }
 
     /// Whether every liquid still sleeps since it settled.
@@ -882,10 +954,11 @@ impl SimWorld {
             },
         );
         self.wake_moved_liquids();
-        if self.external_force != Vector3::zeros() {
+        if self.external_force != Vector3::zeros() || self.external_torque != Vector3::zeros() {
             let tcp = to_glam(&self.tcp_pose().position);
             if let Some(rb) = self.physics.bodies.get_mut(self.arm.tool_link()) {
                 rb.add_force_at_point(to_glam(&self.external_force), tcp, true);
+                rb.add_torque(to_glam(&self.external_torque), true);
             }
         }
         self.physics.step();

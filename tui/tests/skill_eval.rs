@@ -14,6 +14,7 @@ fn three_seeded_arrangements_grasp_the_bottle_and_report_the_pour() {
         particles: 60,
         skills: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../skills"),
         jobs: 2,
+        trace_dir: None,
     };
     let summary = evaluate(&args).unwrap();
     assert_eq!(summary.results.len(), 3);

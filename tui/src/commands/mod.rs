@@ -11,6 +11,7 @@ pub mod run;
 pub mod sim;
 pub mod skill;
 pub mod skill_eval;
+pub mod teach;
 pub mod test;
 pub mod validate;
 
@@ -52,6 +53,8 @@ pub enum Command {
     Skill(skill::Args),
     /// Run a scenario in the simulated world; record observations and ground-truth labels.
     Sim(sim::Args),
+    /// Kinesthetic teaching in the simulator: guide the arm through waypoints, record the TCP.
+    Teach(teach::Args),
 }
 
 impl Command {
@@ -68,6 +71,7 @@ impl Command {
             Command::Fluency(args) => fluency::run(args),
             Command::Skill(args) => skill::run(args),
             Command::Sim(args) => sim::run(args),
+            Command::Teach(args) => teach::run(&args),
         }
     }
 }

@@ -15,6 +15,7 @@
 //! no bottle–cup collision (a point of the bottle's surface inside the cup's outer cylinder at
 //! any tick, as `sim/src/pour.rs` checks).
 
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
@@ -44,13 +45,13 @@ pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Pour
   <BehaviorTree ID="Pour">
     <Sequence>
       <Gripper action="open"/>
-      <DmpSkill skill="grab_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="3"/>
+      <DmpSkill skill="grab_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3"/>
       <Gripper name="grasp" action="grasp" width="0.066" force="30"/>
-      <DmpSkill skill="move_to_cup" goal="{cup#2_pose}" offset="0;0.12;0.1255;0;1;0;0" duration="3.5" tolerance="0.02"/>
-      <DmpSkill skill="pour" goal="{cup#2_pose}" offset="0;0.0569;0.1047;0.866025;-0.5;0;0" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
-      <Sleep msec="1500"/>
-      <DmpSkill skill="tilt_back" goal="{cup#2_pose}" offset="0;0.12;0.1255;0;1;0;0" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
-      <DmpSkill skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="4" tolerance="0.02"/>
+      <DmpSkill skill="move_to_cup" goal="{cup#2_pose}" offset="0;0.12;0.1255;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02"/>
+      <DmpSkill name="pour" skill="pour" goal="{cup#2_pose}" offset="0;0.0569;0.1047;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
+      <Sleep name="pour_hold" msec="1500"/>
+      <DmpSkill skill="tilt_back" goal="{cup#2_pose}" offset="0;0.12;0.1255;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
+      <DmpSkill skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="4" tolerance="0.02"/>
       <Gripper action="open"/>
       <DmpSkill skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
     </Sequence>
@@ -78,6 +79,11 @@ pub struct EvalArgs {
     /// Arrangements run in parallel (each is deterministic on its own).
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
+    /// Directory for one CSV per arrangement (`arrangement-N.csv`), a row per tree tick: the
+    /// running leaf, TCP and commanded pose, their orientation error, cup displacement, the
+    /// contact impulses on the cup by source, and the balls in the bottle and the cup.
+    #[arg(long)]
+    pub trace_dir: Option<PathBuf>,
 }
 
 /// One arrangement's outcome.
@@ -103,6 +109,17 @@ pub struct ArrangementResult {
     pub cup_moved_m: f64,
     /// When the cup first was 5 mm from where it stood (s), if it moved.
     pub cup_moved_at_s: Option<f64>,
+    /// Largest angle between the TCP and the commanded orientation while `pour` ran or its
+    /// goal was held (rad).
+    pub pour_max_orientation_error_rad: f64,
+    /// TCP distance from the pour goal at the end of the hold (m).
+    pub pour_goal_error_m: Option<f64>,
+    /// Contact impulse the cup received from the arm's links over the run (N·s).
+    pub cup_impulse_arm: f64,
+    /// … from the bottle (N·s).
+    pub cup_impulse_bottle: f64,
+    /// … from the liquid (N·s).
+    pub cup_impulse_liquid: f64,
     /// The §5 rule.
     pub pour_success: bool,
     /// The tree's final status.
@@ -264,6 +281,37 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         .find(|n| n.name == "grasp")
         .map(|n| n.uid)
         .ok_or("no grasp node")?;
+    let pour_uid = tree
+        .nodes()
+        .iter()
+        .find(|n| n.name == "pour")
+        .map(|n| n.uid)
+        .ok_or("no node named `pour`")?;
+    let hold_uid = tree
+        .nodes()
+        .iter()
+        .find(|n| n.name == "pour_hold")
+        .map(|n| n.uid)
+        .ok_or("no node named `pour_hold`")?;
+    let mut trace = match &args.trace_dir {
+        Some(dir) => {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            let path = dir.join(format!("arrangement-{index}.csv"));
+            let mut f = std::io::BufWriter::new(
+                std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?,
+            );
+            writeln!(
+                f,
+                "t,leaf,x,y,z,xd,yd,zd,angle_err,tilt,cup_dx,cup_dy,imp_arm,imp_bottle,imp_liquid,imp_fixed,in_bottle,in_cup,q1,q2,q3,q4,q5,q6,q7,tau1,tau2,tau3,tau4,tau5,tau6,tau7"
+            )
+            .map_err(|e| e.to_string())?;
+            Some(f)
+        }
+        None => None,
+    };
+    let mut pour_max_orientation_error_rad = 0.0f64;
+    let mut pour_goal_error_m = None;
+    let mut cup_impulse = [0.0f64; 4];
     let mut grasped = false;
     let mut cup_moved_at_s = None;
     let mut cup_hit = false;
@@ -291,10 +339,84 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         {
             grasped = true;
         }
+        let running = |uid: u32| {
+            tree.stats()
+                .get(uid as usize)
+                .is_some_and(|s| s.last_status == Status::Running)
+        };
+        let pouring = running(pour_uid) || running(hold_uid);
+        let mut tick_impulse = [0.0f64; 4];
         {
             let mut w = lock(&sim)?;
             for _ in 0..TICK_MS {
                 w.step();
+                let c = w.contact_impulses("cup#1").map_err(e)?;
+                let bottle: f64 = c
+                    .objects
+                    .iter()
+                    .filter(|(n, _)| n == "bottle")
+                    .map(|(_, v)| v)
+                    .sum();
+                for (acc, v) in tick_impulse
+                    .iter_mut()
+                    .zip([c.arm, bottle, c.liquid, c.fixed])
+                {
+                    *acc += v;
+                }
+            }
+            for (acc, v) in cup_impulse.iter_mut().zip(tick_impulse) {
+                *acc += v;
+            }
+            let tcp = w.tcp_pose();
+            let commanded = w.controller().filtered_target();
+            let angle_err = tcp.angle_to(&commanded);
+            if pouring {
+                pour_max_orientation_error_rad = pour_max_orientation_error_rad.max(angle_err);
+            }
+            if running(hold_uid) {
+                // The pour holds its goal as a direct setpoint while the hold sleeps.
+                pour_goal_error_m = Some((tcp.position - commanded.position).norm());
+            }
+            if let Some(f) = trace.as_mut() {
+                let leaf = tree
+                    .nodes()
+                    .iter()
+                    .zip(tree.stats())
+                    .find(|(n, s)| n.children.is_empty() && s.last_status == Status::Running)
+                    .map_or("-", |(n, _)| n.name.as_str());
+                let cup = w.object_pose("cup#1").ok_or("no cup")?.position - cup_start;
+                let tilt = (tcp.orientation * Vector3::z()).angle(&(-Vector3::z()));
+                writeln!(
+                    f,
+                    "{:.3},{leaf},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.4},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{},{},{}",
+                    w.time_s(),
+                    tcp.position.x,
+                    tcp.position.y,
+                    tcp.position.z,
+                    commanded.position.x,
+                    commanded.position.y,
+                    commanded.position.z,
+                    angle_err,
+                    tilt,
+                    cup.x,
+                    cup.y,
+                    tick_impulse[0],
+                    tick_impulse[1],
+                    tick_impulse[2],
+                    tick_impulse[3],
+                    w.particles_inside("bottle").map_err(e)?,
+                    w.particles_inside("cup#1").map_err(e)?,
+                    {
+                        let (q, _) = w.joint_state();
+                        let tau = w.controller().last_torque();
+                        q.iter()
+                            .chain(tau.iter())
+                            .map(|v| format!("{v:.4}"))
+                            .collect::<Vec<_>>()
+                            .join(",")
+                    },
+                )
+                .map_err(|e| e.to_string())?;
             }
             if let (Some(b), Some(c)) = (w.object_pose("bottle"), w.object_pose("cup#1"))
                 && bottle_enters_cup(&b, &c)
@@ -346,6 +468,11 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         cup_hit,
         cup_moved_m,
         cup_moved_at_s,
+        pour_max_orientation_error_rad,
+        pour_goal_error_m,
+        cup_impulse_arm: cup_impulse[0],
+        cup_impulse_bottle: cup_impulse[1],
+        cup_impulse_liquid: cup_impulse[2],
         pour_success,
         tree_status: format!("{status:?}"),
         failed_node,
