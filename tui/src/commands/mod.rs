@@ -14,6 +14,7 @@ pub mod run;
 pub mod sim;
 pub mod skill;
 pub mod skill_eval;
+pub mod teach;
 pub mod test;
 pub mod train;
 pub mod validate;
@@ -60,6 +61,8 @@ pub enum Command {
     Replay(replay::Args),
     /// Make the simulated HOI data set (`--generate`) or train the HOI4ABOT model on it.
     Train(train::Args),
+    /// Kinesthetic teaching in the simulator: guide the arm through waypoints, record the TCP.
+    Teach(teach::Args),
 }
 
 impl Command {
@@ -78,6 +81,7 @@ impl Command {
             Command::Sim(args) => sim::run(args),
             Command::Replay(args) => replay::run(args),
             Command::Train(args) => train::run(args),
+            Command::Teach(args) => teach::run(&args),
         }
     }
 }
