@@ -2,3 +2,4 @@
 
 mod btcpp_compat;
 mod conformance;
+mod pour;

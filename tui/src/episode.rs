@@ -236,6 +236,8 @@ pub struct EpisodeReport {
     pub seed: u64,
     /// The perception source's name.
     pub perception: String,
+    /// Every ground-truth label's onsets: `(human track, instance, predicate, s)`, at 10 ms.
+    pub label_onsets: Vec<(u32, String, String, f64)>,
     /// Ground-truth moments a human's hand took an object: `(human track, instance, s)`.
     pub hold_onsets: Vec<(u32, String, f64)>,
     /// Simulated times the node named `pour` started (went RUNNING), in s.
@@ -283,6 +285,7 @@ pub struct Episode {
     /// The robot is held; `Some(t)`: the hold is applied at `t` (after the deceleration).
     hold: Option<(Option<Duration>, String)>,
     last_safety: Option<String>,
+    last_labels: Vec<HoiLabel>,
     report: EpisodeReport,
 }
 
@@ -358,7 +361,7 @@ impl Episode {
             )?),
         };
         let humans = world.humans().len();
-        let mut episode = Episode {
+        let episode = Episode {
             sim: Arc::new(Mutex::new(world)),
             report: EpisodeReport {
                 scenario: config.scenario.name.clone(),
@@ -388,8 +391,8 @@ impl Episode {
             perception_lost: false,
             hold: None,
             last_safety: None,
+            last_labels: Vec::new(),
         };
-        episode.record_truth(Duration::ZERO);
         Ok(episode)
     }
 
@@ -457,13 +460,41 @@ impl Episode {
         }
     }
 
-    /// Records the ground truth at `now` (history) for the oracle.
-    fn record_truth(&mut self, now: Duration) {
+    /// Records the ground truth at `now`: its changes as `log` events (`ground truth: human
+    /// 101 next_to cup#2 begins`), and the history the oracle reads.
+    fn record_truth(&mut self, tree: &mut Tree, now: Duration) {
+        let current = lock(&self.sim).labels();
+        for l in current.iter().filter(|l| !self.last_labels.contains(l)) {
+            let instance = format!("{}#{}", l.object_class, l.object);
+            tree.log(
+                LogLevel::Info,
+                &format!(
+                    "ground truth: human {} {} {instance} begins",
+                    l.human, l.interaction
+                ),
+            );
+            self.report.label_onsets.push((
+                l.human,
+                instance,
+                l.interaction.clone(),
+                now.as_secs_f64(),
+            ));
+        }
+        for l in self.last_labels.iter().filter(|l| !current.contains(l)) {
+            tree.log(
+                LogLevel::Info,
+                &format!(
+                    "ground truth: human {} {} {}#{} ends",
+                    l.human, l.interaction, l.object_class, l.object
+                ),
+            );
+        }
+        self.last_labels = current;
         let Some(log) = &self.truth else {
             return;
         };
         let w = lock(&self.sim);
-        let labels: Vec<Label> = w.labels().iter().map(to_label).collect();
+        let labels: Vec<Label> = self.last_labels.iter().map(to_label).collect();
         let centre = nalgebra::Vector2::new(self.table.1[0], self.table.1[1]);
         let mut pairs = Vec::new();
         for h in w.humans() {
@@ -515,7 +546,7 @@ impl Episode {
     /// One perception step at `now`: the source's frame into `PerceptionState`, a `prediction`
     /// event into the trace.
     fn perceive(&mut self, tree: &mut Tree, now: Duration) {
-        self.record_truth(now);
+        self.record_truth(tree, now);
         self.record_forecast(now);
         let frame = self.source.step(now);
         let health = self.source.health(now);
@@ -716,8 +747,8 @@ impl Episode {
         }
         if now >= self.next_history {
             self.next_history = now + Duration::from_millis(HISTORY_MS);
-            if self.truth.is_some() && now < self.next_perception {
-                self.record_truth(now);
+            if now < self.next_perception {
+                self.record_truth(tree, now);
             }
         }
         if now >= self.next_perception {

@@ -1,0 +1,433 @@
+//! `trees/pour.xml` serving a drink end to end (issue 7's acceptance): `hoi-bt run` over the
+//! simulated world, seeded, every assertion made on the run's JSON-lines trace (plus the
+//! exit status). The liquid is cut to 30 balls (`--particles`) for CI time; whether the pour
+//! itself lands in the cup is the skills' concern — here the behaviour is checked and the pour
+//! result only reported.
+
+use std::io::Write;
+use std::net::TcpListener;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use bt_engine::registry::Registry;
+use clap::Parser;
+use hoi_bt::commands::run::{RunOutcome, execute};
+use hoi_bt::commands::{Cli, Command};
+use serde_json::Value;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn path(rel: &str) -> String {
+    root().join(rel).display().to_string()
+}
+
+/// One episode's trace and outcome.
+struct Episode {
+    events: Vec<Value>,
+    outcome: RunOutcome,
+}
+
+/// Runs `hoi-bt run TREE --headless …` in-process with a trace into a temporary file.
+fn episode(tree: &str, extra: &[&str]) -> Episode {
+    let dir = tempfile::tempdir().unwrap();
+    let trace = dir.path().join("trace.jsonl");
+    let skills = path("skills");
+    let tree = path(tree);
+    let mut argv = vec![
+        "hoi-bt",
+        "run",
+        tree.as_str(),
+        "--headless",
+        "--particles",
+        "30",
+        "--skills",
+        skills.as_str(),
+        "--trace",
+        trace.to_str().unwrap(),
+    ];
+    argv.extend_from_slice(extra);
+    let Command::Run(args) = Cli::try_parse_from(&argv).unwrap().command else {
+        panic!("not a run command");
+    };
+    let outcome = execute(args, &hoi_bt::App::new()).unwrap();
+    let events = std::fs::read_to_string(&trace)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    Episode { events, outcome }
+}
+
+impl Episode {
+    fn time(e: &Value) -> f64 {
+        e["time_s"].as_f64().unwrap()
+    }
+
+    /// Times the node named `name` went to `status`.
+    fn status_times(&self, name: &str, status: &str) -> Vec<f64> {
+        self.events
+            .iter()
+            .filter(|e| e["event"] == "status" && e["name"] == name && e["status"] == status)
+            .map(Self::time)
+            .collect()
+    }
+
+    fn first(&self, name: &str, status: &str) -> Option<f64> {
+        self.status_times(name, status).first().copied()
+    }
+
+    /// Starts of the node named `name` (transitions to RUNNING).
+    fn starts(&self, name: &str) -> Vec<f64> {
+        self.events
+            .iter()
+            .filter(|e| {
+                e["event"] == "status"
+                    && e["name"] == name
+                    && e["status"] == "RUNNING"
+                    && e["prev"] != "RUNNING"
+            })
+            .map(Self::time)
+            .collect()
+    }
+
+    /// Ground-truth onsets `ground truth: human H INTERACTION OBJECT begins` from the log.
+    fn gt_onsets(&self, interaction: &str) -> Vec<(String, f64)> {
+        self.events
+            .iter()
+            .filter(|e| e["event"] == "log")
+            .filter_map(|e| {
+                let m = e["message"].as_str()?;
+                let rest = m
+                    .strip_prefix("ground truth: human ")?
+                    .strip_suffix(" begins")?;
+                let mut parts = rest.split(' ');
+                let (_human, i, object) = (parts.next()?, parts.next()?, parts.next()?);
+                (i == interaction).then(|| (object.to_owned(), Self::time(e)))
+            })
+            .collect()
+    }
+
+    fn logs(&self) -> Vec<String> {
+        self.events
+            .iter()
+            .filter(|e| e["event"] == "log")
+            .map(|e| e["message"].as_str().unwrap_or_default().to_owned())
+            .collect()
+    }
+
+    fn last(&self, kind: &str) -> &Value {
+        self.events
+            .iter()
+            .rev()
+            .find(|e| e["event"] == kind)
+            .unwrap()
+    }
+
+    fn first_event(&self, kind: &str) -> &Value {
+        self.events.iter().find(|e| e["event"] == kind).unwrap()
+    }
+
+    /// The first time a `prediction` event reports `interaction` at `horizon` above 0.5.
+    fn first_prediction_above(&self, interaction: &str, horizon: f64) -> Option<f64> {
+        self.events
+            .iter()
+            .filter(|e| e["event"] == "prediction")
+            .find(|e| {
+                e["predictions"].as_array().unwrap().iter().any(|p| {
+                    p["interaction"] == interaction
+                        && (p["horizon_s"].as_f64().unwrap() - horizon).abs() < 1e-6
+                        && p["confidence"].as_f64().unwrap() > 0.5
+                })
+            })
+            .map(Self::time)
+    }
+
+    /// The object `name`'s position in the first and last `scene` events.
+    fn object_moved(&self, name: &str) -> f64 {
+        let pos = |e: &Value| {
+            let o = e["objects"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|o| o["name"] == name)
+                .unwrap();
+            let p = o["pose"].as_array().unwrap();
+            [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()]
+        };
+        let (a, b) = (pos(self.first_event("scene")), pos(self.last("scene")));
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
+    }
+
+    /// Distance of the final TCP from the home pose of `go_home` (m).
+    fn tcp_from_home(&self) -> f64 {
+        let tcp = self.last("robot")["tcp"].as_array().unwrap().clone();
+        let home = [0.307, 0.0, 0.487];
+        (0..3)
+            .map(|i| (tcp[i].as_f64().unwrap() - home[i]).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
+
+    fn serving_time(&self) -> f64 {
+        self.outcome.summary["serving_time_s"].as_f64().unwrap()
+    }
+
+    /// Values the root blackboard entry `key` was written with, in order.
+    fn writes(&self, key: &str) -> Vec<Value> {
+        self.events
+            .iter()
+            .filter(|e| e["event"] == "blackboard" && e["key"] == key)
+            .map(|e| e["value"].clone())
+            .collect()
+    }
+}
+
+#[test]
+fn the_pour_tree_tests_pass_and_its_yaml_form_is_the_same_tree() {
+    let mut registry = Registry::with_builtins();
+    registry.add_plugin(hoi_nodes::plugin).unwrap();
+    let registry = Arc::new(registry);
+    let steps = hoi_nodes::tree_test_steps::tree_test_steps();
+    let report = bt_engine::tree_test::run_file_with(
+        &root().join("trees/pour.test.yaml"),
+        &registry,
+        &steps,
+    );
+    assert!(report.cases.len() >= 6, "{}", report.render_failures());
+    assert_eq!(report.failed(), 0, "{}", report.render_failures());
+    let (xml, _) = bt_engine::format::parse_file(&root().join("trees/pour.xml")).unwrap();
+    let (yaml, _) = bt_engine::format::parse_file(&root().join("trees/pour.yaml")).unwrap();
+    assert_eq!(xml, yaml, "trees/pour.yaml must be trees/pour.xml in YAML");
+}
+
+/// approach-grab with τ = 3 and τ = 0 on the same seed (run side by side).
+#[test]
+fn anticipation_prepares_early_and_serves_sooner_than_reaction() {
+    let (early, late) = std::thread::scope(|s| {
+        let a = s.spawn(|| episode("trees/pour.xml", &["--seed", "1", "--bb", "horizon=3"]));
+        let b = s.spawn(|| episode("trees/pour.xml", &["--seed", "1", "--bb", "horizon=0"]));
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    for (ep, tau) in [(&early, 3), (&late, 0)] {
+        let logs = ep.logs();
+        // Served: one pour, the bottle back where it stood, the arm home, SUCCESS, exit 0.
+        assert_eq!(ep.outcome.exit_code, 0, "τ={tau}: {logs:?}");
+        assert_eq!(ep.last("tick_end")["status"], "SUCCESS", "τ={tau}");
+        assert_eq!(ep.starts("pour").len(), 1, "τ={tau}: no second pour");
+        assert_eq!(ep.starts("grab_bottle").len(), 1, "τ={tau}");
+        assert!(ep.first("return_bottle", "SUCCESS").is_some(), "τ={tau}");
+        assert!(ep.first("go_home", "SUCCESS").is_some(), "τ={tau}");
+        assert!(ep.object_moved("bottle#1") < 0.03, "τ={tau}: bottle back");
+        assert!(ep.tcp_from_home() < 0.03, "τ={tau}: arm home");
+        assert!(ep.starts("put_back").is_empty(), "τ={tau}");
+        assert!(
+            logs.iter()
+                .any(|m| m == "robot brought to a safe hold: the tree returned SUCCESS"),
+            "τ={tau}: {logs:?}"
+        );
+        assert_eq!(ep.last("robot")["safety"], "hold");
+        // The pour starts only after the hold was detected (τ = 0 prediction above θ), which
+        // is after the ground-truth hold onset.
+        let hold_gt = ep.gt_onsets("hold")[0].1;
+        let hold_seen = ep.first_prediction_above("hold", 0.0).unwrap();
+        let detected = ep.first("hold_detected", "SUCCESS").unwrap();
+        let pour = ep.starts("pour")[0];
+        assert!(hold_gt < hold_seen && hold_seen <= detected && detected < pour);
+        eprintln!(
+            "τ={tau}: grab {:.2} s, hold GT {hold_gt:.2} s, pour {pour:.2} s, serving {:.2} s, pour {}",
+            ep.starts("grab_bottle")[0],
+            ep.serving_time(),
+            ep.outcome.summary["episode"]["pour"]
+        );
+    }
+    // τ = 3: the grab starts at least 1 s before the human's hand takes the cup.
+    let grab = early.starts("grab_bottle")[0];
+    let hold_gt = early.gt_onsets("hold")[0].1;
+    assert!(grab <= hold_gt - 1.0, "grab {grab} vs hold {hold_gt}");
+    // τ = 0: the grab starts only after next_to is detected, never before its ground-truth
+    // onset plus the oracle's latency (0.1 s).
+    let grab = late.starts("grab_bottle")[0];
+    let next_to_gt = late.gt_onsets("next_to")[0].1;
+    let next_to_seen = late.first_prediction_above("next_to", 0.0).unwrap();
+    assert!(
+        next_to_seen >= next_to_gt + 0.1 - 1e-9,
+        "{next_to_seen} vs {next_to_gt}"
+    );
+    assert!(
+        grab >= next_to_seen,
+        "grab {grab} vs detection {next_to_seen}"
+    );
+    // Anticipation serves sooner on the same seed.
+    assert!(
+        early.serving_time() < late.serving_time(),
+        "τ=3 {} s vs τ=0 {} s",
+        early.serving_time(),
+        late.serving_time()
+    );
+}
+
+#[test]
+fn a_human_who_walks_away_gets_the_bottle_put_back() {
+    let scenario = path("scenarios/approach-then-leave.yaml");
+    let ep = episode("trees/pour.xml", &["--scenario", &scenario, "--seed", "2"]);
+    assert_eq!(ep.outcome.exit_code, 0);
+    assert_eq!(ep.starts("grab_bottle").len(), 1);
+    let grasped = ep.first("grasp", "SUCCESS").unwrap();
+    let put_back = ep.first("put_back", "SUCCESS").unwrap();
+    assert!(grasped < put_back);
+    assert!(ep.first("back_home", "SUCCESS").unwrap() > put_back);
+    assert!(ep.starts("pour").is_empty(), "nobody held the cup");
+    assert!(ep.object_moved("bottle#1") < 0.03, "bottle back");
+    assert!(ep.tcp_from_home() < 0.03, "arm home");
+    assert_eq!(ep.writes("grabbed").last().unwrap(), &Value::from(false));
+}
+
+#[test]
+fn serve_forever_serves_two_humans_one_after_the_other() {
+    let scenario = path("scenarios/two-humans-in-turn.yaml");
+    let ep = episode(
+        "trees/pour.xml",
+        &[
+            "--scenario",
+            &scenario,
+            "--seed",
+            "3",
+            "--bb",
+            "serve_forever=true",
+            "--seconds",
+            "62",
+        ],
+    );
+    assert_eq!(ep.outcome.exit_code, 0, "{:?}", ep.logs());
+    assert_eq!(ep.outcome.summary["end"], "reached the time limit");
+    // One pour each, each into the cup that human holds.
+    let pours = ep.starts("pour");
+    assert_eq!(pours.len(), 2, "{:?}", ep.logs());
+    let holds = ep.gt_onsets("hold");
+    assert_eq!(holds.len(), 2);
+    assert!(holds[0].1 < pours[0] && pours[0] < holds[1].1 && holds[1].1 < pours[1]);
+    let cups: Vec<Value> = ep.writes("cup");
+    assert_eq!(cups.first().unwrap(), &Value::from(holds[0].0.as_str()));
+    assert_eq!(cups.last().unwrap(), &Value::from(holds[1].0.as_str()));
+    // Flags: poured, reset once the first human had left, poured again.
+    let poured: Vec<bool> = ep
+        .writes("poured")
+        .iter()
+        .map(|v| v.as_bool().unwrap_or(v.as_f64() == Some(1.0)))
+        .collect();
+    let mut flips = poured.clone();
+    flips.dedup();
+    assert_eq!(flips, [false, true, false, true], "{poured:?}");
+    assert_eq!(ep.starts("grab_bottle").len(), 2);
+    assert_eq!(
+        ep.outcome.episode.as_ref().unwrap().serving_times_s.len(),
+        2
+    );
+}
+
+#[test]
+fn with_two_cups_the_robot_pours_into_the_one_the_human_holds() {
+    let scenario = path("scenarios/two-cups.yaml");
+    let ep = episode(
+        "trees/pour-two-cups.xml",
+        &["--scenario", &scenario, "--seed", "4"],
+    );
+    assert_eq!(ep.outcome.exit_code, 0, "{:?}", ep.logs());
+    let holds = ep.gt_onsets("hold");
+    assert_eq!(holds.len(), 1);
+    let held = holds[0].0.clone();
+    assert_eq!(held, "cup#3", "scenario cup#2 is the third object");
+    assert_eq!(ep.writes("cup"), [Value::from(held.as_str())]);
+    // The pour's goal is that cup's pose (σ = 5 mm noise).
+    let goal = ep.writes("cup_pose").last().unwrap().clone();
+    let scene = ep.last("scene");
+    let cup = scene["objects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|o| o["name"] == held.as_str())
+        .unwrap();
+    let d: f64 = (0..2)
+        .map(|i| (goal[i].as_f64().unwrap() - cup["pose"][i].as_f64().unwrap()).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(d < 0.03, "goal {goal} vs cup {cup}");
+    assert_eq!(ep.starts("pour").len(), 1);
+}
+
+/// A stream over a local socket: valid predictions with malformed lines between them, then a
+/// disconnect (and no server to reconnect to).
+#[test]
+fn a_broken_stream_never_pours_on_stale_evidence_and_the_run_goes_on() {
+    let listener = TcpListener::bind("127.0.0.1:0").unwrap();
+    let addr = listener.local_addr().unwrap();
+    let server = std::thread::spawn(move || {
+        let (mut conn, _) = listener.accept().unwrap();
+        drop(listener);
+        for i in 0..15 {
+            let line = r#"{"v":1,"predictions":[{"human":101,"object":"cup#2","interaction":"next_to","horizon_s":3,"confidence":0.9},{"human":101,"object":"cup#2","interaction":"hold","horizon_s":0,"confidence":0.9}]}"#;
+            let _ = writeln!(conn, "{line}");
+            if i % 4 == 1 {
+                let _ = writeln!(conn, "{{\"v\":1,\"predictions\":[{{\"human\":");
+                let _ = writeln!(conn, "not json at all");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(100));
+        }
+        // Disconnect.
+    });
+    let source = format!("stream:tcp:{addr}");
+    let ep = episode(
+        "trees/pour.xml",
+        &["--perception", &source, "--seconds", "8", "--speed", "1"],
+    );
+    server.join().unwrap();
+    let r = ep.outcome.episode.clone().unwrap();
+    assert_eq!(ep.outcome.exit_code, 0);
+    assert_eq!(
+        ep.outcome.summary["end"], "reached the time limit",
+        "the run goes on"
+    );
+    assert!(r.malformed >= 6, "{r:?}");
+    assert!(r.disconnects >= 1, "{r:?}");
+    assert!(
+        ep.starts("pour").is_empty(),
+        "never pours on stale evidence"
+    );
+    assert!(ep.starts("move_to_cup").is_empty());
+    // The health degrades: fresh, then stale, then lost (the robot is held).
+    let healths: Vec<String> = ep
+        .events
+        .iter()
+        .filter(|e| e["event"] == "prediction")
+        .map(|e| e["health"].as_str().unwrap().to_owned())
+        .collect();
+    let mut seq = healths.clone();
+    seq.dedup();
+    let fresh = seq.iter().position(|h| h == "fresh").unwrap();
+    assert!(
+        seq[fresh..].starts_with(&["fresh".into(), "stale".into(), "lost".into()]),
+        "{seq:?}"
+    );
+    assert!(
+        ep.logs()
+            .iter()
+            .any(|m| m.starts_with("robot brought to a safe hold: perception lost"))
+    );
+    // After the last fresh step, no HOI condition succeeded later than max_age (0.5 s).
+    let last_fresh = ep
+        .events
+        .iter()
+        .filter(|e| e["event"] == "prediction" && e["health"] == "fresh")
+        .map(Episode::time)
+        .fold(0.0, f64::max);
+    for name in ["hold_detected", "approach_expected"] {
+        for t in ep.status_times(name, "SUCCESS") {
+            assert!(
+                t <= last_fresh + 0.5,
+                "{name} succeeded at {t} s on stale evidence"
+            );
+        }
+    }
+}
