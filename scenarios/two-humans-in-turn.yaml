@@ -3,9 +3,9 @@
 name: two-humans-in-turn
 duration_s: 70
 objects:
-  - { name: bottle, kind: liquid_bottle, at: [0.42, 0.0], jitter: [0.02, 0.02], liquid: 400 }
-  - { name: "cup#1", kind: cup, at: [0.55, -0.22], jitter: [0.02, 0.02] }
-  - { name: "cup#2", kind: cup, at: [0.55, 0.22], jitter: [0.02, 0.02] }
+  - { name: bottle, kind: liquid_bottle, at: [0.45, 0.15], jitter: [0.02, 0.02], liquid: 400 }
+  - { name: "cup#1", kind: cup, at: [0.6, -0.15], jitter: [0.02, 0.02] }
+  - { name: "cup#2", kind: cup, at: [0.42, -0.32], jitter: [0.02, 0.02] }
 humans:
   - id: 1
     start: [3.6, -1.9]
@@ -17,7 +17,7 @@ humans:
       - retract
       - walk_to: { x: 3.6, y: -3.0, speed: 0.6 }
   - id: 2
-    start: [3.8, 2.6]
+    start: [3.8, -2.6]
     script:
       - wait: { seconds: 24.0 }
       - approach: { object: "cup#2", distance: 0.5, speed: 0.3 }
@@ -25,4 +25,4 @@ humans:
       - grab: { object: "cup#2" }
       - wait_until_filled: { object: "cup#2", particles: 40, timeout_s: 10.0 }
       - retract
-      - walk_to: { x: 3.8, y: 3.0, speed: 0.6 }
+      - walk_to: { x: 3.8, y: -3.2, speed: 0.6 }

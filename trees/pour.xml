@@ -16,9 +16,12 @@
     the branch. The next cycle chooses again.
   - The approach branch fires on next_to at horizon `{horizon}` (τ = 0: detected; τ > 0:
     anticipated); pouring always waits for a *detected* hold (horizon 0).
-  - A tilt that ends off its goal (a timeout) still counts as the pour (ForceSuccess): the
-    bottle is tilted back and returned, never tilted over the cup a second time.
-  - Served (poured, bottle back, arm home): the cycle fails and the tree returns SUCCESS; with
+  - Once the bottle was tilted over the cup the drink counts as poured (`poured` is set right
+    after the tilt, even one that ends off its goal: ForceSuccess), so it is never tilted
+    over a cup a second time; if a later motion of the pour branch fails (a safety stop),
+    `return_after_pour` puts the bottle back and sends the arm home.
+  - Served (poured, bottle back, arm home: `poured` and not `grabbed`): the cycle fails and
+    the tree returns SUCCESS; with
     `serve_forever` it instead waits until no human is next to a cup, resets the flags and
     waits for the next human.
 
@@ -56,12 +59,13 @@
                   <ForceSuccess name="tilt_done">
                     <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0569;0.1047;0.866025;-0.5;0;0" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
                   </ForceSuccess>
+                  <Script name="mark_poured" code="poured := true"/>
                   <Sleep name="let_it_flow" msec="1500"/>
                   <DmpSkill name="tilt_back" skill="tilt_back" goal="{cup_pose}" offset="0;0.12;0.1255;0;1;0;0" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
-                  <DmpSkill name="return_bottle" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="4" tolerance="0.02"/>
+                  <DmpSkill name="return_bottle" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="4" tolerance="0.02" angle_tolerance="0.2"/>
                   <Gripper name="release_bottle" action="open"/>
                   <DmpSkill name="go_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
-                  <Script name="mark_poured" code="poured := true; grabbed := false"/>
+                  <Script name="mark_served" code="grabbed := false"/>
                 </Sequence>
                 <Sequence name="approach_branch">
                   <ScriptCondition name="bottle_not_grabbed" code="grabbed == false"/>
@@ -75,13 +79,20 @@
                 <Sequence name="move_away_branch">
                   <ScriptCondition name="still_grabbed" code="grabbed == true"/>
                   <HoiCondition name="approach_withdrawn" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" compare="below" dwell="1.0"/>
-                  <DmpSkill name="put_back" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="3" tolerance="0.02"/>
+                  <DmpSkill name="put_back" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="3" tolerance="0.02" angle_tolerance="0.2"/>
                   <Gripper name="let_go" action="open"/>
                   <DmpSkill name="back_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
                   <Script name="mark_released" code="grabbed := false"/>
                 </Sequence>
                 <AlwaysSuccess name="idle"/>
               </Fallback>
+            </Sequence>
+            <Sequence name="return_after_pour">
+              <ScriptCondition name="poured_but_holding" code="poured == true &amp;&amp; grabbed == true"/>
+              <DmpSkill name="return_bottle_after_pour" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0;1;0;0" duration="4" tolerance="0.02" angle_tolerance="0.2"/>
+              <Gripper name="release_after_pour" action="open"/>
+              <DmpSkill name="home_after_pour" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
+              <Script name="mark_returned" code="grabbed := false"/>
             </Sequence>
             <Sequence name="next_human">
               <ScriptCondition name="serving_forever" code="serve_forever == true"/>
@@ -95,7 +106,7 @@
             </Sequence>
           </Fallback>
         </KeepRunningUntilFailure>
-        <ScriptCondition name="served" code="poured == true"/>
+        <ScriptCondition name="served" code="poured == true &amp;&amp; grabbed == false"/>
       </Fallback>
     </Sequence>
   </BehaviorTree>

@@ -1,3 +1,5 @@
+# trees/pour.xml in the YAML form (`hoi-bt convert trees/pour.xml trees/pour.yaml`); its
+# comments there say what the tree does. A test asserts both files are the same TreeDef.
 main_tree: Pour
 trees:
   Pour:
@@ -46,12 +48,13 @@ trees:
                                                 name: tilt_done
                                                 children:
                                                   - DmpSkill: { name: pour, skill: pour, goal: "{cup_pose}", offset: 0;0.0569;0.1047;0.866025;-0.5;0;0, duration: 2, tolerance: 0.02, angle_tolerance: 0.3, rotational_stiffness: 30 }
+                                            - Script: { name: mark_poured, code: "poured := true" }
                                             - Sleep: { name: let_it_flow, msec: 1500 }
                                             - DmpSkill: { name: tilt_back, skill: tilt_back, goal: "{cup_pose}", offset: 0;0.12;0.1255;0;1;0;0, duration: 2, tolerance: 0.02, angle_tolerance: 0.2, rotational_stiffness: 30 }
-                                            - DmpSkill: { name: return_bottle, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0;1;0;0, duration: 4, tolerance: 0.02 }
+                                            - DmpSkill: { name: return_bottle, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0;1;0;0, duration: 4, tolerance: 0.02, angle_tolerance: 0.2 }
                                             - Gripper: { name: release_bottle, action: open }
                                             - DmpSkill: { name: go_home, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
-                                            - Script: { name: mark_poured, code: "poured := true; grabbed := false" }
+                                            - Script: { name: mark_served, code: "grabbed := false" }
                                       - Sequence:
                                           name: approach_branch
                                           children:
@@ -67,11 +70,19 @@ trees:
                                           children:
                                             - ScriptCondition: { name: still_grabbed, code: grabbed == true }
                                             - HoiCondition: { name: approach_withdrawn, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", compare: below, dwell: 1.0 }
-                                            - DmpSkill: { name: put_back, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0;1;0;0, duration: 3, tolerance: 0.02 }
+                                            - DmpSkill: { name: put_back, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0;1;0;0, duration: 3, tolerance: 0.02, angle_tolerance: 0.2 }
                                             - Gripper: { name: let_go, action: open }
                                             - DmpSkill: { name: back_home, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
                                             - Script: { name: mark_released, code: "grabbed := false" }
                                       - AlwaysSuccess: { name: idle }
+                          - Sequence:
+                              name: return_after_pour
+                              children:
+                                - ScriptCondition: { name: poured_but_holding, code: poured == true && grabbed == true }
+                                - DmpSkill: { name: return_bottle_after_pour, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0;1;0;0, duration: 4, tolerance: 0.02, angle_tolerance: 0.2 }
+                                - Gripper: { name: release_after_pour, action: open }
+                                - DmpSkill: { name: home_after_pour, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
+                                - Script: { name: mark_returned, code: "grabbed := false" }
                           - Sequence:
                               name: next_human
                               children:
@@ -85,4 +96,4 @@ trees:
                                             - HoiCondition: { name: nobody_at_a_cup, object: cup, interaction: next_to, horizon: 0, threshold: "{threshold}", compare: below, dwell: 1.0 }
                                             - Script: { name: reset_flags, code: "poured := false; grabbed := false" }
                                       - AlwaysSuccess: { name: wait }
-              - ScriptCondition: { name: served, code: poured == true }
+              - ScriptCondition: { name: served, code: poured == true && grabbed == false }

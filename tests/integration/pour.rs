@@ -129,19 +129,26 @@ impl Episode {
         self.events.iter().find(|e| e["event"] == kind).unwrap()
     }
 
-    /// The first time a `prediction` event reports `interaction` at `horizon` above 0.5.
-    fn first_prediction_above(&self, interaction: &str, horizon: f64) -> Option<f64> {
+    /// The confidence of `interaction` at `horizon` in the last `prediction` event at or
+    /// before `t` (the highest over pairs; 0 when none).
+    fn latest_prediction_before(&self, t: f64, interaction: &str, horizon: f64) -> f64 {
         self.events
             .iter()
-            .filter(|e| e["event"] == "prediction")
-            .find(|e| {
-                e["predictions"].as_array().unwrap().iter().any(|p| {
-                    p["interaction"] == interaction
-                        && (p["horizon_s"].as_f64().unwrap() - horizon).abs() < 1e-6
-                        && p["confidence"].as_f64().unwrap() > 0.5
-                })
+            .filter(|e| e["event"] == "prediction" && Self::time(e) <= t + 1e-9)
+            .last()
+            .map(|e| {
+                e["predictions"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .filter(|p| {
+                        p["interaction"] == interaction
+                            && (p["horizon_s"].as_f64().unwrap() - horizon).abs() < 1e-6
+                    })
+                    .map(|p| p["confidence"].as_f64().unwrap())
+                    .fold(0.0, f64::max)
             })
-            .map(Self::time)
+            .unwrap_or(0.0)
     }
 
     /// The object `name`'s position in the first and last `scene` events.
@@ -228,13 +235,17 @@ fn anticipation_prepares_early_and_serves_sooner_than_reaction() {
             "τ={tau}: {logs:?}"
         );
         assert_eq!(ep.last("robot")["safety"], "hold");
-        // The pour starts only after the hold was detected (τ = 0 prediction above θ), which
-        // is after the ground-truth hold onset.
+        // The pour starts only after the hold was detected: the hold condition succeeded
+        // on a τ = 0 prediction above θ, no earlier than the ground-truth onset plus the
+        // oracle's latency (0.1 s), and before the pour.
         let hold_gt = ep.gt_onsets("hold")[0].1;
-        let hold_seen = ep.first_prediction_above("hold", 0.0).unwrap();
         let detected = ep.first("hold_detected", "SUCCESS").unwrap();
         let pour = ep.starts("pour")[0];
-        assert!(hold_gt < hold_seen && hold_seen <= detected && detected < pour);
+        assert!(
+            detected >= hold_gt + 0.1 && detected < pour,
+            "{hold_gt} {detected} {pour}"
+        );
+        assert!(ep.latest_prediction_before(detected, "hold", 0.0) > 0.5);
         eprintln!(
             "τ={tau}: grab {:.2} s, hold GT {hold_gt:.2} s, pour {pour:.2} s, serving {:.2} s, pour {}",
             ep.starts("grab_bottle")[0],
@@ -250,15 +261,13 @@ fn anticipation_prepares_early_and_serves_sooner_than_reaction() {
     // onset plus the oracle's latency (0.1 s).
     let grab = late.starts("grab_bottle")[0];
     let next_to_gt = late.gt_onsets("next_to")[0].1;
-    let next_to_seen = late.first_prediction_above("next_to", 0.0).unwrap();
+    let fired = late.first("approach_expected", "SUCCESS").unwrap();
     assert!(
-        next_to_seen >= next_to_gt + 0.1 - 1e-9,
-        "{next_to_seen} vs {next_to_gt}"
+        fired >= next_to_gt + 0.1,
+        "fired {fired} vs next_to onset {next_to_gt}"
     );
-    assert!(
-        grab >= next_to_seen,
-        "grab {grab} vs detection {next_to_seen}"
-    );
+    assert!(late.latest_prediction_before(fired, "next_to", 0.0) > 0.5);
+    assert!(grab >= fired);
     // Anticipation serves sooner on the same seed.
     assert!(
         early.serving_time() < late.serving_time(),
@@ -281,7 +290,7 @@ fn a_human_who_walks_away_gets_the_bottle_put_back() {
     assert!(ep.starts("pour").is_empty(), "nobody held the cup");
     assert!(ep.object_moved("bottle#1") < 0.03, "bottle back");
     assert!(ep.tcp_from_home() < 0.03, "arm home");
-    assert_eq!(ep.writes("grabbed").last().unwrap(), &Value::from(false));
+    assert_eq!(ep.writes("grabbed").last().unwrap().as_f64(), Some(0.0));
 }
 
 #[test]
