@@ -113,6 +113,37 @@ impl ReplaySource {
                     skipped_events += 1;
                     continue;
                 }
+                // The run loop's form (`--trace`): one event per perception step with a
+                // `predictions` array, each entry stamped with its own `time`.
+                if let Some(list) = v.get("predictions").and_then(Value::as_array) {
+                    let published = v.get("time_s").and_then(Value::as_f64);
+                    for (k, item) in list.iter().enumerate() {
+                        let observed = item.get("time").and_then(Value::as_f64).or(published);
+                        let (Some(t), Some(at)) = (observed, published.or(observed)) else {
+                            bad(&mut stats, format!("predictions[{k}]: no `time`"));
+                            continue;
+                        };
+                        if !(t.is_finite() && t >= 0.0 && at.is_finite() && at >= 0.0) {
+                            bad(&mut stats, format!("predictions[{k}]: bad `time`"));
+                            continue;
+                        }
+                        match crate::wire::prediction_from_json(item, Duration::from_secs_f64(t)) {
+                            Ok(mut p) => match (
+                                shifted(p.time, shift_s),
+                                shifted(Duration::from_secs_f64(at), shift_s),
+                            ) {
+                                (Some(t), Some(at)) => {
+                                    p.time = t;
+                                    entries.push((at, Entry::Prediction(p)));
+                                }
+                                _ => skipped_events += 1,
+                            },
+                            Err(e) => bad(&mut stats, format!("predictions[{k}]: {e}")),
+                        }
+                    }
+                    stats.messages += 1;
+                    continue;
+                }
                 match prediction_from_event(&v) {
                     Ok((mut p, at)) => match (shifted(p.time, shift_s), shifted(at, shift_s)) {
                         (Some(t), Some(at)) => {
@@ -236,6 +267,24 @@ this line is not JSON
 
     fn s(x: f64) -> Duration {
         Duration::from_secs_f64(x)
+    }
+
+    /// The run loop's `prediction` events (one per perception step, `hoi-bt run --trace`).
+    #[test]
+    fn a_trace_of_the_run_loop_replays() {
+        let trace = r#"{"event":"tree","nodes":[]}
+{"event":"prediction","tick":5,"time_s":0.5,"source":"sim-oracle","health":"fresh","predictions":[{"human":101,"object":"cup#2","object_class":"cup","interaction":"next_to","horizon_s":3.0,"confidence":0.7,"time":0.4},{"human":101,"object":"cup#2","interaction":"hold","horizon_s":0.0,"confidence":0.1,"time":0.4}]}
+{"event":"prediction","tick":10,"time_s":0.6,"source":"sim-oracle","health":"fresh","predictions":[{"human":101,"object":"cup#2","interaction":"next_to","horizon_s":3.0,"confidence":"x","time":0.5}]}
+"#;
+        let mut r =
+            ReplaySource::from_reader("t", trace.as_bytes(), 0.0, HealthThresholds::default())
+                .unwrap();
+        assert_eq!(r.stats().malformed, 1, "{:?}", r.stats());
+        assert!(r.step(s(0.45)).predictions.is_empty());
+        let f = r.step(s(0.5));
+        assert_eq!(f.predictions.len(), 2);
+        assert_eq!(f.predictions[0].time, s(0.4));
+        assert_eq!(f.predictions[0].instance().to_string(), "cup#2");
     }
 
     #[test]
