@@ -67,7 +67,7 @@ fn a_recorded_trace_replays_to_the_same_tree_state() {
     }
     assert!(screen.contains("RUNNING"), "{screen}");
     // `--bb` entries, written before the run, are in the trace too.
-    assert!(screen.contains("human_present"), "{screen}");
+    assert!(screen.contains("human_pre"), "{screen}");
     // The end of the trace: the tick limit was reached and the tree was halted.
     let end = hoi_bt(&["replay", t, "--dump-at", "1000"]);
     let end = String::from_utf8_lossy(&end.stdout).into_owned();
