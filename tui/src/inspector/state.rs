@@ -142,15 +142,13 @@ impl Feed {
                 tick,
                 time,
                 fields,
-            } => {
-                if !self.world.record(kind, *tick, time.as_secs_f64(), fields) {
-                    let why = self.world.last_error.clone().unwrap_or_default();
-                    self.push(EventLine {
-                        tick: *tick,
-                        kind: EventKind::Log(LogLevel::Warn),
-                        text: format!("ignored {why}"),
-                    });
-                }
+            } if !self.world.record(kind, *tick, time.as_secs_f64(), fields) => {
+                let why = self.world.last_error.clone().unwrap_or_default();
+                self.push(EventLine {
+                    tick: *tick,
+                    kind: EventKind::Log(LogLevel::Warn),
+                    text: format!("ignored {why}"),
+                });
             }
             _ => {}
         }

@@ -129,7 +129,7 @@ fn feed_world(state: &mut InspectorState, with_command: bool) {
                   {"name": "cup#1", "class": "cup", "pose": [0.55, 0.20, 0.42, 1.0, 0.0, 0.0, 0.0]},
                   {"name": "cup#2", "class": "cup", "pose": [0.62, -0.25, 0.42, 1.0, 0.0, 0.0, 0.0]},
                   {"name": "bottle#1", "class": "bottle", "pose": [0.45, -0.08, 0.30, 1.0, 0.0, 0.0, 0.0]}],
-               "humans": [{"id": 1, "position": [1.25, 0.10, 0.0], "heading": 3.14159,
+               "humans": [{"id": 1, "position": [1.25, 0.10, 0.0], "heading": 3.0,
                            "hand": [0.95, 0.15, 0.9], "holding": null}],
                "liquid": {"in_bottle": 180, "in_cup": {"cup#1": 40}, "spilled": 2},
                "table": {"center": [0.6, 0.0, 0.4], "half_extents": [0.3, 0.5, 0.02]}}),
