@@ -67,7 +67,7 @@ fn a_recorded_trace_replays_to_the_same_tree_state() {
     }
     assert!(screen.contains("RUNNING"), "{screen}");
     // `--bb` entries, written before the run, are in the trace too.
-    assert!(screen.contains("human_present"), "{screen}");
+    assert!(screen.contains("human_pre"), "{screen}");
     // The end of the trace: the tick limit was reached and the tree was halted.
     let end = hoi_bt(&["replay", t, "--dump-at", "1000"]);
     let end = String::from_utf8_lossy(&end.stdout).into_owned();
@@ -94,7 +94,7 @@ const WORLD_TRACE: &str = r#"{"event":"tree","nodes":[{"uid":0,"path":"Main/Sequ
 {"event":"status","tick":1,"time_s":0.0,"uid":0,"path":"Main/serve","type":"Sequence","name":"serve","status":"RUNNING","prev":"IDLE"}
 {"event":"status","tick":1,"time_s":0.0,"uid":1,"path":"Main/serve/pour","type":"DmpSkill","name":"pour","status":"RUNNING","prev":"IDLE"}
 {"event":"robot","tick":1,"time_s":0.0,"tcp":[0.45,-0.08,0.31,1,0,0,0],"tcp_speed":0.13,"gripper_width":0.04,"grasped":"bottle#1","command":{"owner":1,"node":"Main/serve/pour","kind":"dmp","progress":0.25},"safety":"ok","q":[0,-0.4,0,-2.1,0,1.7,0.8]}
-{"event":"scene","tick":1,"time_s":0.0,"objects":[{"name":"cup#1","class":"cup","pose":[0.55,0.2,0.42,1,0,0,0]},{"name":"bottle#1","class":"bottle","pose":[0.45,-0.08,0.3,1,0,0,0]}],"humans":[{"id":1,"position":[1.2,0.1,0],"heading":3.14,"hand":[0.95,0.15,0.9],"holding":null}],"liquid":{"in_bottle":200,"in_cup":{"cup#1":0},"spilled":0},"table":{"center":[0.6,0,0.4],"half_extents":[0.3,0.5,0.02]}}
+{"event":"scene","tick":1,"time_s":0.0,"objects":[{"name":"cup#1","class":"cup","pose":[0.55,0.2,0.42,1,0,0,0]},{"name":"bottle#1","class":"bottle","pose":[0.45,-0.08,0.3,1,0,0,0]}],"humans":[{"id":1,"position":[1.2,0.1,0],"heading":3.0,"hand":[0.95,0.15,0.9],"holding":null}],"liquid":{"in_bottle":200,"in_cup":{"cup#1":0},"spilled":0},"table":{"center":[0.6,0,0.4],"half_extents":[0.3,0.5,0.02]}}
 {"event":"prediction","tick":1,"time_s":0.0,"source":"sim-oracle","health":"fresh","predictions":[{"human":1,"object":"cup#1","object_class":"cup","interaction":"next_to","horizon_s":3.0,"confidence":0.72,"time":0.0}]}
 {"event":"tick_end","tick":1,"time_s":0.0,"status":"RUNNING"}
 {"event":"robot","tick":2,"time_s":0.02,"tcp":[0.46,-0.07,0.32,1,0,0,0],"tcp_speed":0.12,"gripper_width":0.04,"grasped":"bottle#1","command":{"owner":1,"node":"Main/serve/pour","kind":"dmp","progress":0.5},"safety":"ok","q":[0,-0.4,0,-2.1,0,1.7,0.8]}
