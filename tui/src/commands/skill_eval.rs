@@ -28,7 +28,7 @@ use hoi_sim::objects::ObjectMotion;
 use hoi_sim::scenario::SplitMix64;
 use hoi_sim::{CylinderSpec, LiquidSpec, SimConfig, SimWorld};
 use miette::miette;
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 
 /// Table top height (m).
@@ -45,12 +45,12 @@ pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Pour
   <BehaviorTree ID="Pour">
     <Sequence>
       <Gripper action="open"/>
-      <DmpSkill skill="grab_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3"/>
+      <DmpSkill skill="grab_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.004"/>
       <Gripper name="grasp" action="grasp" width="0.066" force="30"/>
-      <DmpSkill skill="move_to_cup" goal="{cup#2_pose}" offset="0;0.12;0.1255;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02"/>
-      <DmpSkill name="pour" skill="pour" goal="{cup#2_pose}" offset="0;0.0569;0.1047;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
+      <DmpSkill skill="move_to_cup" goal="{cup#2_pose}" offset="0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02"/>
+      <DmpSkill name="pour" skill="pour" goal="{cup#2_pose}" offset="0;0.0469;0.0947;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
       <Sleep name="pour_hold" msec="1500"/>
-      <DmpSkill skill="tilt_back" goal="{cup#2_pose}" offset="0;0.12;0.1255;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
+      <DmpSkill skill="tilt_back" goal="{cup#2_pose}" offset="0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
       <DmpSkill skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="4" tolerance="0.02"/>
       <Gripper action="open"/>
       <DmpSkill skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
@@ -114,6 +114,16 @@ pub struct ArrangementResult {
     pub pour_max_orientation_error_rad: f64,
     /// TCP distance from the pour goal at the end of the hold (m).
     pub pour_goal_error_m: Option<f64>,
+    /// The bottle's mouth centre relative to the cup's rim centre at the end of the hold, in
+    /// base axes (m): x across the pour, y along it (negative is past the cup axis), z above
+    /// the rim.
+    pub mouth_from_rim_m: Option<[f64; 3]>,
+    /// The bottle's centre in the TCP frame right after the grasp (m) and the angle between
+    /// its axis and the designed one (rad): how the bottle sits in the hand.
+    pub bottle_in_hand: Option<[f64; 4]>,
+    /// Perceived minus true cup position (x, y) when the pour started (m): the pose noise the
+    /// skill acted on.
+    pub cup_pose_error_m: Option<[f64; 2]>,
     /// Contact impulse the cup received from the arm's links over the run (N·s).
     pub cup_impulse_arm: f64,
     /// … from the bottle (N·s).
@@ -310,6 +320,10 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         None => None,
     };
     let mut pour_max_orientation_error_rad = 0.0f64;
+    let mut mouth_from_rim_m = None;
+    let mut bottle_in_hand = None;
+    let mut cup_pose_error_m = None;
+    let mut last_seen_cup = None;
     let mut pour_goal_error_m = None;
     let mut cup_impulse = [0.0f64; 4];
     let mut grasped = false;
@@ -322,6 +336,11 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         {
             let w = lock(&sim)?;
             let seen = poses.observe(&w);
+            last_seen_cup = seen
+                .iter()
+                .find(|d| d.instance == "cup#2")
+                .map(|d| d.pose.position)
+                .zip(w.object_pose("cup#1").map(|p| p.position));
             drop(w);
             write_object_poses(
                 &mut tree,
@@ -337,6 +356,20 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
             .get(grasp_uid as usize)
             .is_some_and(|s| s.last_status == Status::Success)
         {
+            if !grasped {
+                let w = lock(&sim)?;
+                if let Some(b) = w.object_pose("bottle") {
+                    let tcp = w.tcp_pose().to_isometry();
+                    let rel = tcp.inverse() * b.to_isometry();
+                    let designed = UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
+                        0.353553, 0.612372, 0.612372, -0.353553,
+                    ));
+                    let axis = rel.rotation * Vector3::z();
+                    let want = designed.inverse() * Vector3::z();
+                    let t = rel.translation.vector;
+                    bottle_in_hand = Some([t.x, t.y, t.z, axis.angle(&want)]);
+                }
+            }
             grasped = true;
         }
         let running = |uid: u32| {
@@ -345,6 +378,12 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
                 .is_some_and(|s| s.last_status == Status::Running)
         };
         let pouring = running(pour_uid) || running(hold_uid);
+        if cup_pose_error_m.is_none()
+            && running(pour_uid)
+            && let Some((seen, truth)) = last_seen_cup
+        {
+            cup_pose_error_m = Some([seen.x - truth.x, seen.y - truth.y]);
+        }
         let mut tick_impulse = [0.0f64; 4];
         {
             let mut w = lock(&sim)?;
@@ -376,6 +415,14 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
             if running(hold_uid) {
                 // The pour holds its goal as a direct setpoint while the hold sleeps.
                 pour_goal_error_m = Some((tcp.position - commanded.position).norm());
+                if let (Some(b), Some(c)) = (w.object_pose("bottle"), w.object_pose("cup#1")) {
+                    let spec_b = CylinderSpec::liquid_bottle();
+                    let spec_c = CylinderSpec::cup();
+                    let mouth = b.to_isometry() * nalgebra::Point3::new(0.0, 0.0, spec_b.height / 2.0);
+                    let rim = c.position + Vector3::new(0.0, 0.0, spec_c.height / 2.0);
+                    let d = mouth.coords - rim;
+                    mouth_from_rim_m = Some([d.x, d.y, d.z]);
+                }
             }
             if let Some(f) = trace.as_mut() {
                 let leaf = tree
@@ -470,6 +517,9 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         cup_moved_at_s,
         pour_max_orientation_error_rad,
         pour_goal_error_m,
+        mouth_from_rim_m,
+        bottle_in_hand,
+        cup_pose_error_m,
         cup_impulse_arm: cup_impulse[0],
         cup_impulse_bottle: cup_impulse[1],
         cup_impulse_liquid: cup_impulse[2],
