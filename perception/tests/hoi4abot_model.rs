@@ -202,3 +202,31 @@ fn hydra_stage_two_trains_the_heads_and_leaves_the_backbone_frozen() {
         .collect();
     assert_eq!(backbone_before, backbone_after);
 }
+
+#[test]
+fn pair_order_does_not_change_a_pairs_logits() {
+    // Pairs are regrouped by human inside (Object Blender); the output keeps the batch order.
+    let cfg = Config::tiny();
+    let (_, model) = build(&cfg);
+    let mut batch = random_batch(&cfg, 2, 3, 3);
+    let forward = model.forward(&batch).expect("forward").logits;
+    batch.pairs.reverse();
+    let reversed = model.forward(&batch).expect("forward").logits;
+    let p = batch.pairs.len();
+    let back: Vec<u32> = (0..p as u32).rev().collect();
+    let back = Tensor::from_vec(back, p, &Device::Cpu).expect("index");
+    let restored = reversed.index_select(&back, 1).expect("select");
+    let diff = (forward - restored)
+        .and_then(|d| d.abs())
+        .and_then(|d| d.max_all())
+        .and_then(|d| d.to_scalar::<f32>())
+        .expect("diff");
+    assert!(diff < 1e-6, "max |Δ| = {diff}");
+    let (_, trace) = model.forward_traced(&batch).expect("traced");
+    let diff = (&trace["logits"] - &reversed)
+        .and_then(|d| d.abs())
+        .and_then(|d| d.max_all())
+        .and_then(|d| d.to_scalar::<f32>())
+        .expect("diff");
+    assert!(diff < 1e-6, "traced vs fast, unsorted pairs: max |Δ| = {diff}");
+}

@@ -590,22 +590,51 @@ impl Block {
         }
     }
 
-    /// Queries x (n, Lq, W) attending to `kv` (n, heads, Lk, W / heads).
-    fn forward(&self, x: &Tensor, kv: &KeyValues, train: bool) -> Result<Tensor> {
-        let (n, lq, w) = x.dims3()?;
+    /// Scaled dot-product attention of projected queries q (n, Lq, W) to keys/values
+    /// (n, heads, Lk, W / heads) → (n, Lq, W).
+    fn attend(&self, q: &Tensor, keys: &Tensor, values: &Tensor, train: bool) -> Result<Tensor> {
+        let (n, lq, w) = q.dims3()?;
         let head_dim = w / self.heads;
-        let q = self.split_heads(&self.query.forward(&self.norm_query.forward(x, train)?)?)?;
-        let q = (q * (1.0 / (head_dim as f64).sqrt()))?;
-        let scores = q.matmul(&kv.keys.transpose(2, 3)?)?;
+        let q = (self.split_heads(q)? * (1.0 / (head_dim as f64).sqrt()))?;
+        let scores = q.matmul(&keys.transpose(2, 3)?)?;
         let weights = if train {
             candle_nn::ops::softmax(&scores, D::Minus1)?
         } else {
             candle_nn::ops::softmax_last_dim(&scores)?
         };
-        let attended = weights
-            .matmul(&kv.values)?
+        Ok(weights
+            .matmul(values)?
             .transpose(1, 2)?
-            .reshape((n, lq, w))?;
+            .reshape((n, lq, w))?)
+    }
+
+    /// Queries x (n, Lq, W) attending to `context`.
+    fn forward(&self, x: &Tensor, context: Context, train: bool) -> Result<Tensor> {
+        let (_, lq, w) = x.dims3()?;
+        let q = self.query.forward(&self.norm_query.forward(x, train)?)?;
+        let attended = match context {
+            Context::PerRow(kv) => self.attend(&q, &kv.keys, &kv.values, train)?,
+            Context::Grouped(kv, groups) => {
+                // All rows of a group share one key/value set: their queries stack into one
+                // sequence, one small matmul per head instead of one per row and head.
+                let parts = groups
+                    .iter()
+                    .map(|g| {
+                        let qg = q.narrow(0, g.start, g.len)?.reshape((1, g.len * lq, w))?;
+                        let keys = kv.keys.narrow(0, g.context, 1)?;
+                        let values = kv.values.narrow(0, g.context, 1)?;
+                        Ok(self
+                            .attend(&qg, &keys, &values, train)?
+                            .reshape((g.len, lq, w))?)
+                    })
+                    .collect::<Result<Vec<_>>>()?;
+                if parts.len() == 1 {
+                    parts.into_iter().next().unwrap_or(q)
+                } else {
+                    Tensor::cat(&parts, 0)?
+                }
+            }
+        };
         let x = (x + self.drop(self.out.forward(&attended)?, train)?)?;
         let hidden = self
             .fc1
@@ -614,6 +643,23 @@ impl Block {
         let x = (&x + self.drop(self.fc2.forward(&hidden)?, train)?)?;
         Ok(x)
     }
+}
+
+/// Consecutive query rows that attend to the same key/value set (row `context` of it).
+#[derive(Debug, Clone, Copy)]
+struct Group {
+    context: usize,
+    start: usize,
+    len: usize,
+}
+
+/// What a block's queries attend to.
+#[derive(Clone, Copy)]
+enum Context<'a> {
+    /// One key/value set per query row.
+    PerRow(&'a KeyValues),
+    /// Query rows in groups, each group attending to one key/value set.
+    Grouped(&'a KeyValues, &'a [Group]),
 }
 
 /// The HOI4ABOT model.
@@ -845,6 +891,42 @@ impl Model {
         };
         let pair_humans = index(batch.pairs.iter().map(|p| p.human as u32).collect())?;
         let pair_objects = index(batch.pairs.iter().map(|p| p.object as u32).collect())?;
+        // Pairs sorted by human (stable) for the Object Blender's grouped attention; `unsort`
+        // puts rows back in the batch's pair order.
+        let mut order: Vec<usize> = (0..p).collect();
+        order.sort_by_key(|&i| batch.pairs[i].human);
+        let sorted = order.iter().enumerate().all(|(k, &i)| k == i);
+        let sorted_humans = index(order.iter().map(|&i| batch.pairs[i].human as u32).collect())?;
+        let sorted_objects = index(
+            order
+                .iter()
+                .map(|&i| batch.pairs[i].object as u32)
+                .collect(),
+        )?;
+        let mut groups: Vec<Group> = Vec::new();
+        for (k, &i) in order.iter().enumerate() {
+            let human = batch.pairs[i].human;
+            match groups.last_mut() {
+                Some(g) if g.context == human => g.len += 1,
+                _ => groups.push(Group {
+                    context: human,
+                    start: k,
+                    len: 1,
+                }),
+            }
+        }
+        let mut inverse = vec![0u32; p];
+        for (k, &i) in order.iter().enumerate() {
+            inverse[i] = k as u32;
+        }
+        let inverse = index(inverse)?;
+        let unsort = |x: &Tensor| -> Result<Tensor> {
+            if sorted {
+                Ok(x.clone())
+            } else {
+                Ok(x.index_select(&inverse, 0)?)
+            }
+        };
 
         // Frame tokens.
         let tokens =
@@ -889,37 +971,35 @@ impl Model {
 
         let last = match self.cfg.variant {
             Variant::Dual => {
-                // Object Blender: keys/values of the human window once per human.
-                let mut x = object_window.index_select(&pair_objects, 0)?;
+                // Object Blender: keys/values of the human window once per human, the pairs
+                // of one human attending together (pairs sorted by human).
+                let mut x = object_window.index_select(&sorted_objects, 0)?;
                 for block in &self.object_blender {
-                    let kv = block
-                        .key_values(&human_window, train)?
-                        .gather(&pair_humans)?;
-                    x = block.forward(&x, &kv, train)?;
+                    let kv = block.key_values(&human_window, train)?;
+                    x = block.forward(&x, Context::Grouped(&kv, &groups), train)?;
                 }
-                record("blended_object_window", &x);
-                self.human_blend(
-                    &human_window,
-                    &pair_humans,
-                    &x,
-                    None,
-                    traced,
-                    train,
-                    &mut record,
-                )?
+                if traced {
+                    record("blended_object_window", &unsort(&x)?);
+                }
+                let h = self.human_blend(&human_window, &sorted_humans, &x, None, traced, train)?;
+                if traced {
+                    record("blended_human_window", &unsort(&h)?);
+                }
+                unsort(&last_token(&h)?)?
             }
             Variant::Single => {
-                // Keys/values of the object window once per object.
-                let objects_of_pairs = Some(&pair_objects);
-                self.human_blend(
+                let h = self.human_blend(
                     &human_window,
                     &pair_humans,
                     &object_window,
-                    objects_of_pairs,
+                    Some(&pair_objects),
                     traced,
                     train,
-                    &mut record,
-                )?
+                )?;
+                if traced {
+                    record("blended_human_window", &h);
+                }
+                last_token(&h)?
             }
             Variant::Stacked => {
                 let object_query = self.object_query.as_ref().ok_or_else(|| {
@@ -941,15 +1021,15 @@ impl Model {
                 for (i, block) in self.stacked.iter().enumerate() {
                     let kv = block.key_values(&x, train)?;
                     if i + 1 == depth && !traced {
-                        x = block.forward(&x.narrow(1, t + 1, 1)?, &kv, train)?;
+                        x = block.forward(&x.narrow(1, t + 1, 1)?, Context::PerRow(&kv), train)?;
                     } else {
-                        x = block.forward(&x, &kv, train)?;
+                        x = block.forward(&x, Context::PerRow(&kv), train)?;
                     }
                 }
                 if traced {
                     record("blended_stacked_window", &x);
                 }
-                x.narrow(1, x.dim(1)? - 1, 1)?.squeeze(1)?
+                last_token(&x)?
             }
         };
         record("last_token", &last);
@@ -983,37 +1063,38 @@ impl Model {
         Ok(Output { logits })
     }
 
-    /// The Human Blender; returns the last human token per pair (P, W). `context` is per
-    /// pair (Dual) or, with `context_of_pairs`, per object (Single): its keys/values are then
-    /// computed once per object and gathered by the pairs' objects.
-    #[allow(clippy::too_many_arguments)]
+    /// The Human Blender over the human windows of `pair_humans` (only their last token
+    /// unless `full`), attending to `context` — per pair, or with `context_of_pairs` per
+    /// object (Single: keys/values once per object, gathered by the pairs' objects).
+    /// Returns (P, T + 2 or 1, W).
     fn human_blend(
         &self,
         human_window: &Tensor,
         pair_humans: &Tensor,
         context: &Tensor,
         context_of_pairs: Option<&Tensor>,
-        traced: bool,
+        full: bool,
         train: bool,
-        record: &mut impl FnMut(&str, &Tensor),
     ) -> Result<Tensor> {
         let l = human_window.dim(1)?;
         let x = human_window.index_select(pair_humans, 0)?;
-        let mut x = if traced { x } else { x.narrow(1, l - 1, 1)? };
+        let mut x = if full { x } else { x.narrow(1, l - 1, 1)? };
         for block in &self.human_blender {
             let kv = block.key_values(context, train)?;
             let kv = match context_of_pairs {
                 Some(index) => kv.gather(index)?,
                 None => kv,
             };
-            x = block.forward(&x, &kv, train)?;
+            x = block.forward(&x, Context::PerRow(&kv), train)?;
         }
-        if traced {
-            record("blended_human_window", &x);
-        }
-        let lx = x.dim(1)?;
-        Ok(x.narrow(1, lx - 1, 1)?.squeeze(1)?)
+        Ok(x)
     }
+}
+
+/// The last token of each row, (n, L, W) → (n, W).
+fn last_token(x: &Tensor) -> Result<Tensor> {
+    let l = x.dim(1)?;
+    Ok(x.narrow(1, l - 1, 1)?.squeeze(1)?)
 }
 
 /// Sinusoidal encoding of token indices 0..len, (len, dim): `sin(i / 10000^(2k/dim))` at
