@@ -228,5 +228,8 @@ fn pair_order_does_not_change_a_pairs_logits() {
         .and_then(|d| d.max_all())
         .and_then(|d| d.to_scalar::<f32>())
         .expect("diff");
-    assert!(diff < 1e-6, "traced vs fast, unsorted pairs: max |Δ| = {diff}");
+    assert!(
+        diff < 1e-6,
+        "traced vs fast, unsorted pairs: max |Δ| = {diff}"
+    );
 }

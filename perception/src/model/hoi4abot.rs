@@ -924,7 +924,7 @@ impl Model {
             if sorted {
                 Ok(x.clone())
             } else {
-                Ok(x.index_select(&inverse, 0)?)
+                Ok(x.contiguous()?.index_select(&inverse, 0)?)
             }
         };
 
