@@ -74,7 +74,6 @@ pub struct Progress {
 }
 
 /// A trained model and its loss history.
-#[derive(Debug)]
 pub struct Trained {
     /// The variables.
     pub varmap: VarMap,

@@ -3,7 +3,7 @@
 //! schedule and gradient clipping by global L2 norm.
 
 use candle_core::{D, Tensor, Var};
-use candle_nn::backprop::GradStore;
+use candle_core::backprop::GradStore;
 
 /// ST-Gaze's focal exponent γ.
 pub const FOCAL_GAMMA: f64 = 0.5;
