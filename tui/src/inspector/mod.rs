@@ -125,7 +125,7 @@ pub fn run(mut run_loop: RunLoop, log: &Path) -> Result<(End, RunLoop), Inspecto
         source,
     })?;
     let shared = Arc::new(Mutex::new(Shared::default()));
-    let feed = FeedSink::default();
+    let feed = FeedSink::sampled(state::RECORD_EVERY);
     let feed_handle = feed.feed.clone();
     let (resume_tx, resume_rx) = channel::<Resume>();
     {

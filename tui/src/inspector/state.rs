@@ -4,6 +4,7 @@
 
 use std::collections::{BTreeSet, VecDeque};
 use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
 use bt_engine::event::LogLevel;
 use bt_engine::{Event, EventSink, Speed, Status, TreeSnapshot, Value};
@@ -51,6 +52,10 @@ pub struct Feed {
     pub reload_error: Option<String>,
     /// The latest `robot`, `scene` and `prediction` events.
     pub world: WorldState,
+    /// Events a sampled sink skipped (fast ticking).
+    pub skipped: u64,
+    /// Bumped at every change, so readers copy only when something changed.
+    pub version: u64,
 }
 
 impl Feed {
@@ -66,6 +71,7 @@ impl Feed {
     /// Turns an engine event into a line (status changes, reloads, logs; not blackboard
     /// writes or tick ends, which the snapshot shows).
     pub fn record(&mut self, event: &Event<'_>) {
+        self.version += 1;
         match event {
             Event::Status {
                 tick,
@@ -156,26 +162,83 @@ impl Feed {
 }
 
 /// An [`EventSink`] that fills a shared [`Feed`].
+///
+/// With [`FeedSink::sampled`], a tick's status changes and world events are recorded only
+/// when at least that much wall time passed since the last recorded tick (the first event of a
+/// tick decides): ticking as fast as the CPU allows, the inspector shows a sample and counts
+/// the rest as skipped (DESIGN.md: the inspector may drop events and resync from snapshots —
+/// the tree and blackboard views come from snapshots, so they stay exact). Paced at ×1 every
+/// tick of 20 ms is recorded. `reload` and `log` events are always recorded.
 #[derive(Debug, Clone, Default)]
 pub struct FeedSink {
     /// The feed the inspector reads.
     pub feed: Arc<Mutex<Feed>>,
+    sample: Option<Duration>,
+    tick: Option<u64>,
+    recording: bool,
+    last_recorded: Option<Instant>,
+    skipped: u64,
+}
+
+/// How much wall time [`FeedSink::sampled`] leaves between recorded ticks in the inspector.
+pub const RECORD_EVERY: Duration = Duration::from_millis(5);
+
+/// Whether a tick starting at `now` is recorded, the last recorded one having started at
+/// `last`.
+pub fn should_record(last: Option<Instant>, now: Instant, every: Duration) -> bool {
+    last.is_none_or(|l| now.saturating_duration_since(l) >= every)
+}
+
+impl FeedSink {
+    /// A sink that records every event (tests, replays).
+    pub fn new() -> Self {
+        FeedSink::default()
+    }
+
+    /// A sink that records a tick's status and world events at most once per `every` of wall
+    /// time.
+    pub fn sampled(every: Duration) -> Self {
+        FeedSink {
+            sample: Some(every),
+            ..FeedSink::default()
+        }
+    }
+
+    fn tick_recorded(&mut self, tick: u64) -> bool {
+        let Some(every) = self.sample else {
+            return true;
+        };
+        if self.tick != Some(tick) {
+            self.tick = Some(tick);
+            let now = Instant::now();
+            self.recording = should_record(self.last_recorded, now, every);
+            if self.recording {
+                self.last_recorded = Some(now);
+            }
+        }
+        self.recording
+    }
 }
 
 impl EventSink for FeedSink {
     fn event(&mut self, event: &Event<'_>) {
         let wanted = match event {
-            Event::Status { .. }
-            | Event::Reload { .. }
-            | Event::ReloadNodes { .. }
-            | Event::Log { .. } => true,
-            Event::Custom { kind, .. } => WORLD_KINDS.contains(kind),
+            Event::Reload { .. } | Event::ReloadNodes { .. } | Event::Log { .. } => true,
+            Event::Status { tick, .. } => self.tick_recorded(*tick),
+            Event::Custom { kind, tick, .. } => {
+                WORLD_KINDS.contains(kind) && self.tick_recorded(*tick)
+            }
             _ => false,
         };
         if wanted {
             if let Ok(mut f) = self.feed.lock() {
+                if self.skipped > 0 {
+                    f.skipped += std::mem::take(&mut self.skipped);
+                }
                 f.record(event);
             }
+        } else if matches!(event, Event::Status { .. } | Event::Custom { .. }) {
+            self.skipped += 1;
         }
     }
 }
@@ -270,6 +333,10 @@ pub struct InspectorState {
     pub events: Vec<EventLine>,
     /// Event lines dropped so far.
     pub dropped: u64,
+    /// Events the sampled sink skipped while ticking fast.
+    pub skipped: u64,
+    /// The feed version last copied.
+    pub feed_version: Option<u64>,
     /// The diagnostic of the last rejected reload, until fixed.
     pub reload_error: Option<String>,
     /// The run loop's state.
@@ -310,6 +377,8 @@ impl InspectorState {
             snapshot: None,
             events: Vec::new(),
             dropped: 0,
+            skipped: 0,
+            feed_version: None,
             reload_error: None,
             run: RunView::default(),
             selected: 0,
@@ -343,6 +412,11 @@ impl InspectorState {
 
     /// Copies the feed's lines.
     pub fn set_feed(&mut self, feed: &Feed) {
+        if self.feed_version == Some(feed.version) {
+            return;
+        }
+        self.feed_version = Some(feed.version);
+        self.skipped = feed.skipped;
         self.events = feed.lines.iter().cloned().collect();
         self.dropped = feed.dropped;
         self.reload_error = feed.reload_error.clone();

@@ -236,6 +236,26 @@ fn large_terminal_tiles_every_view_with_the_world() {
 }
 
 #[test]
+fn a_sampled_feed_records_a_tick_when_enough_wall_time_passed() {
+    use super::state::should_record;
+    let t0 = std::time::Instant::now();
+    let every = Duration::from_millis(5);
+    assert!(should_record(None, t0, every));
+    assert!(!should_record(
+        Some(t0),
+        t0 + Duration::from_millis(4),
+        every
+    ));
+    assert!(should_record(
+        Some(t0),
+        t0 + Duration::from_millis(5),
+        every
+    ));
+    // An instant before the last recorded one records nothing (and does not panic).
+    assert!(!should_record(Some(t0 + every), t0, every));
+}
+
+#[test]
 fn a_malformed_world_event_is_reported_not_fatal() {
     use bt_engine::{Event, EventSink};
     let feed = FeedSink::default();

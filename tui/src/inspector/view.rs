@@ -449,10 +449,17 @@ pub fn draw_blackboard(frame: &mut Frame<'_>, area: Rect, state: &InspectorState
 
 /// The events view: the newest lines at the bottom; a rejected reload shows its diagnostic.
 pub fn draw_events(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
-    let title = if state.dropped > 0 {
-        format!(" Events ({} older dropped) ", state.dropped)
-    } else {
+    let mut notes = Vec::new();
+    if state.dropped > 0 {
+        notes.push(format!("{} older dropped", state.dropped));
+    }
+    if state.skipped > 0 {
+        notes.push(format!("{} skipped at speed", state.skipped));
+    }
+    let title = if notes.is_empty() {
         " Events ".to_string()
+    } else {
+        format!(" Events ({}) ", notes.join(", "))
     };
     let block = Block::bordered().title(title);
     let height = area.height.saturating_sub(2) as usize;
