@@ -513,3 +513,31 @@ fn every_key_the_help_names_does_something() {
         "a key was added or removed: update this test"
     );
 }
+
+#[test]
+fn a_reload_names_the_changed_file_and_the_nodes_kept_and_halted() {
+    use bt_engine::{Event, EventSink};
+    let feed = FeedSink::default();
+    let mut sink = feed.clone();
+    sink.event(&Event::Reload {
+        tick: 40,
+        ok: true,
+        file: "trees/inc/grasp.xml",
+        diagnostic: None,
+    });
+    let kept = ["Main/serve".to_string(), "Main/serve/pour".to_string()];
+    let halted = ["Main/serve/wait".to_string()];
+    sink.event(&Event::ReloadNodes {
+        tick: 40,
+        file: "trees/inc/grasp.xml",
+        kept: &kept,
+        halted: &halted,
+    });
+    let mut s = state_after(4);
+    s.set_feed(&feed.feed.lock().unwrap());
+    s.tab = Tab::Events;
+    let text = render(&s, 80, 24);
+    assert!(text.contains("reloaded trees/inc/grasp.xml"), "{text}");
+    assert!(text.contains("kept running: serve, pour"), "{text}");
+    assert!(text.contains("halted: wait"), "{text}");
+}
