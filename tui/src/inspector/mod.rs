@@ -14,6 +14,7 @@ pub mod world;
 
 use std::io::{BufWriter, IsTerminal, Write};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -24,7 +25,7 @@ use bt_engine::{Event, EventSink, Speed, Status, Tree, TreeSnapshot};
 use ratatui::crossterm::event::{self, Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
 
 use crate::run_loop::{Control, End, LoopState, RunLoop};
-use state::{Feed, FeedSink, InspectorState, RunView, Tab};
+use state::{Feed, FeedSink, InspectorState, RunView, Tab, should_record};
 
 /// How often the inspector redraws.
 pub const FRAME: Duration = Duration::from_millis(50);
@@ -125,7 +126,9 @@ pub fn run(mut run_loop: RunLoop, log: &Path) -> Result<(End, RunLoop), Inspecto
         source,
     })?;
     let shared = Arc::new(Mutex::new(Shared::default()));
-    let feed = FeedSink::sampled(state::RECORD_EVERY);
+    // Opened by the tree's thread below: which ticks the feed records.
+    let gate = Arc::new(AtomicBool::new(true));
+    let feed = FeedSink::gated(gate.clone());
     let feed_handle = feed.feed.clone();
     let (resume_tx, resume_rx) = channel::<Resume>();
     {
@@ -155,10 +158,36 @@ pub fn run(mut run_loop: RunLoop, log: &Path) -> Result<(End, RunLoop), Inspecto
         .spawn(move || {
             let mut last = Instant::now() - FRAME;
             let mut last_state: Option<LoopState> = None;
+            // Reading the wall clock after every tick costs as much as a small tree's tick, so
+            // at speed it is read every `stride` ticks, the stride doubling while reads come
+            // less than 1 ms apart and halving when more than 4 ms.
+            let mut stride: u32 = 1;
+            let mut countdown: u32 = 1;
+            let mut last_check = Instant::now();
+            let mut last_record: Option<Instant> = None;
             let end = run_loop.run(&mut |tree: &Tree, ls: LoopState| {
                 let changed = last_state != Some(ls);
-                if changed || last.elapsed() >= FRAME / 2 || ls.paused {
-                    last = Instant::now();
+                countdown = countdown.saturating_sub(1);
+                if !(changed || ls.paused || countdown == 0) {
+                    return;
+                }
+                let now = Instant::now();
+                if countdown == 0 {
+                    let gap = now.saturating_duration_since(last_check);
+                    if gap < Duration::from_millis(1) {
+                        stride = (stride * 2).min(1024);
+                    } else if gap > Duration::from_millis(4) {
+                        stride = (stride / 2).max(1);
+                    }
+                }
+                countdown = stride;
+                last_check = now;
+                if changed || ls.paused || should_record(last_record, now, state::RECORD_EVERY) {
+                    gate.store(true, Ordering::Relaxed);
+                    last_record = Some(now);
+                }
+                if changed || now.saturating_duration_since(last) >= FRAME / 2 || ls.paused {
+                    last = now;
                     last_state = Some(ls);
                     let snap = tree.snapshot();
                     if let Ok(mut s) = publish.lock() {

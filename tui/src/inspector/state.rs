@@ -3,6 +3,7 @@
 //! collapsed nodes, tab, search).
 
 use std::collections::{BTreeSet, VecDeque};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -163,24 +164,24 @@ impl Feed {
 
 /// An [`EventSink`] that fills a shared [`Feed`].
 ///
-/// With [`FeedSink::sampled`], a tick's status changes and world events are recorded only
-/// when at least that much wall time passed since the last recorded tick (the first event of a
-/// tick decides): ticking as fast as the CPU allows, the inspector shows a sample and counts
-/// the rest as skipped (DESIGN.md: the inspector may drop events and resync from snapshots —
-/// the tree and blackboard views come from snapshots, so they stay exact). Paced at ×1 every
-/// tick of 20 ms is recorded. `reload` and `log` events are always recorded.
+/// With [`FeedSink::gated`], a tick's status changes and world events are recorded only when
+/// the gate was opened before the tick began (the first event of a tick closes it again): the
+/// inspector opens it at most every [`RECORD_EVERY`] of wall time, and whenever it pauses or
+/// steps, so ticking as fast as the CPU allows it shows a sample and counts the rest as skipped
+/// (DESIGN.md: the inspector may drop events and resync from snapshots — the tree and
+/// blackboard views come from snapshots, so they stay exact). Paced at ×1, every tick of 20 ms
+/// is recorded. `reload` and `log` events are always recorded.
 #[derive(Debug, Clone, Default)]
 pub struct FeedSink {
     /// The feed the inspector reads.
     pub feed: Arc<Mutex<Feed>>,
-    sample: Option<Duration>,
+    gate: Option<Arc<AtomicBool>>,
     tick: Option<u64>,
     recording: bool,
-    last_recorded: Option<Instant>,
     skipped: u64,
 }
 
-/// How much wall time [`FeedSink::sampled`] leaves between recorded ticks in the inspector.
+/// How much wall time the inspector leaves between recorded ticks.
 pub const RECORD_EVERY: Duration = Duration::from_millis(5);
 
 /// Whether a tick starting at `now` is recorded, the last recorded one having started at
@@ -195,26 +196,22 @@ impl FeedSink {
         FeedSink::default()
     }
 
-    /// A sink that records a tick's status and world events at most once per `every` of wall
-    /// time.
-    pub fn sampled(every: Duration) -> Self {
+    /// A sink that records a tick's status and world events only when `gate` was opened
+    /// (set to `true`) before the tick.
+    pub fn gated(gate: Arc<AtomicBool>) -> Self {
         FeedSink {
-            sample: Some(every),
+            gate: Some(gate),
             ..FeedSink::default()
         }
     }
 
     fn tick_recorded(&mut self, tick: u64) -> bool {
-        let Some(every) = self.sample else {
+        let Some(gate) = &self.gate else {
             return true;
         };
         if self.tick != Some(tick) {
             self.tick = Some(tick);
-            let now = Instant::now();
-            self.recording = should_record(self.last_recorded, now, every);
-            if self.recording {
-                self.last_recorded = Some(now);
-            }
+            self.recording = gate.swap(false, Ordering::Relaxed);
         }
         self.recording
     }

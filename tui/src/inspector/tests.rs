@@ -541,3 +541,51 @@ fn a_reload_names_the_changed_file_and_the_nodes_kept_and_halted() {
     assert!(text.contains("kept running: serve, pour"), "{text}");
     assert!(text.contains("halted: wait"), "{text}");
 }
+
+#[test]
+fn a_gated_feed_records_only_ticks_that_began_with_the_gate_open() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    use bt_engine::{Event, EventSink};
+
+    let gate = Arc::new(AtomicBool::new(false));
+    let feed = FeedSink::gated(gate.clone());
+    let mut sink = feed.clone();
+    let info = bt_engine::NodeInfo {
+        uid: 0,
+        path: "Main/work".to_string(),
+        type_name: "TestAction".to_string(),
+        name: "work".to_string(),
+        parent: None,
+        children: Vec::new(),
+        kind: bt_engine::def::NodeKind::Action,
+        span: bt_engine::Span::default(),
+        def_hash: 0,
+    };
+    let status = |tick: u64| Event::Status {
+        tick,
+        time: Duration::ZERO,
+        node: &info,
+        status: bt_engine::Status::Running,
+        prev: bt_engine::Status::Idle,
+    };
+    sink.event(&status(1)); // closed: skipped
+    gate.store(true, Ordering::Relaxed);
+    sink.event(&status(2)); // opened before tick 2: recorded, and the gate closes
+    sink.event(&status(2)); // the same tick: recorded too
+    assert!(!gate.load(Ordering::Relaxed));
+    sink.event(&status(3)); // closed again: skipped
+    sink.event(&Event::Log {
+        tick: 3,
+        time: Duration::ZERO,
+        level: bt_engine::event::LogLevel::Warn,
+        message: "always recorded",
+        path: None,
+    });
+    let f = feed.feed.lock().unwrap();
+    let ticks: Vec<u64> = f.lines.iter().map(|l| l.tick).collect();
+    assert_eq!(ticks, vec![2, 2, 3]);
+    // Skips are handed over with the next recorded event: ticks 1 and 3.
+    assert_eq!(f.skipped, 2);
+}
