@@ -6,6 +6,11 @@
 //! figure is the cost per simulated second of ticking alone. Same tree, same arguments (pass the
 //! seed there), runs alternated; the median of `--runs` is reported.
 //!
+//! Until the run loop steps the simulated world, measure on trees/demo.xml (`--forever -- --bb
+//! human_present=true`): a tree of microsecond ticks, so the figure is the observation cost per
+//! tick itself; on trees/pour.xml, with 1 kHz physics per simulated second, the same absolute
+//! cost is a far smaller share.
+//!
 //! `--forever` wraps the tree's main tree in `KeepRunningUntilFailure(ForceSuccess(…))` so a
 //! short tree (trees/demo.xml finishes in about thirty ticks) runs for the whole `--seconds`.
 

@@ -215,6 +215,16 @@ impl FeedSink {
         }
         self.recording
     }
+
+    /// World events do not close the gate (the run loop may emit them between ticks): they are
+    /// recorded with their tick's status changes, or while the gate is open.
+    fn world_recorded(&self, tick: u64) -> bool {
+        match &self.gate {
+            None => true,
+            Some(_) if self.tick == Some(tick) && self.recording => true,
+            Some(gate) => gate.load(Ordering::Relaxed),
+        }
+    }
 }
 
 impl EventSink for FeedSink {
@@ -223,7 +233,7 @@ impl EventSink for FeedSink {
             Event::Reload { .. } | Event::ReloadNodes { .. } | Event::Log { .. } => true,
             Event::Status { tick, .. } => self.tick_recorded(*tick),
             Event::Custom { kind, tick, .. } => {
-                WORLD_KINDS.contains(kind) && self.tick_recorded(*tick)
+                WORLD_KINDS.contains(kind) && self.world_recorded(*tick)
             }
             _ => false,
         };

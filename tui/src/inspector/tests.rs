@@ -572,6 +572,18 @@ fn a_gated_feed_records_only_ticks_that_began_with_the_gate_open() {
     };
     sink.event(&status(1)); // closed: skipped
     gate.store(true, Ordering::Relaxed);
+    // A world event between ticks is recorded while the gate is open, and leaves it open.
+    let robot = serde_json::json!({"tcp": [0.4, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0]});
+    let serde_json::Value::Object(robot) = robot else {
+        unreachable!("an object")
+    };
+    sink.event(&Event::Custom {
+        kind: "robot",
+        tick: 1,
+        time: Duration::ZERO,
+        fields: &robot,
+    });
+    assert!(gate.load(Ordering::Relaxed));
     sink.event(&status(2)); // opened before tick 2: recorded, and the gate closes
     sink.event(&status(2)); // the same tick: recorded too
     assert!(!gate.load(Ordering::Relaxed));
@@ -586,6 +598,7 @@ fn a_gated_feed_records_only_ticks_that_began_with_the_gate_open() {
     let f = feed.feed.lock().unwrap();
     let ticks: Vec<u64> = f.lines.iter().map(|l| l.tick).collect();
     assert_eq!(ticks, vec![2, 2, 3]);
+    assert_eq!(f.world.robot.as_ref().map(|r| r.tick), Some(1));
     // Skips are handed over with the next recorded event: ticks 1 and 3.
     assert_eq!(f.skipped, 2);
 }
