@@ -236,6 +236,26 @@ fn large_terminal_tiles_every_view_with_the_world() {
 }
 
 #[test]
+fn a_sampled_feed_records_a_tick_when_enough_wall_time_passed() {
+    use super::state::should_record;
+    let t0 = std::time::Instant::now();
+    let every = Duration::from_millis(5);
+    assert!(should_record(None, t0, every));
+    assert!(!should_record(
+        Some(t0),
+        t0 + Duration::from_millis(4),
+        every
+    ));
+    assert!(should_record(
+        Some(t0),
+        t0 + Duration::from_millis(5),
+        every
+    ));
+    // An instant before the last recorded one records nothing (and does not panic).
+    assert!(!should_record(Some(t0 + every), t0, every));
+}
+
+#[test]
 fn a_malformed_world_event_is_reported_not_fatal() {
     use bt_engine::{Event, EventSink};
     let feed = FeedSink::default();
@@ -492,4 +512,93 @@ fn every_key_the_help_names_does_something() {
         14,
         "a key was added or removed: update this test"
     );
+}
+
+#[test]
+fn a_reload_names_the_changed_file_and_the_nodes_kept_and_halted() {
+    use bt_engine::{Event, EventSink};
+    let feed = FeedSink::default();
+    let mut sink = feed.clone();
+    sink.event(&Event::Reload {
+        tick: 40,
+        ok: true,
+        file: "trees/inc/grasp.xml",
+        diagnostic: None,
+    });
+    let kept = ["Main/serve".to_string(), "Main/serve/pour".to_string()];
+    let halted = ["Main/serve/wait".to_string()];
+    sink.event(&Event::ReloadNodes {
+        tick: 40,
+        file: "trees/inc/grasp.xml",
+        kept: &kept,
+        halted: &halted,
+    });
+    let mut s = state_after(4);
+    s.set_feed(&feed.feed.lock().unwrap());
+    s.tab = Tab::Events;
+    let text = render(&s, 80, 24);
+    assert!(text.contains("reloaded trees/inc/grasp.xml"), "{text}");
+    assert!(text.contains("kept running: serve, pour"), "{text}");
+    assert!(text.contains("halted: wait"), "{text}");
+}
+
+#[test]
+fn a_gated_feed_records_only_ticks_that_began_with_the_gate_open() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    use bt_engine::{Event, EventSink};
+
+    let gate = Arc::new(AtomicBool::new(false));
+    let feed = FeedSink::gated(gate.clone());
+    let mut sink = feed.clone();
+    let info = bt_engine::NodeInfo {
+        uid: 0,
+        path: "Main/work".to_string(),
+        type_name: "TestAction".to_string(),
+        name: "work".to_string(),
+        parent: None,
+        children: Vec::new(),
+        kind: bt_engine::def::NodeKind::Action,
+        span: bt_engine::Span::default(),
+        def_hash: 0,
+    };
+    let status = |tick: u64| Event::Status {
+        tick,
+        time: Duration::ZERO,
+        node: &info,
+        status: bt_engine::Status::Running,
+        prev: bt_engine::Status::Idle,
+    };
+    sink.event(&status(1)); // closed: skipped
+    gate.store(true, Ordering::Relaxed);
+    // A world event between ticks is recorded while the gate is open, and leaves it open.
+    let robot = serde_json::json!({"tcp": [0.4, 0.0, 0.3, 1.0, 0.0, 0.0, 0.0]});
+    let serde_json::Value::Object(robot) = robot else {
+        unreachable!("an object")
+    };
+    sink.event(&Event::Custom {
+        kind: "robot",
+        tick: 1,
+        time: Duration::ZERO,
+        fields: &robot,
+    });
+    assert!(gate.load(Ordering::Relaxed));
+    sink.event(&status(2)); // opened before tick 2: recorded, and the gate closes
+    sink.event(&status(2)); // the same tick: recorded too
+    assert!(!gate.load(Ordering::Relaxed));
+    sink.event(&status(3)); // closed again: skipped
+    sink.event(&Event::Log {
+        tick: 3,
+        time: Duration::ZERO,
+        level: bt_engine::event::LogLevel::Warn,
+        message: "always recorded",
+        path: None,
+    });
+    let f = feed.feed.lock().unwrap();
+    let ticks: Vec<u64> = f.lines.iter().map(|l| l.tick).collect();
+    assert_eq!(ticks, vec![2, 2, 3]);
+    assert_eq!(f.world.robot.as_ref().map(|r| r.tick), Some(1));
+    // Skips are handed over with the next recorded event: ticks 1 and 3.
+    assert_eq!(f.skipped, 2);
 }
