@@ -4,9 +4,21 @@
 //! - `next_to`: the horizontal distance between the human's torso axis and the object's axis is
 //!   at most [`NEXT_TO_DISTANCE`] (0.6 m: standing at the table in front of it);
 //! - `hold`: the object is attached to the human's hand (from the scripted `grab` until
-//!   `release`).
+//!   `release`);
+//! - `carry`: `hold` while the human walks (a `walk_to`/`approach` step is running);
+//! - `towards` / `away`: the human walks (as above) and the object lies within
+//!   [`MOTION_CONE_RAD`] (45°) of the walking direction (`towards`) or of its opposite (`away`),
+//!   farther than [`NEXT_TO_DISTANCE`] (once next to it, walking on is not "towards" it);
+//! - `watch`: the object is within [`WATCH_DISTANCE`] (3 m) and within [`WATCH_CONE_RAD`] (30°)
+//!   of the human's heading (people face where they walk and what they reach for);
+//! - `in_front_of` / `behind`: as seen from the robot's base (where its camera is), the human's
+//!   torso axis is within [`OCCLUSION_LATERAL`] (0.35 m) of the line from the base to the object,
+//!   and nearer to the base than the object by at least [`DEPTH_MARGIN`] (0.1 m)
+//!   (`in_front_of`) or farther by at least that much (`behind`).
 //!
-//! Other VidHOI predicates (`look_at`, `in_front_of`, …) are not produced yet.
+//! VidHOI's other spatial predicates never hold for a human subject and an object on the
+//! table in this world (`above`, `beneath`, `inside`: nobody stands on, under or in a table
+//! object), and its action predicates other than `hold`, `carry` and `watch` are not produced.
 
 use nalgebra::{Isometry3, Vector2, Vector3};
 use serde::Serialize;
@@ -17,6 +29,16 @@ use crate::world::{SimWorld, human_track_id};
 
 /// Largest torso–object horizontal distance for `next_to` (m).
 pub const NEXT_TO_DISTANCE: f64 = 0.6;
+/// Half-angle of the cone around the walking direction for `towards` / `away` (rad).
+pub const MOTION_CONE_RAD: f64 = std::f64::consts::FRAC_PI_4;
+/// Largest torso–object horizontal distance for `watch` (m).
+pub const WATCH_DISTANCE: f64 = 3.0;
+/// Half-angle of the cone around the heading for `watch` (rad).
+pub const WATCH_CONE_RAD: f64 = std::f64::consts::PI / 6.0;
+/// Largest distance of the torso axis from the base–object line for `in_front_of` / `behind` (m).
+pub const OCCLUSION_LATERAL: f64 = 0.35;
+/// Smallest depth difference (along the base–object line) for `in_front_of` / `behind` (m).
+pub const DEPTH_MARGIN: f64 = 0.1;
 
 /// One ground-truth interaction.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
@@ -72,15 +94,66 @@ pub fn labels_of(humans: &[Human], objects: &[ForecastObject]) -> Vec<HoiLabel> 
                 object_class: class_of(&object.name).to_owned(),
                 interaction: interaction.to_owned(),
             };
+            let object_xy = Vector2::new(c.x, c.y);
+            let walking = matches!(
+                human.action(),
+                Some(HumanAction::WalkTo { .. } | HumanAction::Approach { .. })
+            );
+            let held = human.held.is_some_and(|(held, _)| held == i);
+            let heading = Vector2::new(human.heading.cos(), human.heading.sin());
+            let bearing = angle_between(&heading, &(object_xy - human.position));
             if distance <= NEXT_TO_DISTANCE {
                 out.push(label("next_to"));
             }
-            if human.held.is_some_and(|(held, _)| held == i) {
+            if held {
                 out.push(label("hold"));
+                if walking {
+                    out.push(label("carry"));
+                }
+            }
+            if walking && !held && distance > NEXT_TO_DISTANCE {
+                if bearing <= MOTION_CONE_RAD {
+                    out.push(label("towards"));
+                } else if bearing >= std::f64::consts::PI - MOTION_CONE_RAD {
+                    out.push(label("away"));
+                }
+            }
+            if !held && distance <= WATCH_DISTANCE && bearing <= WATCH_CONE_RAD {
+                out.push(label("watch"));
+            }
+            if let Some(depth) = depth_from_base(&human.position, &object_xy) {
+                if depth <= -DEPTH_MARGIN {
+                    out.push(label("in_front_of"));
+                } else if depth >= DEPTH_MARGIN {
+                    out.push(label("behind"));
+                }
             }
         }
     }
     out
+}
+
+/// The angle between two horizontal directions (rad, 0..π); π when one of them is zero.
+fn angle_between(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
+    let n = a.norm() * b.norm();
+    if n < 1e-12 {
+        return std::f64::consts::PI;
+    }
+    (a.dot(b) / n).clamp(-1.0, 1.0).acos()
+}
+
+/// How much farther from the robot's base (the origin) the human stands than the object, along
+/// the base–object line (m), when the human is within [`OCCLUSION_LATERAL`] of that line;
+/// `None` when the human is off the line of sight.
+fn depth_from_base(human: &Vector2<f64>, object: &Vector2<f64>) -> Option<f64> {
+    let d = object.norm();
+    if d < 1e-9 {
+        return None;
+    }
+    let axis = object / d;
+    let along = human.dot(&axis);
+    let lateral = (human - axis * along).norm();
+    (along > 0.0 && lateral <= OCCLUSION_LATERAL).then_some(along - d)
 }
 
 /// An object as the forecast moves it: its name, pose and radius.
@@ -243,6 +316,75 @@ mod tests {
     use super::*;
     use crate::scenario::Scenario;
     use crate::world::SimConfig;
+
+    fn cup_at(x: f64, y: f64) -> ForecastObject {
+        ForecastObject {
+            name: "cup#1".to_owned(),
+            pose: Isometry3::translation(x, y, 0.25),
+            radius: 0.04,
+            particles: 0,
+        }
+    }
+
+    fn predicates(human: &Human, object: &ForecastObject) -> Vec<String> {
+        labels_of(std::slice::from_ref(human), std::slice::from_ref(object))
+            .into_iter()
+            .map(|l| l.interaction)
+            .collect()
+    }
+
+    #[test]
+    fn spatial_predicates_follow_their_rules() {
+        let cup = cup_at(0.6, 0.0);
+        let walk = |x: f64, y: f64| HumanAction::WalkTo { x, y, speed: 0.5 };
+        // Walking straight at the cup from 3 m: towards it, watching it, behind it (from the base).
+        let h = Human::new(
+            1,
+            Vector2::new(3.6, 0.0),
+            std::f64::consts::PI,
+            vec![walk(1.1, 0.0)],
+        );
+        assert_eq!(predicates(&h, &cup), ["towards", "watch", "behind"]);
+        // Walking away from it: away, and no longer watching.
+        let h = Human::new(1, Vector2::new(1.6, 0.0), 0.0, vec![walk(3.6, 0.0)]);
+        assert_eq!(predicates(&h, &cup), ["away", "behind"]);
+        // Standing at the table facing the cup: next_to, watch, behind; not towards (not walking).
+        let h = Human::new(1, Vector2::new(1.1, 0.0), std::f64::consts::PI, vec![]);
+        assert_eq!(predicates(&h, &cup), ["next_to", "watch", "behind"]);
+        // Between the robot and the cup: in front of it; off the line of sight: neither.
+        let h = Human::new(1, Vector2::new(0.3, 0.05), 0.0, vec![]);
+        assert_eq!(predicates(&h, &cup), ["next_to", "watch", "in_front_of"]);
+        let h = Human::new(
+            1,
+            Vector2::new(1.6, 1.5),
+            std::f64::consts::FRAC_PI_2,
+            vec![],
+        );
+        assert!(predicates(&h, &cup).is_empty());
+        // Walking past, the cup abeam: neither towards nor away.
+        let h = Human::new(1, Vector2::new(0.6, 1.5), 0.0, vec![walk(3.0, 1.5)]);
+        assert!(predicates(&h, &cup).is_empty());
+    }
+
+    #[test]
+    fn a_carried_cup_is_held_and_carried_not_approached() {
+        let cup = cup_at(1.3, 0.0);
+        let mut h = Human::new(
+            1,
+            Vector2::new(1.1, 0.0),
+            0.0,
+            vec![HumanAction::WalkTo {
+                x: 3.6,
+                y: 0.0,
+                speed: 0.5,
+            }],
+        );
+        h.held = Some((0, Isometry3::identity()));
+        assert_eq!(
+            predicates(&h, &cup),
+            ["next_to", "hold", "carry", "in_front_of"]
+        );
+    }
 
     /// The forecast made at 4 s of approach-grab says what the world's labels are 1, 3 and
     /// 5 s later (the arm idles, so the humans' scripts alone decide).

@@ -29,7 +29,7 @@ use crate::human::{
     Activity, ActivityInterval, ActivityLog, GRAB_REACH, HAND_RADIUS, Human, HumanAction,
     TORSO_HEIGHT, TORSO_RADIUS,
 };
-use crate::labels::{HoiLabel, NEXT_TO_DISTANCE, PoseFeatures};
+use crate::labels::{ForecastObject, HoiLabel, PoseFeatures, labels_of};
 use crate::liquid::{Liquid, LiquidSpec, insert_particles, particle_positions, settled_layout};
 use crate::objects::{
     CylinderSpec, ObjectMotion, SimObject, body_pose, insert_cylinder, insert_table,
@@ -654,29 +654,21 @@ impl SimWorld {
 
     /// Ground-truth HOI labels now, for every human–object pair (see [`crate::labels`]).
     pub fn labels(&self) -> Vec<HoiLabel> {
-        let mut out = Vec::new();
-        for human in &self.humans {
-            for (i, object) in self.objects.iter().enumerate() {
-                let Some(pose) = body_pose(&self.physics, object.body) else {
-                    continue;
-                };
-                let c = pose.translation.vector;
-                let distance = (nalgebra::Vector2::new(c.x, c.y) - human.position).norm();
-                let label = |interaction: &str| HoiLabel {
-                    human: human_track_id(human.id),
-                    object: i as u32 + 1,
-                    object_class: class_of(&object.name).to_owned(),
-                    interaction: interaction.to_owned(),
-                };
-                if distance <= NEXT_TO_DISTANCE {
-                    out.push(label("next_to"));
-                }
-                if human.held.is_some_and(|(held, _)| held == i) {
-                    out.push(label("hold"));
-                }
-            }
-        }
-        out
+        // Bodies are never removed from the world, so every object has a pose and its index
+        // (the track id minus one) is kept.
+        let objects: Vec<ForecastObject> = self
+            .objects
+            .iter()
+            .filter_map(|object| {
+                Some(ForecastObject {
+                    name: object.name.clone(),
+                    pose: body_pose(&self.physics, object.body)?,
+                    radius: object.spec.radius,
+                    particles: 0,
+                })
+            })
+            .collect();
+        labels_of(&self.humans, &objects)
     }
 
     fn grasp_point(&self, index: usize, human: &Human) -> Option<Vector3<f64>> {

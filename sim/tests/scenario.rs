@@ -148,7 +148,11 @@ fn two_humans_each_take_their_own_cup_at_their_scripted_times() {
 fn a_passer_by_is_never_next_to_the_cup_and_a_leaver_holds_nothing() {
     let (_, mut pass) = world("pass-by", 3);
     let seen = onsets(&mut pass, 12.0);
-    assert!(seen.is_empty(), "{seen:?}");
+    // Walking past, they may watch the cup or walk towards it for a while; never next to it.
+    assert!(
+        seen.iter().all(|(_, _, i, _)| i != "next_to" && i != "hold"),
+        "{seen:?}"
+    );
     let (scenario, mut leave) = world("approach-then-leave", 3);
     let (next_to, _) = expected_onsets(&scenario, &leave, 0, 1);
     let seen = onsets(&mut leave, 20.0);
@@ -156,7 +160,14 @@ fn a_passer_by_is_never_next_to_the_cup_and_a_leaver_holds_nothing() {
     assert!((n - next_to).abs() <= 0.1 && n >= 8.0);
     assert!(seen.iter().all(|(_, _, i, _)| i != "hold"));
     // Walked off again: no longer next to the cup at the end.
-    assert!(leave.labels().is_empty());
+    assert!(
+        leave
+            .labels()
+            .iter()
+            .all(|l| !matches!(l.interaction.as_str(), "next_to" | "hold" | "towards")),
+        "{:?}",
+        leave.labels()
+    );
 }
 
 #[test]
