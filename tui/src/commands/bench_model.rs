@@ -1,10 +1,11 @@
 //! `hoi-bt bench model`: speed of one HOI4ABOT forward pass (candle, CPU), one JSON line
-//! `{"config","variant","frames","humans","threads","reps","results":[{"pairs","median_ms","min_ms","max_ms"},…]}`.
+//! `{"config","variant","frames","humans","threads","reps","results":[{"pairs","median_ms","min_ms","max_ms","cpu_ms_per_call"},…]}`
+//! (`cpu_ms_per_call`: the process's CPU time over the timed calls / calls, `null` off Linux).
 //!
 //! Each call scores `pairs` human–object pairs (`humans` humans, the objects spread over them)
 //! over `frames` frames of random frame-encoder features, from patch tokens and boxes to the
-//! Hydra logits (the frame encoder itself is not timed). The weights are random: speed does
-//! not depend on them. `--threads N` reruns the command with `RAYON_NUM_THREADS=N`, which
+//! Hydra logits (the frame encoder itself is not timed). The weights are random (candle's CPU
+//! generator cannot be seeded): speed does not depend on them. `--threads N` reruns the command with `RAYON_NUM_THREADS=N`, which
 //! candle's matmul (gemm) and its other parallel kernels read. Progress goes to stderr.
 
 use std::process::ExitCode;
@@ -42,9 +43,6 @@ pub struct ModelArgs {
     /// Timed calls per pair count (after 2 warm-up calls); the median is reported.
     #[arg(long, default_value_t = 11)]
     pub reps: usize,
-    /// Seed of the random weights and inputs.
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
 }
 
 const THREADS_ENV: &str = "RAYON_NUM_THREADS";
@@ -96,7 +94,6 @@ pub fn run(args: ModelArgs) -> miette::Result<ExitCode> {
     let threads = candle_core::utils::get_num_threads();
     let device = Device::Cpu;
     let varmap = VarMap::new();
-    device.set_seed(args.seed).into_diagnostic()?;
     let model = Model::new(&cfg, VarBuilder::from_varmap(&varmap, DType::F32, &device))
         .into_diagnostic()?;
     let mut results = Vec::new();
@@ -107,6 +104,7 @@ pub fn run(args: ModelArgs) -> miette::Result<ExitCode> {
             model.forward(&batch).into_diagnostic()?;
         }
         let mut ms = Vec::with_capacity(args.reps);
+        let cpu_before = process_cpu_seconds();
         for _ in 0..args.reps {
             let start = Instant::now();
             let out = model.forward(&batch).into_diagnostic()?;
@@ -118,6 +116,10 @@ pub fn run(args: ModelArgs) -> miette::Result<ExitCode> {
                 .into_diagnostic()?;
             ms.push(start.elapsed().as_secs_f64() * 1e3);
         }
+        let cpu_ms = match (cpu_before, process_cpu_seconds()) {
+            (Some(a), Some(b)) => Some((b - a) * 1e3 / args.reps as f64),
+            _ => None,
+        };
         ms.sort_by(f64::total_cmp);
         let median = ms[ms.len() / 2];
         eprintln!("bench model: {} pairs: median {median:.2} ms", pairs);
@@ -126,6 +128,7 @@ pub fn run(args: ModelArgs) -> miette::Result<ExitCode> {
             "median_ms": median,
             "min_ms": ms[0],
             "max_ms": ms[ms.len() - 1],
+            "cpu_ms_per_call": cpu_ms,
         }));
     }
     let line = json!({
@@ -140,6 +143,20 @@ pub fn run(args: ModelArgs) -> miette::Result<ExitCode> {
     });
     println!("{line}");
     Ok(ExitCode::SUCCESS)
+}
+
+/// CPU time (user + system, all threads) of this process so far, from `/proc/self/stat`
+/// (Linux; 10 ms resolution, so only meaningful summed over many calls). On a loaded machine
+/// it tells how much of a call's wall time was the call's own work.
+fn process_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+    let rest = stat.rsplit_once(')')?.1;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let utime: f64 = fields.get(11)?.parse().ok()?;
+    let stime: f64 = fields.get(12)?.parse().ok()?;
+    // USER_HZ is 100 on Linux.
+    Some((utime + stime) / 100.0)
 }
 
 /// `pairs` pairs: objects spread round-robin over `humans` humans, one clip, random features.
