@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Speed of the PyTorch HOI4ABOT reference (scripts/hoi4abot_reference.py) on CPU, the same
 shapes as `hoi-bt bench model`: one clip, `--humans` humans, P objects and P pairs, T frames,
-random features; median ms per call over `--reps` timed calls after 2 warm-ups, no autograd.
+random features; median ms per call over `--reps` timed calls after 2 warm-ups, no autograd,
+and the process's CPU time per call (all threads).
 
     python scripts/bench_hoi4abot_torch.py --config paper --pairs 1,8,32,128 --frames 6 --threads 2
 
@@ -71,12 +72,15 @@ def main():
             for _ in range(2):
                 model(inp, last_token_only=args.last_token_only)
             ms = []
+            cpu_before = time.process_time()
             for _ in range(args.reps):
                 start = time.perf_counter()
                 model(inp, last_token_only=args.last_token_only).sum().item()
                 ms.append((time.perf_counter() - start) * 1e3)
+            cpu_ms = (time.process_time() - cpu_before) * 1e3 / args.reps
             print(f"bench torch: {pairs} pairs: median {statistics.median(ms):.2f} ms", file=sys.stderr)
-            results.append({"pairs": pairs, "median_ms": statistics.median(ms), "min_ms": min(ms), "max_ms": max(ms)})
+            results.append({"pairs": pairs, "median_ms": statistics.median(ms), "min_ms": min(ms), "max_ms": max(ms),
+                            "cpu_ms_per_call": cpu_ms})
     print(json.dumps({
         "impl": "pytorch " + torch.__version__,
         "config": args.config,
