@@ -7,10 +7,51 @@ use hoi_perception::model::{
     Config, Model, ModelError, PairBatch, TrainStage, VarRole, Variant, trainable_vars, var_role,
 };
 
+/// A seeded uniform generator (candle's CPU generator cannot be seeded).
+struct Lcg(u64);
+
+impl Lcg {
+    fn next(&mut self) -> f32 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        ((self.0 >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
+    }
+
+    /// Uniform in [lo, hi), shape `dims`.
+    fn tensor(&mut self, dims: &[usize], lo: f32, hi: f32) -> Tensor {
+        let n = dims.iter().product();
+        let v: Vec<f32> = (0..n)
+            .map(|_| lo + (self.next() + 1.0) * 0.5 * (hi - lo))
+            .collect();
+        Tensor::from_vec(v, dims, &Device::Cpu).expect("tensor")
+    }
+}
+
+/// A model whose variables are overwritten with seeded values (tests stay deterministic).
 fn build(cfg: &Config) -> (VarMap, Model) {
     let varmap = VarMap::new();
     let vb = VarBuilder::from_varmap(&varmap, DType::F32, &Device::Cpu);
     let model = Model::new(cfg, vb).expect("model builds");
+    let mut rng = Lcg(9);
+    {
+        let data = varmap.data().lock().expect("lock");
+        let mut names: Vec<&String> = data.keys().collect();
+        names.sort();
+        for name in names {
+            let var = &data[name];
+            let dims = var.dims().to_vec();
+            let value = if name.contains("norm") && name.ends_with("weight") {
+                rng.tensor(&dims, 0.9, 1.1)
+            } else {
+                let fan_in = if dims.len() == 2 { dims[1] } else { 4 };
+                let bound = 1.0 / (fan_in as f32).sqrt();
+                rng.tensor(&dims, -bound, bound)
+            };
+            var.set(&value).expect("set");
+        }
+    }
     (varmap, model)
 }
 
@@ -49,19 +90,21 @@ fn counted_parameters_match_the_built_variables_for_every_preset_and_variant() {
 }
 
 fn random_batch(cfg: &Config, humans: usize, objects: usize, frames: usize) -> PairBatch {
-    let dev = Device::Cpu;
+    let mut rng = Lcg(7 + humans as u64 * 31 + objects as u64);
     let d = cfg.feature_dim;
-    let boxes = |n: usize| {
-        let corner = Tensor::rand(0f32, 0.5, (n, frames, 2), &dev).expect("rand");
-        let size = Tensor::rand(0.1f32, 0.5, (n, frames, 2), &dev).expect("rand");
+    let mut boxes = |n: usize| {
+        let corner = rng.tensor(&[n, frames, 2], 0.0, 0.5);
+        let size = rng.tensor(&[n, frames, 2], 0.1, 0.5);
         Tensor::cat(&[&corner, &(&corner + &size).expect("add")], 2).expect("cat")
     };
+    let human_boxes = boxes(humans);
+    let object_boxes = boxes(objects);
     PairBatch::single_clip(
-        Tensor::randn(0f32, 1.0, (frames, cfg.patches(), d), &dev).expect("randn"),
-        Tensor::randn(0f32, 1.0, (frames, d), &dev).expect("randn"),
-        boxes(humans),
-        boxes(objects),
-        Tensor::randn(0f32, 1.0, (objects, cfg.semantic_dim), &dev).expect("randn"),
+        rng.tensor(&[frames, cfg.patches(), d], -1.5, 1.5),
+        rng.tensor(&[frames, d], -1.5, 1.5),
+        human_boxes,
+        object_boxes,
+        rng.tensor(&[objects, cfg.semantic_dim], -1.5, 1.5),
     )
     .expect("batch")
 }
