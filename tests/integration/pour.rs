@@ -3,6 +3,7 @@
 //! exit status). The liquid is cut to 30 balls (`--particles`) for CI time; whether the pour
 //! itself lands in the cup is the skills' concern — here the behaviour is checked and the pour
 //! result only reported.
+#![allow(clippy::unwrap_used)] // test helpers, outside `#[test]` functions
 
 use std::io::Write;
 use std::net::TcpListener;
@@ -134,8 +135,8 @@ impl Episode {
     fn latest_prediction_before(&self, t: f64, interaction: &str, horizon: f64) -> f64 {
         self.events
             .iter()
-            .filter(|e| e["event"] == "prediction" && Self::time(e) <= t + 1e-9)
-            .last()
+            .rev()
+            .find(|e| e["event"] == "prediction" && Self::time(e) <= t + 1e-9)
             .map(|e| {
                 e["predictions"]
                     .as_array()
