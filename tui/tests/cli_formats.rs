@@ -120,7 +120,9 @@ fn json_schema_accepts_every_yaml_tree_and_rejects_unknown_nodes() {
     let mut checked = 0;
     for e in std::fs::read_dir(root().join("trees")).unwrap() {
         let p = e.unwrap().path();
-        if Format::from_path(&p) == Some(Format::Yaml) {
+        // Tree-test files (`*.test.yaml`, e.g. trees/pour.test.yaml) are not trees.
+        let tree_test = p.to_str().is_some_and(|s| s.ends_with(".test.yaml"));
+        if Format::from_path(&p) == Some(Format::Yaml) && !tree_test {
             let doc = yaml_json(&std::fs::read_to_string(&p).unwrap());
             let errors: Vec<String> = v.iter_errors(&doc).map(|e| e.to_string()).collect();
             assert!(errors.is_empty(), "{}: {errors:?}", p.display());
