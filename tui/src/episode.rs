@@ -858,6 +858,10 @@ impl WorldStepper for Episode {
             }
             return Gate::Skip;
         }
+        if self.hold.is_some() && !self.perception_lost {
+            // The tree runs again after a finished run (the inspector): it commands the robot.
+            self.hold = None;
+        }
         if self.perception_lost {
             self.perception_lost = false;
             self.hold = None;

@@ -100,7 +100,9 @@ pub trait WorldStepper: Send {
     fn before_tick(&mut self, tree: &mut Tree) -> Gate;
     /// After each tick (or skipped tick): step the world by `dt`, advancing `clock` with it.
     fn advance(&mut self, tree: &mut Tree, clock: &SimClock, dt: Duration);
-    /// Once the run ended (the tree already halted): bring the robot to a safe hold.
+    /// Once the run ended (the tree already halted), or the root completed while the
+    /// inspector waits: bring the robot to a safe hold. A later tick (the inspector runs the
+    /// tree again) lets the tree command the robot again.
     fn on_end(&mut self, tree: &mut Tree, clock: &SimClock, end: &End);
     /// The stepper as `Any`, to read its concrete state after the run.
     fn into_any(self: Box<Self>) -> Box<dyn std::any::Any>;
@@ -321,6 +323,10 @@ impl RunLoop {
                     Ok(s) if s.is_completed() => {
                         if self.config.stay_after_finish {
                             finished = Some(s);
+                            // The inspector waits; the robot is held meanwhile.
+                            if let Some(w) = &mut self.world {
+                                w.on_end(&mut self.tree, &self.clock, &End::Finished(s));
+                            }
                         } else {
                             observe(&self.tree, self.state(paused, &pacer, finished));
                             break End::Finished(s);
