@@ -1,5 +1,5 @@
 # The default scenario: a human walks to the island, takes hold of the cup, waits until the robot
-# has poured, brings the cup to their chest and leaves with it.
+# has poured and withdrawn the bottle, brings the cup to their chest and leaves with it.
 name: approach-grab
 duration_s: 45
 objects:
@@ -13,5 +13,6 @@ humans:
       - reach: { object: "cup#1" }
       - grab: { object: "cup#1" }
       - wait_until_filled: { object: "cup#1", particles: 40, timeout_s: 25.0 }
+      - wait: { seconds: 6.0 }   # until the robot has tilted the bottle back
       - retract
       - walk_to: { x: 3.6, y: 1.5, speed: 0.5 }

@@ -14,5 +14,6 @@ humans:
       - reach: { object: "cup#2" }
       - grab: { object: "cup#2" }
       - wait_until_filled: { object: "cup#2", particles: 40, timeout_s: 25.0 }
+      - wait: { seconds: 6.0 }   # until the robot has tilted the bottle back
       - retract
       - walk_to: { x: 3.6, y: 1.5, speed: 0.5 }

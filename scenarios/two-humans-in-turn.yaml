@@ -13,7 +13,8 @@ humans:
       - approach: { object: "cup#1", distance: 0.5, speed: 0.3 }
       - reach: { object: "cup#1" }
       - grab: { object: "cup#1" }
-      - wait_until_filled: { object: "cup#1", particles: 40, timeout_s: 10.0 }
+      - wait_until_filled: { object: "cup#1", particles: 40, timeout_s: 8.0 }
+      - wait: { seconds: 6.0 }   # until the robot has tilted the bottle back
       - retract
       - walk_to: { x: 3.6, y: -3.0, speed: 0.6 }
   - id: 2
@@ -24,5 +25,6 @@ humans:
       - reach: { object: "cup#2" }
       - grab: { object: "cup#2" }
       - wait_until_filled: { object: "cup#2", particles: 40, timeout_s: 10.0 }
+      - wait: { seconds: 6.0 }   # until the robot has tilted the bottle back
       - retract
       - walk_to: { x: 3.8, y: -3.2, speed: 0.6 }
