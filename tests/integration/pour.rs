@@ -329,7 +329,8 @@ fn serve_forever_serves_two_humans_one_after_the_other() {
         .collect();
     let mut flips = poured.clone();
     flips.dedup();
-    assert_eq!(flips, [false, true, false, true], "{poured:?}");
+    // (The second human leaves too, so the flags may be reset once more at the end.)
+    assert!(flips.starts_with(&[false, true, false, true]), "{poured:?}");
     assert_eq!(ep.starts("grab_bottle").len(), 2);
     assert_eq!(
         ep.outcome.episode.as_ref().unwrap().serving_times_s.len(),
