@@ -74,7 +74,6 @@ pub struct Progress {
 }
 
 /// A trained model and its loss history.
-#[derive(Debug)]
 pub struct Trained {
     /// The variables.
     pub varmap: VarMap,
@@ -95,10 +94,10 @@ pub fn train(
 ) -> Result<Trained, WeightsError> {
     let device = Device::Cpu;
     let varmap = VarMap::new();
-    // The model stacks its heads' weights into one tensor when it is built, so it is rebuilt
-    // from the variables after every optimiser step (cheap: the variables are shared).
-    let build = || Model::new(&setup.config, VarBuilder::from_varmap(&varmap, DType::F32, &device));
-    build()?;
+    let model = Model::new(
+        &setup.config,
+        VarBuilder::from_varmap(&varmap, DType::F32, &device),
+    )?;
     reseed(&varmap, options.seed, setup.config.fourier_scale)?;
     let encoder = setup.frame_encoder();
     let columns = Tensor::new(predicate_columns(setup.config.classes).as_slice(), &device)?;
@@ -129,19 +128,22 @@ pub fn train(
         for epoch in 0..epochs {
             let lr = learning_rate(epoch, options.peak_learning_rate);
             optimizer.set_learning_rate(lr);
-            let order = sampler.epoch(
-                (u64::from(stage) << 32) | epoch as u64,
-                options.epoch_size,
-            );
+            let order = sampler.epoch((u64::from(stage) << 32) | epoch as u64, options.epoch_size);
             let mut total = 0f32;
             for (batch, chunk) in order.chunks(options.batch_size.max(1)).enumerate() {
                 let chosen: Vec<&WindowSample> = chunk.iter().map(|&i| &windows[i]).collect();
                 let tb = training_batch(episodes, &chosen, &encoder, &setup.classes, &device)?;
-                let out = build()?.forward_t(&tb.input, true)?;
+                let out = model.forward_t(&tb.input, true)?;
                 let mut loss = Tensor::zeros((), DType::F32, &device)?;
                 for h in horizon_range.clone() {
                     let logits = out.logits.get(h)?.index_select(&columns, 1)?;
-                    let l = focal_bce(&logits, &tb.targets[h], &tb.masks[h], &weights[h], FOCAL_GAMMA)?;
+                    let l = focal_bce(
+                        &logits,
+                        &tb.targets[h],
+                        &tb.masks[h],
+                        &weights[h],
+                        FOCAL_GAMMA,
+                    )?;
                     loss = (loss + l)?;
                 }
                 let loss = (loss / horizon_range.len() as f64)?;
@@ -163,7 +165,6 @@ pub fn train(
             epoch_losses.push((stage, total / batches as f32));
         }
     }
-    let model = build()?;
     Ok(Trained {
         varmap,
         model,
