@@ -13,6 +13,9 @@ use crate::model::hoi4abot::{Pair, PairBatch};
 use crate::model::record::Observation;
 use crate::model::synthetic_encoder::{FrameEncoder, SyntheticEncoder, normalised_box};
 
+/// One clip to score: its key frames (oldest first) and its (person, object) track pairs.
+pub type Clip<'a> = (Vec<&'a Observation>, Vec<(u32, u32)>);
+
 /// A batch with its targets.
 #[derive(Debug, Clone)]
 pub struct TrainingBatch {
@@ -44,7 +47,7 @@ pub fn predicate_columns(classes: usize) -> Vec<u32> {
 /// (person, object) track pairs to score; persons and objects are taken from the pairs, their
 /// boxes from every frame.
 pub fn clips_to_batch(
-    clips: &[(Vec<&Observation>, Vec<(u32, u32)>)],
+    clips: &[Clip<'_>],
     encoder: &SyntheticEncoder,
     table: &ClassTable,
     device: &Device,
@@ -125,7 +128,7 @@ pub fn training_batch(
     table: &ClassTable,
     device: &Device,
 ) -> Result<TrainingBatch, ClassTableError> {
-    let clips: Vec<(Vec<&Observation>, Vec<(u32, u32)>)> = windows
+    let clips: Vec<Clip<'_>> = windows
         .iter()
         .map(|w| {
             let e = &episodes[w.episode];

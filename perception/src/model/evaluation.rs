@@ -116,7 +116,9 @@ pub struct ConstantPrior {
 impl ConstantPrior {
     /// The rates of `windows`.
     pub fn fit(windows: &[WindowSample]) -> Self {
-        let mut counts: Vec<(String, Vec<Vec<(f32, f32)>>)> = Vec::new();
+        // Per class: per horizon, per predicate, (positives, existing targets).
+        type Counts = Vec<Vec<(f32, f32)>>;
+        let mut counts: Vec<(String, Counts)> = Vec::new();
         for p in windows.iter().flat_map(|w| &w.pairs) {
             let index = match counts.iter().position(|(c, _)| c == &p.object_class) {
                 Some(i) => i,

@@ -3,11 +3,10 @@
 
 use candle_core::{Device, Tensor};
 
-use crate::model::batch::{clips_to_batch, predicate_columns};
+use crate::model::batch::{Clip, clips_to_batch, predicate_columns};
 use crate::model::dataset::{Episode, WindowSample};
 use crate::model::evaluation::WindowPrediction;
 use crate::model::hoi4abot::Model;
-use crate::model::record::Observation;
 use crate::model::synthetic_encoder::SyntheticEncoder;
 use crate::model::weights::{ModelSetup, WeightsError};
 
@@ -42,10 +41,7 @@ impl Predictor {
 
     /// Per clip, per pair, per horizon, per simulator predicate: the probability. A clip is its
     /// key frames (oldest first) and its (person, object) track pairs.
-    pub fn predict_clips(
-        &self,
-        clips: &[(Vec<&Observation>, Vec<(u32, u32)>)],
-    ) -> Result<Vec<WindowPrediction>, WeightsError> {
+    pub fn predict_clips(&self, clips: &[Clip<'_>]) -> Result<Vec<WindowPrediction>, WeightsError> {
         let batch = clips_to_batch(clips, &self.encoder, &self.setup.classes, &self.device)?;
         if batch.pairs.is_empty() {
             return Ok(clips.iter().map(|_| Vec::new()).collect());
@@ -80,7 +76,7 @@ impl Predictor {
         episodes: &[Episode],
         windows: &[&WindowSample],
     ) -> Result<Vec<WindowPrediction>, WeightsError> {
-        let clips: Vec<(Vec<&Observation>, Vec<(u32, u32)>)> = windows
+        let clips: Vec<Clip<'_>> = windows
             .iter()
             .map(|w| {
                 let e = &episodes[w.episode];
