@@ -427,3 +427,44 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
     );
     Ok(ExitCode::SUCCESS)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn held_out_speeds_and_starts_never_fall_in_the_training_bands() {
+        let inside = |band: Band, x: f64| band.0.iter().any(|(a, b)| x >= *a && x <= *b);
+        for seed in 0..200 {
+            let (_, train) = variation(seed, Split::Train);
+            let (_, held) = variation(100_000 + seed, Split::HeldOut);
+            if train.kind != "pass-by" {
+                assert!(inside(TRAIN_APPROACH_SPEEDS, train.speed), "{train:?}");
+                assert!(inside(TRAIN_START_Y, train.start[1].abs()), "{train:?}");
+            }
+            if held.kind != "pass-by" {
+                assert!(!inside(TRAIN_APPROACH_SPEEDS, held.speed), "{held:?}");
+                assert!(!inside(TRAIN_START_Y, held.start[1].abs()), "{held:?}");
+                assert!(held.target_track.is_some());
+            }
+        }
+    }
+
+    #[test]
+    fn a_variation_is_a_function_of_its_seed_and_names_its_target_cup() {
+        let (a, da) = variation(7, Split::Train);
+        let (b, db) = variation(7, Split::Train);
+        assert_eq!(a, b);
+        assert_eq!(da, db);
+        let (_, other) = variation(8, Split::Train);
+        assert_ne!(da, other);
+        for seed in 0..50 {
+            let (scenario, d) = variation(seed, Split::Train);
+            if let Some(target) = &d.target {
+                let index = scenario.objects.iter().position(|o| &o.name == target);
+                // Track ids are object indices + 1.
+                assert_eq!(index.map(|i| i as u32 + 1), d.target_track);
+            }
+        }
+    }
+}
