@@ -13,6 +13,9 @@ use crate::model::hoi4abot::{Pair, PairBatch};
 use crate::model::record::Observation;
 use crate::model::synthetic_encoder::{FrameEncoder, SyntheticEncoder, normalised_box};
 
+/// One clip to score: its key frames (oldest first) and its (person, object) track pairs.
+pub type Clip<'a> = (Vec<&'a Observation>, Vec<(u32, u32)>);
+
 /// A batch with its targets.
 #[derive(Debug, Clone)]
 pub struct TrainingBatch {
@@ -44,7 +47,7 @@ pub fn predicate_columns(classes: usize) -> Vec<u32> {
 /// (person, object) track pairs to score; persons and objects are taken from the pairs, their
 /// boxes from every frame.
 pub fn clips_to_batch(
-    clips: &[(Vec<&Observation>, Vec<(u32, u32)>)],
+    clips: &[Clip<'_>],
     encoder: &SyntheticEncoder,
     table: &ClassTable,
     device: &Device,
@@ -125,7 +128,7 @@ pub fn training_batch(
     table: &ClassTable,
     device: &Device,
 ) -> Result<TrainingBatch, ClassTableError> {
-    let clips: Vec<(Vec<&Observation>, Vec<(u32, u32)>)> = windows
+    let clips: Vec<Clip<'_>> = windows
         .iter()
         .map(|w| {
             let e = &episodes[w.episode];
@@ -142,7 +145,10 @@ pub fn training_batch(
     let mut masks = Vec::with_capacity(HORIZONS_S.len());
     for h in 0..HORIZONS_S.len() {
         let pairs = windows.iter().flat_map(|w| &w.pairs);
-        let y: Vec<f32> = pairs.clone().flat_map(|p| p.targets[h].iter().copied()).collect();
+        let y: Vec<f32> = pairs
+            .clone()
+            .flat_map(|p| p.targets[h].iter().copied())
+            .collect();
         let m: Vec<f32> = pairs.map(|p| f32::from(u8::from(p.exists[h]))).collect();
         targets.push(Tensor::from_vec(y, (p, c), device)?);
         masks.push(Tensor::from_vec(m, p, device)?);

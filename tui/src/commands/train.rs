@@ -157,7 +157,11 @@ pub fn variation(seed: u64, split: Split) -> (Scenario, Variation) {
         Split::Train => (TRAIN_APPROACH_SPEEDS, TRAIN_START_Y),
         Split::HeldOut => (HELD_OUT_APPROACH_SPEEDS, HELD_OUT_START_Y),
     };
-    let side = if rng.uniform(0.0, 1.0) < 0.5 { -1.0 } else { 1.0 };
+    let side = if rng.uniform(0.0, 1.0) < 0.5 {
+        -1.0
+    } else {
+        1.0
+    };
     let start_x = rng.uniform(3.0, 4.2);
     let start_y = side * ys.draw(&mut rng);
     let exit = [rng.uniform(3.2, 4.2), -side * rng.uniform(1.2, 2.2)];
@@ -237,8 +241,7 @@ pub fn variation(seed: u64, split: Split) -> (Scenario, Variation) {
 
 /// Writes the data set of `args` (`--generate`).
 fn generate(dir: &Path, args: &Args) -> miette::Result<ExitCode> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| miette!("cannot create `{}`: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|e| miette!("cannot create `{}`: {e}", dir.display()))?;
     let mut listed = Vec::with_capacity(args.episodes);
     for i in 0..args.episodes {
         let seed = args.seed + i as u64;
@@ -252,8 +255,8 @@ fn generate(dir: &Path, args: &Args) -> miette::Result<ExitCode> {
         )
         .map_err(|e| miette!("episode {seed}: cannot build the scene: {e}"))?;
         let path = dir.join(&description.file);
-        let file = File::create(&path)
-            .map_err(|e| miette!("cannot create `{}`: {e}", path.display()))?;
+        let file =
+            File::create(&path).map_err(|e| miette!("cannot create `{}`: {e}", path.display()))?;
         let mut out = BufWriter::new(file);
         let recorded = record_frames(&mut world, scenario.duration_s, GENERATED_FPS, &mut out)
             .map_err(|e| match e {
@@ -329,7 +332,10 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
     let episodes = read_episodes(data).map_err(|e| miette!("{e}"))?;
     let windows = all_windows(&episodes, 1);
     if windows.is_empty() {
-        return Err(miette!("{}: no window with 5 s of history and a pair in view", data.display()));
+        return Err(miette!(
+            "{}: no window with 5 s of history and a pair in view",
+            data.display()
+        ));
     }
     let setup = ModelSetup::seeded(&s.config, args.seed).map_err(|e| miette!("{e}"))?;
     let options = TrainOptions {
@@ -420,4 +426,45 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
         })
     );
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn held_out_speeds_and_starts_never_fall_in_the_training_bands() {
+        let inside = |band: Band, x: f64| band.0.iter().any(|(a, b)| x >= *a && x <= *b);
+        for seed in 0..200 {
+            let (_, train) = variation(seed, Split::Train);
+            let (_, held) = variation(100_000 + seed, Split::HeldOut);
+            if train.kind != "pass-by" {
+                assert!(inside(TRAIN_APPROACH_SPEEDS, train.speed), "{train:?}");
+                assert!(inside(TRAIN_START_Y, train.start[1].abs()), "{train:?}");
+            }
+            if held.kind != "pass-by" {
+                assert!(!inside(TRAIN_APPROACH_SPEEDS, held.speed), "{held:?}");
+                assert!(!inside(TRAIN_START_Y, held.start[1].abs()), "{held:?}");
+                assert!(held.target_track.is_some());
+            }
+        }
+    }
+
+    #[test]
+    fn a_variation_is_a_function_of_its_seed_and_names_its_target_cup() {
+        let (a, da) = variation(7, Split::Train);
+        let (b, db) = variation(7, Split::Train);
+        assert_eq!(a, b);
+        assert_eq!(da, db);
+        let (_, other) = variation(8, Split::Train);
+        assert_ne!(da, other);
+        for seed in 0..50 {
+            let (scenario, d) = variation(seed, Split::Train);
+            if let Some(target) = &d.target {
+                let index = scenario.objects.iter().position(|o| &o.name == target);
+                // Track ids are object indices + 1.
+                assert_eq!(index.map(|i| i as u32 + 1), d.target_track);
+            }
+        }
+    }
 }
