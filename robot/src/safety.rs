@@ -13,6 +13,13 @@ use crate::command::{CartesianStiffness, CommandHandle, ImpedanceTarget};
 use crate::kinematics::{IkError, JointVector, PandaKinematics};
 use crate::pose::Pose;
 
+/// Largest inverse-kinematics position residual (m) with which a setpoint still counts as
+/// reachable (see [`SafetyLimits::check_target`]).
+pub const IK_NEAR_MISS_M: f64 = 5e-3;
+/// Largest inverse-kinematics orientation residual (rad) with which a setpoint still counts
+/// as reachable.
+pub const IK_NEAR_MISS_RAD: f64 = 0.02;
+
 /// An axis-aligned box the TCP target must lie in (world frame, metres).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WorkspaceBox {
@@ -242,7 +249,18 @@ impl SafetyLimits {
         if let Some(q_ns) = &target.nullspace_posture {
             check_joint_limits(kinematics, q_ns)?;
         }
-        kinematics.inverse(&target.pose, seed)?;
+        match kinematics.inverse(&target.pose, seed) {
+            Ok(_) => {}
+            // The impedance controller needs no exact joint solution: a pose the iteration gets
+            // within 5 mm and 0.02 rad of (it stops at 0.1 mm and 1 mrad; clamping at a joint
+            // limit can leave it short: 2 mm measured on grab_bottle paths) is reachable for a
+            // setpoint; the controller settles as close as the limits allow.
+            Err(IkError::NotConverged {
+                position_m,
+                angle_rad,
+            }) if position_m <= IK_NEAR_MISS_M && angle_rad <= IK_NEAR_MISS_RAD => {}
+            Err(e) => return Err(e.into()),
+        }
         if let Some(v) = &mut checked.velocity {
             let lin = v.fixed_rows::<3>(0).norm();
             if lin > self.max_tcp_speed {

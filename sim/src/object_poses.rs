@@ -93,6 +93,59 @@ impl NoisyPoseSource {
     }
 }
 
+/// A tracker's estimate of static objects: per instance, the mean of its measured positions
+/// since it last moved. A measurement farther than `jump_m` from the mean restarts the mean
+/// there (the object was moved, e.g. picked up). With per-frame noise σ the estimate's error
+/// falls as σ/√n over n frames of a still object.
+#[derive(Debug, Clone)]
+pub struct StaticPoseAverager {
+    jump_m: f64,
+    /// Per instance: sum of positions, count, last orientation.
+    tracks: Vec<(String, Vector3<f64>, u32, Pose)>,
+}
+
+impl StaticPoseAverager {
+    /// An averager that restarts an instance's mean when a measurement lands `jump_m` (m) or
+    /// farther from it.
+    pub fn new(jump_m: f64) -> Self {
+        Self {
+            jump_m,
+            tracks: Vec::new(),
+        }
+    }
+
+    /// Adds one frame's measurements and returns the estimates of those instances (mean
+    /// position, latest orientation), in the same order.
+    pub fn update(&mut self, detections: &[DetectedObject]) -> Vec<DetectedObject> {
+        detections
+            .iter()
+            .map(|d| {
+                let p = d.pose.position;
+                let track = match self.tracks.iter_mut().find(|t| t.0 == d.instance) {
+                    Some(t) => t,
+                    None => {
+                        self.tracks
+                            .push((d.instance.clone(), Vector3::zeros(), 0, d.pose));
+                        let last = self.tracks.len() - 1;
+                        &mut self.tracks[last]
+                    }
+                };
+                if track.2 > 0 && (track.1 / f64::from(track.2) - p).norm() >= self.jump_m {
+                    track.1 = Vector3::zeros();
+                    track.2 = 0;
+                }
+                track.1 += p;
+                track.2 += 1;
+                track.3 = d.pose;
+                DetectedObject {
+                    pose: Pose::new(track.1 / f64::from(track.2), d.pose.orientation),
+                    ..d.clone()
+                }
+            })
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,4 +1,6 @@
-//! `hoi-bt skill eval` on 3 seeded arrangements (small liquid, for CI time).
+//! `hoi-bt skill eval` on 3 seeded arrangements (small liquid, for CI time): every grasp holds
+//! and every pour meets the robotics-notes §5 rule (≥ 10 % of the 60 balls leave the bottle,
+//! ≥ 90 % of those land in the cup, no bottle–cup collision).
 #![allow(clippy::unwrap_used)]
 
 use std::path::PathBuf;
@@ -6,7 +8,7 @@ use std::path::PathBuf;
 use hoi_bt::commands::skill_eval::{EvalArgs, evaluate};
 
 #[test]
-fn three_seeded_arrangements_grasp_the_bottle_and_report_the_pour() {
+fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
     let args = EvalArgs {
         arrangements: 3,
         seed: 7,
@@ -14,6 +16,8 @@ fn three_seeded_arrangements_grasp_the_bottle_and_report_the_pour() {
         particles: 60,
         skills: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../skills"),
         jobs: 2,
+        pour_only: false,
+        progress: None,
         trace_dir: None,
     };
     let summary = evaluate(&args).unwrap();
@@ -24,7 +28,13 @@ fn three_seeded_arrangements_grasp_the_bottle_and_report_the_pour() {
         assert!((0.40..=0.60).contains(&r.cup_xy[0]) && (-0.30..=-0.10).contains(&r.cup_xy[1]));
         assert_eq!(r.total, 60);
         assert!(r.in_cup <= r.poured || r.poured == 0);
+        assert!(r.pour_success, "{r:#?}");
+        // Nothing but the liquid touches the cup, and it stays where it stood.
+        assert_eq!(r.cup_impulse_arm, 0.0, "{r:#?}");
+        assert_eq!(r.cup_impulse_bottle, 0.0, "{r:#?}");
+        assert!(r.cup_moved_m < 0.002, "{r:#?}");
     }
+    assert_eq!(summary.pour_successes, 3);
     // Seeded: the same arguments give the same outcome.
     let again = evaluate(&args).unwrap();
     let key = |s: &hoi_bt::commands::skill_eval::EvalSummary| {

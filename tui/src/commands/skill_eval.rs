@@ -23,7 +23,7 @@ use std::time::Duration;
 
 use bt_engine::{PortValue, Registry, Resources, SimClock, Status, TickMode, Tree, format};
 use hoi_nodes::{PoseValue, RobotResource, SharedRobot, SkillLibrary, write_object_poses};
-use hoi_sim::object_poses::{DEFAULT_POSE_NOISE_M, NoisyPoseSource};
+use hoi_sim::object_poses::{DEFAULT_POSE_NOISE_M, NoisyPoseSource, StaticPoseAverager};
 use hoi_sim::objects::ObjectMotion;
 use hoi_sim::scenario::SplitMix64;
 use hoi_sim::{CylinderSpec, LiquidSpec, SimConfig, SimWorld};
@@ -39,6 +39,10 @@ pub const BOTTLE_AREA: ([f64; 2], [f64; 2]) = ([0.40, 0.60], [0.10, 0.30]);
 pub const CUP_AREA: ([f64; 2], [f64; 2]) = ([0.40, 0.60], [-0.30, -0.10]);
 /// Tick period of the tree (ms).
 pub const TICK_MS: u64 = 20;
+/// Frames (one per tick) the robot looks at the still scene before it starts.
+pub const LOOK_FRAMES: usize = 25;
+/// A measurement this far (m) from an object's mean position restarts its mean (it moved).
+pub const TRACK_JUMP_M: f64 = 0.03;
 
 /// The evaluated tree (`bottle#1`, `cup#2`: the instances the pose source names them).
 pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Pour">
@@ -50,7 +54,7 @@ pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Pour
       <DmpSkill skill="move_to_cup" goal="{cup#2_pose}" offset="0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02"/>
       <DmpSkill name="pour" skill="pour" goal="{cup#2_pose}" offset="0;0.0469;0.0947;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
       <Sleep name="pour_hold" msec="1500"/>
-      <DmpSkill skill="tilt_back" goal="{cup#2_pose}" offset="0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
+      <DmpSkill name="tilt_back" skill="tilt_back" goal="{cup#2_pose}" offset="0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
       <DmpSkill skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="4" tolerance="0.02"/>
       <Gripper action="open"/>
       <DmpSkill skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
@@ -79,6 +83,13 @@ pub struct EvalArgs {
     /// Arrangements run in parallel (each is deterministic on its own).
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
+    /// End each arrangement once `tilt_back` has succeeded (the pour's outcome is decided then;
+    /// placing the bottle and going home are skipped). Halves the time of a 400-ball run.
+    #[arg(long)]
+    pub pour_only: bool,
+    /// Append each arrangement's result to this file as one JSON line as soon as it is done.
+    #[arg(long)]
+    pub progress: Option<PathBuf>,
     /// Directory for one CSV per arrangement (`arrangement-N.csv`), a row per tree tick: the
     /// running leaf, TCP and commanded pose, their orientation error, cup displacement, the
     /// contact impulses on the cup by source, and the balls in the bottle and the cup.
@@ -274,15 +285,26 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         s.lock()
             .map_err(|_| "the simulator's lock is poisoned".to_owned())
     }
-    // Where the bottle is first seen: where it is put back.
-    let home = {
-        let w = lock(&sim)?;
+    // The robot looks at the scene for LOOK_FRAMES frames (one per tick, the arm still)
+    // before it moves; the tracker averages the frames of objects that stay still.
+    let mut tracker = StaticPoseAverager::new(TRACK_JUMP_M);
+    let mut estimates = Vec::new();
+    for _ in 0..LOOK_FRAMES {
+        let mut w = lock(&sim)?;
         let seen = poses.observe(&w);
-        seen.iter()
-            .find(|d| d.instance == "bottle#1")
-            .map(|d| d.pose)
-            .ok_or("bottle not seen")?
-    };
+        estimates = tracker.update(&seen);
+        for _ in 0..TICK_MS {
+            w.step();
+        }
+        drop(w);
+        clock.advance(Duration::from_millis(TICK_MS));
+    }
+    // Where the bottle is first estimated: where it is put back.
+    let home = estimates
+        .iter()
+        .find(|d| d.instance == "bottle#1")
+        .map(|d| d.pose)
+        .ok_or("bottle not seen")?;
     tree.set_entry("bottle_home_pose", PoseValue(home).into_value())
         .map_err(|e| e.to_string())?;
     let grasp_uid = tree
@@ -297,6 +319,12 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         .find(|n| n.name == "pour")
         .map(|n| n.uid)
         .ok_or("no node named `pour`")?;
+    let tilt_back_uid = tree
+        .nodes()
+        .iter()
+        .find(|n| n.name == "tilt_back")
+        .map(|n| n.uid)
+        .ok_or("no node named `tilt_back`")?;
     let hold_uid = tree
         .nodes()
         .iter()
@@ -323,7 +351,7 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
     let mut mouth_from_rim_m = None;
     let mut bottle_in_hand = None;
     let mut cup_pose_error_m = None;
-    let mut last_seen_cup = None;
+    let mut last_seen_cup: Option<(Vector3<f64>, Vector3<f64>)>;
     let mut pour_goal_error_m = None;
     let mut cup_impulse = [0.0f64; 4];
     let mut grasped = false;
@@ -335,7 +363,7 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
     while ticks < max_ticks {
         {
             let w = lock(&sim)?;
-            let seen = poses.observe(&w);
+            let seen = tracker.update(&poses.observe(&w));
             last_seen_cup = seen
                 .iter()
                 .find(|d| d.instance == "cup#2")
@@ -418,7 +446,8 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
                 if let (Some(b), Some(c)) = (w.object_pose("bottle"), w.object_pose("cup#1")) {
                     let spec_b = CylinderSpec::liquid_bottle();
                     let spec_c = CylinderSpec::cup();
-                    let mouth = b.to_isometry() * nalgebra::Point3::new(0.0, 0.0, spec_b.height / 2.0);
+                    let mouth =
+                        b.to_isometry() * nalgebra::Point3::new(0.0, 0.0, spec_b.height / 2.0);
                     let rim = c.position + Vector3::new(0.0, 0.0, spec_c.height / 2.0);
                     let d = mouth.coords - rim;
                     mouth_from_rim_m = Some([d.x, d.y, d.z]);
@@ -480,6 +509,14 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         clock.advance(Duration::from_millis(TICK_MS));
         ticks += 1;
         if status != Status::Running {
+            break;
+        }
+        if args.pour_only
+            && tree
+                .stats()
+                .get(tilt_back_uid as usize)
+                .is_some_and(|s| s.last_status == Status::Success)
+        {
             break;
         }
     }
@@ -555,6 +592,15 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
                                 "arrangement {index}: grasped {} poured {}/{} in cup {} hit {} → {}",
                                 r.grasped, r.poured, r.total, r.in_cup, r.cup_hit, r.pour_success
                             );
+                            if let Some(path) = &args.progress
+                                && let Ok(line) = serde_json::to_string(&r)
+                                && let Ok(mut f) = std::fs::OpenOptions::new()
+                                    .create(true)
+                                    .append(true)
+                                    .open(path)
+                            {
+                                let _ = writeln!(f, "{line}");
+                            }
                             if let Ok(mut v) = results.lock() {
                                 v.push(r);
                             }
