@@ -15,7 +15,7 @@ use crate::pose::Pose;
 
 /// Largest inverse-kinematics position residual (m) with which a setpoint still counts as
 /// reachable (see [`SafetyLimits::check_target`]).
-pub const IK_NEAR_MISS_M: f64 = 5e-3;
+pub const IK_NEAR_MISS_M: f64 = 0.01;
 /// Largest inverse-kinematics orientation residual (rad) with which a setpoint still counts
 /// as reachable.
 pub const IK_NEAR_MISS_RAD: f64 = 0.02;
@@ -252,9 +252,10 @@ impl SafetyLimits {
         match kinematics.inverse(&target.pose, seed) {
             Ok(_) => {}
             // The impedance controller needs no exact joint solution: a pose the iteration gets
-            // within 5 mm and 0.02 rad of (it stops at 0.1 mm and 1 mrad; clamping at a joint
-            // limit can leave it short: 2 mm measured on grab_bottle paths) is reachable for a
-            // setpoint; the controller settles as close as the limits allow.
+            // within 1 cm and 0.02 rad of (it stops at 0.1 mm and 1 mrad; clamping at a joint
+            // limit can leave it short: 2–6 mm measured on grab_bottle paths to far bottles) is
+            // reachable for a streamed setpoint; the controller settles as close as the limits
+            // allow.
             Err(IkError::NotConverged {
                 position_m,
                 angle_rad,

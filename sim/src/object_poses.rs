@@ -185,4 +185,35 @@ mod tests {
         assert_eq!(again, seen);
         assert_eq!(NoisyPoseSource::new(1, 0.0).measure(&truth), truth);
     }
+
+    #[test]
+    fn the_averager_shrinks_the_noise_of_a_still_object_and_restarts_when_it_moves() {
+        let mut source = NoisyPoseSource::new(11, 0.005);
+        let mut averager = StaticPoseAverager::new(0.03);
+        let truth = Pose::new(
+            Vector3::new(0.5, -0.2, 0.245),
+            nalgebra::UnitQuaternion::identity(),
+        );
+        let detect = |source: &mut NoisyPoseSource, truth: &Pose| DetectedObject {
+            instance: "cup#2".into(),
+            name: "cup#1".into(),
+            track_id: 2,
+            pose: source.measure(truth),
+        };
+        let mut estimate = truth;
+        for _ in 0..100 {
+            let d = detect(&mut source, &truth);
+            estimate = averager.update(&[d])[0].pose;
+        }
+        // σ/√100 = 0.5 mm per axis.
+        assert!((estimate.position - truth.position).norm() < 0.002);
+        // Moved 10 cm: the mean restarts at the new place instead of lagging between both.
+        let moved = Pose::new(
+            truth.position + Vector3::new(0.1, 0.0, 0.0),
+            truth.orientation,
+        );
+        let d = detect(&mut source, &moved);
+        let after = averager.update(&[d])[0].pose;
+        assert!((after.position - moved.position).norm() < 0.025);
+    }
 }
