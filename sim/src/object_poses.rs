@@ -93,6 +93,59 @@ impl NoisyPoseSource {
     }
 }
 
+/// A tracker's estimate of static objects: per instance, the mean of its measured positions
+/// since it last moved. A measurement farther than `jump_m` from the mean restarts the mean
+/// there (the object was moved, e.g. picked up). With per-frame noise σ the estimate's error
+/// falls as σ/√n over n frames of a still object.
+#[derive(Debug, Clone)]
+pub struct StaticPoseAverager {
+    jump_m: f64,
+    /// Per instance: sum of positions, count, last orientation.
+    tracks: Vec<(String, Vector3<f64>, u32, Pose)>,
+}
+
+impl StaticPoseAverager {
+    /// An averager that restarts an instance's mean when a measurement lands `jump_m` (m) or
+    /// farther from it.
+    pub fn new(jump_m: f64) -> Self {
+        Self {
+            jump_m,
+            tracks: Vec::new(),
+        }
+    }
+
+    /// Adds one frame's measurements and returns the estimates of those instances (mean
+    /// position, latest orientation), in the same order.
+    pub fn update(&mut self, detections: &[DetectedObject]) -> Vec<DetectedObject> {
+        detections
+            .iter()
+            .map(|d| {
+                let p = d.pose.position;
+                let track = match self.tracks.iter_mut().find(|t| t.0 == d.instance) {
+                    Some(t) => t,
+                    None => {
+                        self.tracks
+                            .push((d.instance.clone(), Vector3::zeros(), 0, d.pose));
+                        let last = self.tracks.len() - 1;
+                        &mut self.tracks[last]
+                    }
+                };
+                if track.2 > 0 && (track.1 / f64::from(track.2) - p).norm() >= self.jump_m {
+                    track.1 = Vector3::zeros();
+                    track.2 = 0;
+                }
+                track.1 += p;
+                track.2 += 1;
+                track.3 = d.pose;
+                DetectedObject {
+                    pose: Pose::new(track.1 / f64::from(track.2), d.pose.orientation),
+                    ..d.clone()
+                }
+            })
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,5 +184,36 @@ mod tests {
         let again = NoisyPoseSource::new(7, DEFAULT_POSE_NOISE_M).observe(&world);
         assert_eq!(again, seen);
         assert_eq!(NoisyPoseSource::new(1, 0.0).measure(&truth), truth);
+    }
+
+    #[test]
+    fn the_averager_shrinks_the_noise_of_a_still_object_and_restarts_when_it_moves() {
+        let mut source = NoisyPoseSource::new(11, 0.005);
+        let mut averager = StaticPoseAverager::new(0.03);
+        let truth = Pose::new(
+            Vector3::new(0.5, -0.2, 0.245),
+            nalgebra::UnitQuaternion::identity(),
+        );
+        let detect = |source: &mut NoisyPoseSource, truth: &Pose| DetectedObject {
+            instance: "cup#2".into(),
+            name: "cup#1".into(),
+            track_id: 2,
+            pose: source.measure(truth),
+        };
+        let mut estimate = truth;
+        for _ in 0..100 {
+            let d = detect(&mut source, &truth);
+            estimate = averager.update(&[d])[0].pose;
+        }
+        // σ/√100 = 0.5 mm per axis.
+        assert!((estimate.position - truth.position).norm() < 0.002);
+        // Moved 10 cm: the mean restarts at the new place instead of lagging between both.
+        let moved = Pose::new(
+            truth.position + Vector3::new(0.1, 0.0, 0.0),
+            truth.orientation,
+        );
+        let d = detect(&mut source, &moved);
+        let after = averager.update(&[d])[0].pose;
+        assert!((after.position - moved.position).norm() < 0.025);
     }
 }
