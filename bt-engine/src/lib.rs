@@ -11,6 +11,7 @@
 //! The engine knows nothing of robots, physics or neural networks.
 
 pub mod actions;
+mod authoring;
 pub mod blackboard;
 mod build;
 mod builtins;
@@ -51,10 +52,15 @@ pub use status::Status;
 pub use tree::{Ctx, TickError, TickMode, Tree, TreeBuilder};
 pub use value::Value;
 
-/// The names most node authors need.
+/// The names most node authors need: the node traits, the manifest and its ports, the
+/// registry and its errors, and the closure constructors
+/// ([`NodeManifest::action_fn`], [`NodeManifest::condition_fn`]).
 pub mod prelude {
+    pub use crate::event::LogLevel;
+    pub use crate::port::{PortType, PortValue};
+    pub use crate::registry::{ChildRule, NodeConfig};
     pub use crate::{
         Condition, Control, Ctx, Decorator, NodeError, NodeManifest, NodePlugin, NodeResult,
-        PortSpec, Registry, RegistryError, StatefulAction, Status, SyncAction, Value,
+        PortSpec, Registry, RegistryError, Resources, StatefulAction, Status, SyncAction, Value,
     };
 }

@@ -466,6 +466,44 @@ mod tests {
     }
 
     #[test]
+    fn invalid_port_declarations_name_the_node_and_the_port() {
+        let mut r = Registry::with_builtins();
+        let twice = NodeManifest::action_fn("Twice", |_| Ok(crate::Status::Success))
+            .port(PortSpec::input::<f64>("x"))
+            .port(PortSpec::output::<f64>("x"));
+        let e = r.register(twice).unwrap_err();
+        assert_eq!(
+            e,
+            RegistryError::InvalidPort {
+                node: "Twice".into(),
+                port: "x".into(),
+                reason: "declared twice".into()
+            }
+        );
+        assert_eq!(
+            e.to_string(),
+            "node `Twice` declares an invalid port `x`: declared twice"
+        );
+        let bad_name = NodeManifest::condition_fn("BadPort", |_| Ok(crate::Status::Success))
+            .port(PortSpec::input::<f64>("my port"));
+        assert!(matches!(
+            r.register(bad_name),
+            Err(RegistryError::InvalidPort { port, .. }) if port == "my port"
+        ));
+        let reserved = NodeManifest::condition_fn("Reserved", |_| Ok(crate::Status::Success))
+            .port(PortSpec::input::<String>("name"));
+        assert!(matches!(
+            r.register(reserved),
+            Err(RegistryError::InvalidPort { .. })
+        ));
+        // A failed registration leaves nothing behind; a valid one then succeeds.
+        assert!(r.get("Twice").is_none());
+        let ok = NodeManifest::condition_fn("Twice", |_| Ok(crate::Status::Success))
+            .port(PortSpec::input::<f64>("x").default("0.5"));
+        assert_eq!(r.register(ok), Ok(()));
+    }
+
+    #[test]
     fn blackboard_refs() {
         assert_eq!(blackboard_key("msg", "{ key }"), Some("key"));
         assert_eq!(blackboard_key("msg", "{=}"), Some("msg"));

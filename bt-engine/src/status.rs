@@ -27,6 +27,11 @@ pub enum Status {
 }
 
 impl Status {
+    /// `Success` when `ok`, else `Failure` (a condition's answer).
+    pub fn from_bool(ok: bool) -> Self {
+        if ok { Status::Success } else { Status::Failure }
+    }
+
     /// `Success` or `Failure`.
     pub fn is_completed(self) -> bool {
         matches!(self, Status::Success | Status::Failure)

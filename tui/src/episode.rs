@@ -261,6 +261,8 @@ pub struct EpisodeReport {
 /// The world stepper of an episode (see the module documentation).
 pub struct Episode {
     sim: Arc<Mutex<SimWorld>>,
+    /// The robot the nodes command: the simulated arm, or an `App`'s driver.
+    robot: SharedRobot,
     source: Box<dyn Perception>,
     truth: Option<Arc<Mutex<TruthLog>>>,
     horizons_max_s: f64,
@@ -361,8 +363,10 @@ impl Episode {
             )?),
         };
         let humans = world.humans().len();
+        let sim = Arc::new(Mutex::new(world));
         let episode = Episode {
-            sim: Arc::new(Mutex::new(world)),
+            robot: sim.clone(),
+            sim,
             report: EpisodeReport {
                 scenario: config.scenario.name.clone(),
                 seed: config.seed,
@@ -398,8 +402,29 @@ impl Episode {
 
     /// The robot as the skill nodes' resource.
     pub fn robot_resource(&self) -> RobotResource {
-        let shared: SharedRobot = self.sim.clone();
-        RobotResource::new(shared)
+        RobotResource::new(Arc::clone(&self.robot))
+    }
+
+    /// Replaces the perception source (an `App`'s): the oracle's ground-truth feed is dropped.
+    pub fn with_perception(mut self, source: Box<dyn Perception>) -> Self {
+        self.report.perception = source.name();
+        self.source = source;
+        self.truth = None;
+        self.horizons_max_s = 0.0;
+        self
+    }
+
+    /// Replaces the robot the nodes command (an `App`'s driver); the `robot` trace events and
+    /// the safe hold then use it. The simulated scene keeps stepping.
+    pub fn with_robot(mut self, robot: SharedRobot) -> Self {
+        self.robot = robot;
+        self
+    }
+
+    fn lock_robot(&self) -> MutexGuard<'_, dyn Robot + Send + 'static> {
+        self.robot
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 
     /// The resources a tree over this episode needs: the robot, the skills, perception.
@@ -583,7 +608,7 @@ impl Episode {
 
     fn emit_robot(&mut self, tree: &mut Tree) {
         let safety = self.safety_text();
-        let state = lock(&self.sim).state();
+        let state = self.lock_robot().state();
         let p = &state.tcp;
         let command = state.active_arm_command.map(|h| {
             let uid = u32::try_from(h.owner.0).unwrap_or(u32::MAX);
@@ -689,7 +714,7 @@ impl Episode {
 
     /// Stops the robot's active arm command so it holds its current pose.
     fn apply_hold(&mut self) {
-        let mut w = lock(&self.sim);
+        let mut w = self.lock_robot();
         if let Some(h) = w.state().active_arm_command {
             w.stop(h);
         }

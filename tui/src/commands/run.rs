@@ -229,6 +229,10 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
             config.oracle.latency_s = l;
         }
         let e = Episode::new(&config).map_err(|e| miette::miette!("{source}: {e}"))?;
+        // The `App`'s perception source and robot driver, when it has them.
+        let e = app
+            .customize_episode(e, &config)
+            .map_err(|e| miette::miette!("{e}"))?;
         episode = Some((e, config));
     }
     let clock = SimClock::new();
