@@ -118,8 +118,7 @@ impl App {
 
     /// The registry with every plugin applied.
     pub fn registry(&self) -> Result<Arc<Registry>, RegistryError> {
-        self.checked_registry()
-            .map_err(|e| e.source)
+        self.checked_registry().map_err(|e| e.source)
     }
 
     /// The registry with every plugin applied; the error names the plugin that failed.
@@ -188,7 +187,9 @@ mod tests {
     use bt_engine::{NodeManifest, PortSpec, Status};
 
     fn duplicate(r: &mut Registry) -> Result<(), RegistryError> {
-        r.register(NodeManifest::condition_fn("DmpSkill", |_| Ok(Status::Success)))
+        r.register(NodeManifest::condition_fn("DmpSkill", |_| {
+            Ok(Status::Success)
+        }))
     }
 
     fn bad_default(r: &mut Registry) -> Result<(), RegistryError> {
@@ -203,24 +204,30 @@ mod tests {
         let e = App::new().plugin(duplicate).checked_registry().unwrap_err();
         assert!(e.plugin.ends_with("duplicate"), "{}", e.plugin);
         assert_eq!(e.source, RegistryError::Duplicate("DmpSkill".into()));
-        let e = App::new().plugin(bad_default).checked_registry().unwrap_err();
+        let e = App::new()
+            .plugin(bad_default)
+            .checked_registry()
+            .unwrap_err();
         let text = format!("{:?}", miette::Report::new(e));
-        assert!(text.contains("node `Beep` declares an invalid port `volume`"), "{text}");
+        assert!(
+            text.contains("node `Beep` declares an invalid port `volume`"),
+            "{text}"
+        );
         assert!(text.contains("`loud`"), "{text}");
     }
 
     #[test]
     fn run_exits_2_on_a_failed_registration() {
-        let code = App::new()
-            .plugin(bad_default)
-            .run_from(["hoi-bt", "nodes"]);
+        let code = App::new().plugin(bad_default).run_from(["hoi-bt", "nodes"]);
         assert_eq!(code, ExitCode::from(2));
     }
 
     #[test]
     fn plugin_nodes_reach_the_registry() {
         let ok = |r: &mut Registry| {
-            r.register(NodeManifest::condition_fn("Always", |_| Ok(Status::Success)))
+            r.register(NodeManifest::condition_fn("Always", |_| {
+                Ok(Status::Success)
+            }))
         };
         let r = App::new().plugin(ok).registry().unwrap();
         assert!(r.get("Always").is_some_and(|m| !m.builtin));

@@ -7,8 +7,10 @@ pub use bt_engine::prelude::*;
 pub use crate::app::{App, PerceptionFactory, PluginError, RobotFactory};
 pub use crate::episode::EpisodeConfig;
 pub use hoi_nodes::{PerceptionState, PoseValue, RobotResource, SharedRobot};
-pub use hoi_perception::{Health, HoiPrediction, Interaction, Perception, PerceptionFrame, TrackId};
+pub use hoi_perception::{
+    Health, HoiPrediction, Interaction, Perception, PerceptionFrame, TrackId,
+};
 pub use hoi_robot::{
-    CartesianStiffness, CommandHandle, CommandOwner, CommandRefused, CommandStatus, ImpedanceTarget,
-    Pose, Robot, RobotState, StopOutcome,
+    CartesianStiffness, CommandHandle, CommandOwner, CommandRefused, CommandStatus, GripperCommand,
+    ImpedanceTarget, Pose, Reachability, Robot, RobotState, SafetyEvent, SafetyLimits, StopOutcome,
 };

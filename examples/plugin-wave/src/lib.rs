@@ -33,19 +33,30 @@ impl NodePlugin for WavePlugin {
 
 /// `HumanLeftWithoutDrink`: SUCCESS once a human who was in the scene (perception had
 /// predictions about them) is gone from it while perception is fresh, and never held a cup
-/// (the detected `hold` confidence at horizon 0 stayed below `threshold`); else FAILURE.
+/// (the detected `hold` confidence at horizon 0 never stayed at or above `threshold` for
+/// `dwell` seconds); else FAILURE.
 ///
 /// A condition has no side effects on the world; it remembers what it saw in its own state
 /// (one instance per use in a tree).
 #[derive(Debug, Default)]
 pub struct HumanLeftWithoutDrink {
-    /// Humans seen so far → whether they were seen holding a cup.
-    seen: BTreeMap<u32, bool>,
+    /// Humans seen so far, by track id.
+    seen: BTreeMap<u32, Seen>,
+}
+
+/// What the condition remembers of one human.
+#[derive(Debug, Default, Clone, Copy)]
+struct Seen {
+    /// Since when (perception time) a hold has been detected without a break.
+    hold_since: Option<Duration>,
+    /// A hold lasted `dwell`: they took a cup.
+    held: bool,
 }
 
 impl Condition for HumanLeftWithoutDrink {
     fn tick(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
         let threshold: f64 = ctx.input("threshold")?;
+        let dwell = Duration::from_secs_f64(ctx.input::<f64>("dwell")?.clamp(0.0, 3600.0));
         let state = ctx
             .resource::<PerceptionState>()
             .ok_or_else(|| NodeError::new("HumanLeftWithoutDrink needs the perception state"))?;
@@ -53,18 +64,30 @@ impl Condition for HumanLeftWithoutDrink {
             return Ok(Status::Failure);
         }
         let mut present = Vec::new();
+        let mut holding = Vec::new();
         for p in &state.predictions {
             present.push(p.human.0);
-            let held = p.object_class == "cup"
+            if p.object_class == "cup"
                 && p.interaction == Interaction::Hold
-                && p.horizon_s == 0.0
-                && p.confidence >= threshold;
-            *self.seen.entry(p.human.0).or_default() |= held;
+                && p.horizon_s.abs() < 1e-9
+                && p.confidence >= threshold
+            {
+                holding.push(p.human.0);
+            }
+        }
+        for human in &present {
+            let seen = self.seen.entry(*human).or_default();
+            if holding.contains(human) {
+                let since = *seen.hold_since.get_or_insert(state.time);
+                seen.held |= state.time.saturating_sub(since) >= dwell;
+            } else {
+                seen.hold_since = None;
+            }
         }
         let left_dry = self
             .seen
             .iter()
-            .any(|(human, held)| !held && !present.contains(human));
+            .any(|(human, seen)| !seen.held && !present.contains(human));
         Ok(Status::from_bool(left_dry))
     }
 }
@@ -79,6 +102,12 @@ pub fn human_left_without_drink_manifest() -> NodeManifest {
         PortSpec::input::<f64>("threshold")
             .default("0.5")
             .description("confidence from which a detected `hold` of a cup counts"),
+    )
+    .port(
+        PortSpec::input::<f64>("dwell")
+            .default("0.5")
+            .unit("s")
+            .description("how long a detected hold must last to count as taking the cup, in s"),
     )
     .needs::<PerceptionState>()
 }
@@ -125,7 +154,9 @@ fn robot(ctx: &Ctx<'_>) -> Result<SharedRobot, NodeError> {
         .ok_or_else(|| NodeError::new("Wave needs the robot"))
 }
 
-fn lock(robot: &SharedRobot) -> Result<std::sync::MutexGuard<'_, dyn Robot + Send>, NodeError> {
+fn lock(
+    robot: &SharedRobot,
+) -> Result<std::sync::MutexGuard<'_, dyn Robot + Send + 'static>, NodeError> {
     robot
         .lock()
         .map_err(|_| NodeError::new("the robot's lock is poisoned"))
@@ -195,7 +226,7 @@ impl StatefulAction for Wave {
             }
             Err(refused) => {
                 self.motion = None;
-                lock(&robot)?.stop(motion.handle);
+                let _ = lock(&robot)?.stop(motion.handle);
                 ctx.log(LogLevel::Warn, &format!("Wave refused: {refused}"));
                 Ok(Status::Failure)
             }
@@ -218,7 +249,7 @@ impl StatefulAction for Wave {
             .update_arm(motion.handle, ImpedanceTarget::pose(here))
             .is_err()
         {
-            arm.stop(motion.handle);
+            let _ = arm.stop(motion.handle);
         }
     }
 }

@@ -68,7 +68,10 @@ fn the_wave_tree_waves_at_a_human_who_leaves_without_a_drink() {
     });
     let running = wave_status("RUNNING").expect("Wave went RUNNING");
     let success = wave_status("SUCCESS").expect("Wave succeeded");
-    assert!(left.is_some_and(|l| l < running), "the wave waits for the human to leave");
+    assert!(
+        left.is_some_and(|l| l < running),
+        "the wave waits for the human to leave"
+    );
     assert!(running < success);
     assert!(
         events[running]["time_s"].as_f64() > Some(5.0),
@@ -89,7 +92,10 @@ fn the_wave_tree_waves_at_a_human_who_leaves_without_a_drink() {
     );
     // The wave's arm command is owned by the Wave node.
     let owned = events[running..success].iter().any(|e| {
-        e["event"] == "robot" && e["command"]["node"].as_str().is_some_and(|n| n.ends_with("wave"))
+        e["event"] == "robot"
+            && e["command"]["node"]
+                .as_str()
+                .is_some_and(|n| n.ends_with("wave"))
     });
     assert!(owned, "the robot's active command belongs to the Wave node");
 }
@@ -146,8 +152,8 @@ fn validate_accepts_the_tree_and_rejects_a_bad_port_literal() {
 #[test]
 fn the_guide_shows_the_example_tree_verbatim() {
     let guide = std::fs::read_to_string(workspace_file("docs/plugins.md")).expect("the guide");
-    let tree = std::fs::read_to_string(Path::new(&crate_dir()).join("trees/wave.xml"))
-        .expect("the tree");
+    let tree =
+        std::fs::read_to_string(Path::new(&crate_dir()).join("trees/wave.xml")).expect("the tree");
     assert!(
         guide.contains(&format!("```xml\n{tree}```")),
         "docs/plugins.md must show examples/plugin-wave/trees/wave.xml as it is"
