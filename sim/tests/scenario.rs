@@ -150,7 +150,8 @@ fn a_passer_by_is_never_next_to_the_cup_and_a_leaver_holds_nothing() {
     let seen = onsets(&mut pass, 12.0);
     // Walking past, they may watch the cup or walk towards it for a while; never next to it.
     assert!(
-        seen.iter().all(|(_, _, i, _)| i != "next_to" && i != "hold"),
+        seen.iter()
+            .all(|(_, _, i, _)| i != "next_to" && i != "hold"),
         "{seen:?}"
     );
     let (scenario, mut leave) = world("approach-then-leave", 3);
