@@ -318,12 +318,13 @@ fn bench_sim_prints_one_json_line() {
         "--scene-seconds",
         "0.2",
         "--no-pour",
+        "--no-episode",
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
     let line = stdout_json(&output);
     assert!(line["arm_rtf"].as_f64().unwrap() > 0.0, "{line}");
     assert!(line["scene_rtf_idle_arm"].as_f64().unwrap() > 0.0, "{line}");
-    // No episode with a pour exists without the serving tree: reported as null, not faked.
+    // Left out on request: reported as null, not faked.
     assert!(line["scene_rtf"].is_null());
     assert!(line["pour_s"].is_null());
     assert_eq!(line["scene_liquid_asleep"], true);

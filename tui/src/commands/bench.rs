@@ -50,7 +50,7 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
     match args.what {
         Bench::Tree(a) => bench_tree(a, app),
         Bench::Reload(a) => super::bench_reload::run(a, app),
-        Bench::Sim(a) => super::bench_sim::run(a),
+        Bench::Sim(a) => super::bench_sim::run(a, app),
         Bench::Inspector(a) => super::bench_inspector::run(a),
         Bench::Model(a) => super::bench_model::run(a),
     }

@@ -3,9 +3,10 @@
 //!
 //! - `arm_rtf`: simulated seconds per wall second of the bare arm under the impedance controller,
 //!   stepping 10 cm back and forth every second (`hoi_sim::bench::arm_rtf`);
-//! - `scene_rtf`: the same for one whole default-scenario episode *with the robot's pour*. That
-//!   episode needs the serving tree and its skills driving the arm, which the simulator alone does
-//!   not have, so it is `null` until the run loop drives the sim;
+//! - `scene_rtf`: the same for one whole default-scenario episode *with the robot's pour*:
+//!   `hoi-bt run trees/pour.xml --headless` (the serving tree and its skills driving the arm, the
+//!   oracle's perception, 400 balls asleep until the bottle moves), simulated over wall seconds
+//!   of the whole run (world construction included); `--no-episode` leaves it out;
 //! - `scene_rtf_idle_arm`: the default scenario's whole episode (world construction and liquid
 //!   settling included) with the arm holding its home pose: humans walking, reaching, grabbing and
 //!   waiting, the 400-ball liquid asleep because nobody moves the bottle;
@@ -39,10 +40,50 @@ pub struct SimArgs {
     /// Leave the pour out (`pour_s` is then `null`), e.g. for a quick check.
     #[arg(long)]
     pub no_pour: bool,
+    /// Leave the served episode out (`scene_rtf` is then `null`).
+    #[arg(long)]
+    pub no_episode: bool,
+    /// The serving tree of the `scene_rtf` episode.
+    #[arg(long, default_value = "trees/pour.xml")]
+    pub tree: std::path::PathBuf,
+}
+
+/// `hoi-bt run`'s arguments for the served episode of `scene_rtf`.
+#[derive(Debug, clap::Parser)]
+struct EpisodeCli {
+    #[command(flatten)]
+    run: super::run::Args,
+}
+
+/// `scene_rtf`: one served default-scenario episode, `(simulated s, wall s, summary)`.
+fn served_episode(
+    tree: &std::path::Path,
+    seed: u64,
+    app: &crate::app::App,
+) -> miette::Result<(f64, f64, serde_json::Value)> {
+    use clap::Parser;
+    let seed = seed.to_string();
+    let cli = EpisodeCli::try_parse_from([
+        std::ffi::OsStr::new("run"),
+        tree.as_os_str(),
+        "--headless".as_ref(),
+        "--summary-stderr".as_ref(),
+        "--seed".as_ref(),
+        seed.as_ref(),
+    ])
+    .map_err(|e| miette!("{e}"))?;
+    let start = Instant::now();
+    let outcome = super::run::execute(cli.run, app)?;
+    let wall = start.elapsed().as_secs_f64();
+    if outcome.exit_code == 2 {
+        return Err(miette!("`{}` is not a valid tree", tree.display()));
+    }
+    let sim = outcome.summary["sim_s"].as_f64().unwrap_or(0.0);
+    Ok((sim, wall, outcome.summary))
 }
 
 /// Runs the benchmark and prints one JSON line.
-pub fn run(args: SimArgs) -> miette::Result<ExitCode> {
+pub fn run(args: SimArgs, app: &crate::app::App) -> miette::Result<ExitCode> {
     if !(args.arm_seconds.is_finite() && args.arm_seconds > 0.0) {
         return Err(miette!(
             "--arm-seconds must be a positive number of seconds"
@@ -92,9 +133,22 @@ pub fn run(args: SimArgs) -> miette::Result<ExitCode> {
         Some((seconds, outcome.poured(), outcome.in_cup))
     };
 
+    let episode = if args.no_episode {
+        None
+    } else {
+        eprintln!(
+            "bench sim: served episode `{}` on the default scenario …",
+            args.tree.display()
+        );
+        Some(served_episode(&args.tree, args.seed, app)?)
+    };
+
     let line = json!({
         "arm_rtf": arm.rtf(),
-        "scene_rtf": null,
+        "scene_rtf": episode.as_ref().map(|(sim, wall, _)| if *wall > 0.0 { sim / wall } else { f64::MAX }),
+        "episode_sim_s": episode.as_ref().map(|e| e.0),
+        "episode_wall_s": episode.as_ref().map(|e| e.1),
+        "episode_end": episode.as_ref().map(|e| e.2["end"].clone()),
         "scene_rtf_idle_arm": if scene_wall > 0.0 { scene_sim / scene_wall } else { f64::MAX },
         "pour_s": pour.map(|p| p.0),
         "arm_sim_s": arm.sim_s,

@@ -54,6 +54,9 @@ pub struct Args {
     /// Write the JSON-lines trace to this file, or `-` for stdout (the summary then goes to stderr).
     #[arg(long)]
     pub trace: Option<PathBuf>,
+    /// Print the end-of-run summary on stderr, keeping stdout for machine-readable output.
+    #[arg(long)]
+    pub summary_stderr: bool,
     /// Run this tree instead of `main_tree_to_execute`.
     #[arg(long)]
     pub main_tree: Option<String>,
@@ -329,7 +332,7 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         lines.extend(episode_lines(r));
     }
     let summary_text = lines.join("\n");
-    if trace_to_stdout {
+    if trace_to_stdout || args.summary_stderr {
         eprintln!("{summary_text}");
     } else {
         println!("{summary_text}");
