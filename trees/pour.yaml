@@ -43,15 +43,15 @@ trees:
                                           children:
                                             - ScriptCondition: { name: bottle_grabbed, code: grabbed == true }
                                             - HoiCondition: { name: hold_detected, object: cup, interaction: hold, horizon: 0, threshold: "{threshold}", dwell: 0.3, instance: "{cup}", pose: "{cup_pose}" }
-                                            - DmpSkill: { name: move_to_cup, skill: move_to_cup, goal: "{cup_pose}", offset: 0;0.12;0.1255;0;1;0;0, duration: 3.5, tolerance: 0.02 }
+                                            - DmpSkill: { name: move_to_cup, skill: move_to_cup, goal: "{cup_pose}", offset: 0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553, duration: 3.5, tolerance: 0.02 }
                                             - ForceSuccess:
                                                 name: tilt_done
                                                 children:
-                                                  - DmpSkill: { name: pour, skill: pour, goal: "{cup_pose}", offset: 0;0.0569;0.1047;0.866025;-0.5;0;0, duration: 2, tolerance: 0.02, angle_tolerance: 0.3, rotational_stiffness: 30 }
+                                                  - DmpSkill: { name: pour, skill: pour, goal: "{cup_pose}", offset: 0;0.0469;0.0947;0.353553;-0.612372;-0.612372;-0.353553, duration: 2, tolerance: 0.02, angle_tolerance: 0.3, rotational_stiffness: 30 }
                                             - Script: { name: mark_poured, code: "poured := true" }
                                             - Sleep: { name: let_it_flow, msec: 1500 }
-                                            - DmpSkill: { name: tilt_back, skill: tilt_back, goal: "{cup_pose}", offset: 0;0.12;0.1255;0;1;0;0, duration: 2, tolerance: 0.02, angle_tolerance: 0.2, rotational_stiffness: 30 }
-                                            - DmpSkill: { name: return_bottle, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0;1;0;0, duration: 4, tolerance: 0.02, angle_tolerance: 0.2 }
+                                            - DmpSkill: { name: tilt_back, skill: tilt_back, goal: "{cup_pose}", offset: 0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553, duration: 2, tolerance: 0.02, angle_tolerance: 0.2, rotational_stiffness: 30 }
+                                            - DmpSkill: { name: return_bottle, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 4, tolerance: 0.02, angle_tolerance: 0.2 }
                                             - Gripper: { name: release_bottle, action: open }
                                             - DmpSkill: { name: go_home, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
                                             - Script: { name: mark_served, code: "grabbed := false" }
@@ -62,7 +62,7 @@ trees:
                                             - HoiCondition: { name: approach_expected, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", dwell: 0.3 }
                                             - SetBlackboard: { name: remember_bottle_home, output_key: bottle_home_pose, value: "{bottle#1_pose}" }
                                             - Gripper: { name: open_gripper, action: open }
-                                            - DmpSkill: { name: grab_bottle, skill: grab_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0;1;0;0, duration: 3 }
+                                            - DmpSkill: { name: grab_bottle, skill: grab_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 3, tolerance: 0.004 }
                                             - Gripper: { name: grasp, action: grasp, width: 0.066, force: 30 }
                                             - Script: { name: mark_grabbed, code: "grabbed := true" }
                                       - Sequence:
@@ -70,7 +70,7 @@ trees:
                                           children:
                                             - ScriptCondition: { name: still_grabbed, code: grabbed == true }
                                             - HoiCondition: { name: approach_withdrawn, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", compare: below, dwell: 1.0 }
-                                            - DmpSkill: { name: put_back, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0;1;0;0, duration: 3, tolerance: 0.02, angle_tolerance: 0.2 }
+                                            - DmpSkill: { name: put_back, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 3, tolerance: 0.02, angle_tolerance: 0.2 }
                                             - Gripper: { name: let_go, action: open }
                                             - DmpSkill: { name: back_home, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
                                             - Script: { name: mark_released, code: "grabbed := false" }
@@ -79,7 +79,7 @@ trees:
                               name: return_after_pour
                               children:
                                 - ScriptCondition: { name: poured_but_holding, code: poured == true && grabbed == true }
-                                - DmpSkill: { name: return_bottle_after_pour, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0;1;0;0, duration: 4, tolerance: 0.02, angle_tolerance: 0.2 }
+                                - DmpSkill: { name: return_bottle_after_pour, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 4, tolerance: 0.02, angle_tolerance: 0.2 }
                                 - Gripper: { name: release_after_pour, action: open }
                                 - DmpSkill: { name: home_after_pour, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
                                 - Script: { name: mark_returned, code: "grabbed := false" }
