@@ -15,7 +15,7 @@ use crate::pose::Pose;
 
 /// Largest inverse-kinematics position residual (m) with which a setpoint still counts as
 /// reachable (see [`SafetyLimits::check_target`]).
-pub const IK_NEAR_MISS_M: f64 = 0.01;
+pub const IK_NEAR_MISS_M: f64 = 5e-3;
 /// Largest inverse-kinematics orientation residual (rad) with which a setpoint still counts
 /// as reachable.
 pub const IK_NEAR_MISS_RAD: f64 = 0.02;
@@ -252,10 +252,11 @@ impl SafetyLimits {
         match kinematics.inverse(&target.pose, seed) {
             Ok(_) => {}
             // The impedance controller needs no exact joint solution: a pose the iteration gets
-            // within 1 cm and 0.02 rad of (it stops at 0.1 mm and 1 mrad; clamping at a joint
-            // limit can leave it short: 2–6 mm measured on grab_bottle paths to far bottles) is
-            // reachable for a streamed setpoint; the controller settles as close as the limits
-            // allow.
+            // within 5 mm and 0.02 rad of (it stops at 0.1 mm and 1 mrad; clamping at a joint
+            // limit can leave it 2 mm short on grab_bottle paths) is reachable for a streamed
+            // setpoint; the controller settles as close as the limits allow. (Paths to far
+            // bottles, x ≈ 0.59 m, leave the joint-limited workspace for real: their residual
+            // grows along the path, 5 mm to 11 mm; a larger tolerance only delays the refusal.)
             Err(IkError::NotConverged {
                 position_m,
                 angle_rad,
