@@ -131,10 +131,13 @@ fn pose_of(a: &PoseArray) -> Result<Pose, String> {
     ))
 }
 
+/// One segment of the reference: start time (s), duration (s), knots `(progress, pose)`
+/// from 0 to 1.
+type ReferenceSegment = (f64, f64, Vec<(f64, Pose)>);
+
 /// The teacher's reference: poses at rest at the segments' ends, min-jerk timing between.
 struct Reference {
-    /// Per segment: start time, duration, knots `(progress, pose)` from 0 to 1.
-    segments: Vec<(f64, f64, Vec<(f64, Pose)>)>,
+    segments: Vec<ReferenceSegment>,
     end: f64,
     last: Pose,
 }
