@@ -126,7 +126,7 @@ impl App {
         let mut r = Registry::with_builtins();
         for (name, p) in &self.plugins {
             p(&mut r).map_err(|source| PluginError {
-                plugin: *name,
+                plugin: name,
                 source,
             })?;
         }
