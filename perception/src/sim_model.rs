@@ -61,10 +61,7 @@ impl SimModelSource {
     /// A source over the weights file at `path` (written by `hoi-bt train`).
     pub fn from_weights(path: &Path, health: HealthThresholds) -> Result<Self, WeightsError> {
         let loaded = load(path, &candle_core::Device::Cpu)?;
-        Ok(Self::new(
-            Predictor::new(loaded.model, loaded.setup)?,
-            health,
-        ))
+        Ok(Self::new(Predictor::new(loaded.model, loaded.setup)?, health))
     }
 
     /// The shipped weights ([`DEFAULT_WEIGHTS_PATH`] under `root`) when the file exists:
@@ -152,8 +149,7 @@ impl SimModelSource {
             }
             Err(e) => {
                 self.stats.malformed += 1;
-                self.stats
-                    .problem(format!("model at t = {newest_time:.3} s: {e}"));
+                self.stats.problem(format!("model at t = {newest_time:.3} s: {e}"));
             }
         }
         self.predicted_from = Some(newest_time);

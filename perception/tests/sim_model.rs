@@ -61,25 +61,12 @@ fn the_source_scores_every_pair_in_view_at_every_horizon() {
     let out = source.step(now);
     // Two objects × 2 predicates × 4 horizons.
     assert_eq!(out.predictions.len(), 16);
-    assert!(
-        out.predictions
-            .iter()
-            .all(|p| p.time == now && (0.0..=1.0).contains(&p.confidence))
-    );
-    assert!(
-        out.predictions
-            .iter()
-            .any(|p| p.object_class == "cup" && p.horizon_s == 3.0)
-    );
+    assert!(out.predictions.iter().all(|p| p.time == now && (0.0..=1.0).contains(&p.confidence)));
+    assert!(out.predictions.iter().any(|p| p.object_class == "cup" && p.horizon_s == 3.0));
     assert_eq!(source.health(now), Health::Fresh);
     // The person leaves: no pair, no prediction.
     source.observe(frame(7.5, false), Vec::new());
-    assert!(
-        source
-            .step(Duration::from_secs_f64(7.5))
-            .predictions
-            .is_empty()
-    );
+    assert!(source.step(Duration::from_secs_f64(7.5)).predictions.is_empty());
     assert_eq!(source.stats().messages, 2);
     std::fs::remove_dir_all(&dir).ok();
 }

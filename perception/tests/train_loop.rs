@@ -86,11 +86,7 @@ fn options(seed: u64) -> TrainOptions {
 
 #[test]
 fn a_few_epochs_of_the_tiny_preset_lower_the_loss_and_repeat_per_seed() {
-    let episodes = vec![
-        episode(25.0, true),
-        episode(35.0, false),
-        episode(45.0, true),
-    ];
+    let episodes = vec![episode(25.0, true), episode(35.0, false), episode(45.0, true)];
     let windows = all_windows(&episodes, 1);
     assert!(windows.len() > 50);
     let setup = ModelSetup::seeded("tiny", 1).expect("tiny preset");
@@ -109,10 +105,7 @@ fn a_few_epochs_of_the_tiny_preset_lower_the_loss_and_repeat_per_seed() {
         .collect();
     // Epoch 0 runs at 1e-4 × peak (ST-Gaze's schedule); compare it with the last epoch.
     let (first, last) = (stage1[0], stage1[stage1.len() - 1]);
-    assert!(
-        last < 0.7 * first,
-        "stage-1 loss {first} → {last}: {stage1:?}"
-    );
+    assert!(last < 0.7 * first, "stage-1 loss {first} → {last}: {stage1:?}");
 
     let again = train(&setup, &episodes, &windows, &options(3), |_| {}).expect("training runs");
     assert_eq!(trained.epoch_losses, again.epoch_losses);
@@ -121,18 +114,9 @@ fn a_few_epochs_of_the_tiny_preset_lower_the_loss_and_repeat_per_seed() {
     let dir = std::env::temp_dir().join(format!("hoi-train-loop-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let path = dir.join("tiny.safetensors");
-    save(
-        &path,
-        &trained.varmap,
-        &setup,
-        &[("command", "test".into())],
-    )
-    .expect("save");
+    save(&path, &trained.varmap, &setup, &[("command", "test".into())]).expect("save");
     let loaded = load_cpu(&path).expect("load");
-    assert_eq!(
-        loaded.metadata.get("command").map(String::as_str),
-        Some("test")
-    );
+    assert_eq!(loaded.metadata.get("command").map(String::as_str), Some("test"));
     assert_eq!(loaded.setup.classes, setup.classes);
     std::fs::remove_dir_all(&dir).ok();
 }

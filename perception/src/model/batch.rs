@@ -142,10 +142,7 @@ pub fn training_batch(
     let mut masks = Vec::with_capacity(HORIZONS_S.len());
     for h in 0..HORIZONS_S.len() {
         let pairs = windows.iter().flat_map(|w| &w.pairs);
-        let y: Vec<f32> = pairs
-            .clone()
-            .flat_map(|p| p.targets[h].iter().copied())
-            .collect();
+        let y: Vec<f32> = pairs.clone().flat_map(|p| p.targets[h].iter().copied()).collect();
         let m: Vec<f32> = pairs.map(|p| f32::from(u8::from(p.exists[h]))).collect();
         targets.push(Tensor::from_vec(y, (p, c), device)?);
         masks.push(Tensor::from_vec(m, p, device)?);

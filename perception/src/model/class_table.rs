@@ -114,10 +114,7 @@ impl ClassTable {
                     dim,
                 });
             }
-            vectors.insert(
-                class.to_owned(),
-                t.to_dtype(candle_core::DType::F32)?.to_vec1()?,
-            );
+            vectors.insert(class.to_owned(), t.to_dtype(candle_core::DType::F32)?.to_vec1()?);
         }
         Ok(Self { dim, vectors })
     }
@@ -131,16 +128,10 @@ mod tests {
     fn seeded_vectors_round_trip_through_tensors() {
         let table = ClassTable::seeded(&SIM_OBJECT_CLASSES, 16, 4);
         assert_eq!(table, ClassTable::seeded(&SIM_OBJECT_CLASSES, 16, 4));
-        assert_ne!(
-            table.vector("cup").unwrap(),
-            table.vector("bottle").unwrap()
-        );
+        assert_ne!(table.vector("cup").unwrap(), table.vector("bottle").unwrap());
         assert!(table.vector("plate").is_err());
-        let tensors: BTreeMap<String, Tensor> = table
-            .to_tensors(&Device::Cpu)
-            .unwrap()
-            .into_iter()
-            .collect();
+        let tensors: BTreeMap<String, Tensor> =
+            table.to_tensors(&Device::Cpu).unwrap().into_iter().collect();
         assert!(tensors.contains_key("semantics.cup"));
         let back = ClassTable::from_tensors(&tensors, 16).unwrap();
         assert_eq!(back, table);

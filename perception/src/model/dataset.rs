@@ -101,17 +101,10 @@ impl Episode {
     }
 
     /// Whether `(human, object)` has `predicate` at frame `frame`.
-    pub fn has_label(
-        &self,
-        frame: usize,
-        human: u32,
-        object: u32,
-        predicate: &Interaction,
-    ) -> bool {
-        self.frames[frame]
-            .labels
-            .iter()
-            .any(|l| l.human == human && l.object == object && l.interaction == predicate.name())
+    pub fn has_label(&self, frame: usize, human: u32, object: u32, predicate: &Interaction) -> bool {
+        self.frames[frame].labels.iter().any(|l| {
+            l.human == human && l.object == object && l.interaction == predicate.name()
+        })
     }
 }
 
@@ -198,9 +191,7 @@ pub fn window_at(episode: &Episode, index: usize, end: usize) -> Option<WindowSa
     if end < span || end >= episode.frames.len() {
         return None;
     }
-    let frames: Vec<usize> = (0..WINDOW_FRAMES)
-        .map(|k| end - span + k * stride)
-        .collect();
+    let frames: Vec<usize> = (0..WINDOW_FRAMES).map(|k| end - span + k * stride).collect();
     let now = &episode.frames[end].observation;
     let classes = |track: u32| now.entity(track).map(|e| e.class.clone());
     let mut changes = false;
@@ -386,10 +377,7 @@ mod tests {
         let w = window_at(&e, 0, 12).unwrap(); // t = 6 s
         assert_eq!(w.frames, vec![2, 4, 6, 8, 10, 12]);
         let p = &w.pairs[0];
-        assert_eq!(
-            (p.human, p.object, p.object_class.as_str()),
-            (101, 1, "cup")
-        );
+        assert_eq!((p.human, p.object, p.object_class.as_str()), (101, 1, "cup"));
         // next_to from 9 s: false at 6 and 7 s, true at 9 and 11 s.
         let next_to: Vec<f32> = p.targets.iter().map(|t| t[0]).collect();
         assert_eq!(next_to, vec![0.0, 0.0, 1.0, 1.0]);
@@ -420,10 +408,7 @@ mod tests {
         let epoch = sampler.epoch(0, 1000);
         let drawn = epoch.iter().filter(|&&i| windows[i].changes).count();
         let expected = 500.0 + 500.0 * changing as f64 / windows.len() as f64;
-        assert!(
-            (drawn as f64 - expected).abs() < 60.0,
-            "{drawn} vs {expected}"
-        );
+        assert!((drawn as f64 - expected).abs() < 60.0, "{drawn} vs {expected}");
         assert_eq!(epoch, sampler.epoch(0, 1000));
         assert_ne!(epoch, sampler.epoch(1, 1000));
         assert_eq!(positives(&windows, 0)[1], 0);

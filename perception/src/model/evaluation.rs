@@ -214,7 +214,7 @@ pub fn anticipation_lead(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::dataset::{window_at, windows_of};
+    use crate::model::dataset::{windows_of, window_at};
     use crate::model::record::{EntityObservation, FrameRecord, HoiLabel, Observation, PixelBox};
 
     fn episode() -> Episode {
@@ -279,13 +279,7 @@ mod tests {
     #[test]
     fn the_lead_is_the_unbroken_run_of_confident_windows_before_the_onset() {
         let e = episode();
-        let preds = [
-            (8.0, 0.7),
-            (9.0, 0.3),
-            (10.0, 0.6),
-            (11.0, 0.8),
-            (12.0, 0.9),
-        ];
+        let preds = [(8.0, 0.7), (9.0, 0.3), (10.0, 0.6), (11.0, 0.8), (12.0, 0.9)];
         let lead = anticipation_lead(&e, 101, 2, &preds).unwrap();
         assert_eq!(lead.onset_s, 12.0);
         assert_eq!(lead.lead_s, 2.0);

@@ -61,12 +61,7 @@ impl Predictor {
         for (_, pairs) in clips {
             let mut clip = Vec::with_capacity(pairs.len());
             for _ in pairs {
-                clip.push(
-                    probabilities
-                        .iter()
-                        .map(|head| head[pair].clone())
-                        .collect(),
-                );
+                clip.push(probabilities.iter().map(|head| head[pair].clone()).collect());
                 pair += 1;
             }
             out.push(clip);

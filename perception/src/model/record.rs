@@ -114,10 +114,7 @@ pub fn parse_records(text: &str) -> Result<Vec<FrameRecord>, RecordParseError> {
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty())
         .map(|(i, l)| {
-            serde_json::from_str(l).map_err(|source| RecordParseError {
-                line: i + 1,
-                source,
-            })
+            serde_json::from_str(l).map_err(|source| RecordParseError { line: i + 1, source })
         })
         .collect()
 }
@@ -131,10 +128,7 @@ mod tests {
         let line = r#"{"frame":3,"observation":{"time_s":0.3,"entities":[{"track_id":2,"class":"cup","appearance_id":7,"bbox":{"x_min":1.0,"y_min":2.0,"x_max":3.0,"y_max":4.0},"pose":null},{"track_id":101,"class":"person","appearance_id":9,"bbox":{"x_min":0.0,"y_min":0.0,"x_max":5.0,"y_max":6.0},"pose":{"hand_height_m":1.0,"reach_m":0.25}}]},"labels":[{"human":101,"object":2,"object_class":"cup","interaction":"next_to"}]}"#;
         let records = parse_records(&format!("{line}\n\n{line}\n")).unwrap();
         assert_eq!(records.len(), 2);
-        assert_eq!(
-            records[0].observation.entities[1].pose.unwrap().reach_m,
-            0.25
-        );
+        assert_eq!(records[0].observation.entities[1].pose.unwrap().reach_m, 0.25);
         assert!(records[0].observation.entity(101).unwrap().is_person());
         let err = parse_records("{}\n").unwrap_err();
         assert_eq!(err.line, 1);

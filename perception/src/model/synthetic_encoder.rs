@@ -149,10 +149,7 @@ impl SyntheticEncoder {
         let mut v = self.appearance(entity.appearance_id);
         let dim = self.config.dim;
         for (k, f) in Self::pose_features(entity).iter().enumerate() {
-            for (x, u) in v
-                .iter_mut()
-                .zip(&self.pose_directions[k * dim..(k + 1) * dim])
-            {
+            for (x, u) in v.iter_mut().zip(&self.pose_directions[k * dim..(k + 1) * dim]) {
                 *x += f * u;
             }
         }
@@ -294,12 +291,7 @@ mod tests {
     use super::*;
     use crate::model::record::{PixelBox, PoseFeatures};
 
-    fn entity(
-        track: u32,
-        appearance: u32,
-        bbox: [f64; 4],
-        pose: Option<(f64, f64)>,
-    ) -> EntityObservation {
+    fn entity(track: u32, appearance: u32, bbox: [f64; 4], pose: Option<(f64, f64)>) -> EntityObservation {
         EntityObservation {
             track_id: track,
             class: if pose.is_some() { "person" } else { "cup" }.into(),
@@ -332,10 +324,7 @@ mod tests {
         assert!(c[4..].iter().all(|x| *x == 0.0));
         let total: f32 = coverage([0.1, 0.2, 0.7, 0.9], (4, 4)).iter().sum();
         // A 2 × 4 lattice: a row is half the image high, so the box covers half a cell.
-        assert_eq!(
-            &coverage([0.0, 0.0, 0.25, 0.25], (2, 4))[..5],
-            &[0.5, 0.0, 0.0, 0.0, 0.0]
-        );
+        assert_eq!(&coverage([0.0, 0.0, 0.25, 0.25], (2, 4))[..5], &[0.5, 0.0, 0.0, 0.0, 0.0]);
         assert!((total - 0.6 * 0.7 * 16.0).abs() < 1e-5);
     }
 
@@ -379,10 +368,7 @@ mod tests {
         let b = SyntheticEncoder::new(config(0.1));
         assert_eq!(a.encode(&frame(1.0)), b.encode(&frame(1.0)));
         assert_ne!(a.encode(&frame(1.0)).patches, a.encode(&frame(2.0)).patches);
-        let other_seed = SyntheticEncoder::new(SyntheticEncoderConfig {
-            seed: 8,
-            ..config(0.1)
-        });
+        let other_seed = SyntheticEncoder::new(SyntheticEncoderConfig { seed: 8, ..config(0.1) });
         assert_ne!(a.encode(&frame(1.0)), other_seed.encode(&frame(1.0)));
         let (patches, cls) = a.encode_tensors(&frame(1.0), &Device::Cpu).unwrap();
         assert_eq!(patches.dims(), &[16, 8]);

@@ -96,12 +96,7 @@ pub fn train(
     let varmap = VarMap::new();
     // The model stacks its heads' weights into one tensor when it is built, so it is rebuilt
     // from the variables after every optimiser step (cheap: the variables are shared).
-    let build = || {
-        Model::new(
-            &setup.config,
-            VarBuilder::from_varmap(&varmap, DType::F32, &device),
-        )
-    };
+    let build = || Model::new(&setup.config, VarBuilder::from_varmap(&varmap, DType::F32, &device));
     build()?;
     reseed(&varmap, options.seed, setup.config.fourier_scale)?;
     let encoder = setup.frame_encoder();
@@ -133,7 +128,10 @@ pub fn train(
         for epoch in 0..epochs {
             let lr = learning_rate(epoch, options.peak_learning_rate);
             optimizer.set_learning_rate(lr);
-            let order = sampler.epoch((u64::from(stage) << 32) | epoch as u64, options.epoch_size);
+            let order = sampler.epoch(
+                (u64::from(stage) << 32) | epoch as u64,
+                options.epoch_size,
+            );
             let mut total = 0f32;
             for (batch, chunk) in order.chunks(options.batch_size.max(1)).enumerate() {
                 let chosen: Vec<&WindowSample> = chunk.iter().map(|&i| &windows[i]).collect();
@@ -142,13 +140,7 @@ pub fn train(
                 let mut loss = Tensor::zeros((), DType::F32, &device)?;
                 for h in horizon_range.clone() {
                     let logits = out.logits.get(h)?.index_select(&columns, 1)?;
-                    let l = focal_bce(
-                        &logits,
-                        &tb.targets[h],
-                        &tb.masks[h],
-                        &weights[h],
-                        FOCAL_GAMMA,
-                    )?;
+                    let l = focal_bce(&logits, &tb.targets[h], &tb.masks[h], &weights[h], FOCAL_GAMMA)?;
                     loss = (loss + l)?;
                 }
                 let loss = (loss / horizon_range.len() as f64)?;

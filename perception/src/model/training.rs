@@ -2,8 +2,8 @@
 //! reuses): class-balanced focal binary cross-entropy, ST-Gaze's per-epoch learning-rate
 //! schedule and gradient clipping by global L2 norm.
 
-use candle_core::backprop::GradStore;
 use candle_core::{D, Tensor, Var};
+use candle_core::backprop::GradStore;
 
 /// ST-Gaze's focal exponent γ.
 pub const FOCAL_GAMMA: f64 = 0.5;
@@ -82,11 +82,7 @@ pub fn clip_gradients(
     let mut total = 0f64;
     for v in vars {
         if let Some(g) = grads.get(v.as_tensor()) {
-            total += g
-                .sqr()?
-                .sum_all()?
-                .to_dtype(candle_core::DType::F64)?
-                .to_scalar::<f64>()?;
+            total += g.sqr()?.sum_all()?.to_dtype(candle_core::DType::F64)?.to_scalar::<f64>()?;
         }
     }
     let norm = total.sqrt();
@@ -135,10 +131,7 @@ mod tests {
         let y = Tensor::new(&[[1.0f32, 1.0], [0.0, 0.0], [1.0, 0.0]], &dev).unwrap();
         let mask = Tensor::new(&[1.0f32, 1.0, 0.0], &dev).unwrap();
         let w = Tensor::new(&[1.5f32, 0.5], &dev).unwrap();
-        let got = focal_bce(&x, &y, &mask, &w, 0.5)
-            .unwrap()
-            .to_scalar::<f32>()
-            .unwrap();
+        let got = focal_bce(&x, &y, &mask, &w, 0.5).unwrap().to_scalar::<f32>().unwrap();
         let element = |x: f64, y: f64, w: f64| {
             let p = 1.0 / (1.0 + (-x).exp());
             let ce = x.max(0.0) - x * y + (1.0 + (-x.abs()).exp()).ln();
@@ -151,10 +144,7 @@ mod tests {
             + element(-40.0, 0.0, 0.5))
             / 4.0;
         assert!(got.is_finite());
-        assert!(
-            (f64::from(got) - expected).abs() < 1e-4,
-            "{got} vs {expected}"
-        );
+        assert!((f64::from(got) - expected).abs() < 1e-4, "{got} vs {expected}");
     }
 
     #[test]

@@ -92,10 +92,7 @@ impl ModelSetup {
             ("format".to_owned(), FORMAT.to_owned()),
             ("config".to_owned(), self.config_name.clone()),
             ("encoder_seed".to_owned(), self.encoder.seed.to_string()),
-            (
-                "encoder_noise".to_owned(),
-                self.encoder.noise_std.to_string(),
-            ),
+            ("encoder_noise".to_owned(), self.encoder.noise_std.to_string()),
             (
                 "predicates".to_owned(),
                 crate::model::dataset::SIM_PREDICATES
@@ -164,18 +161,14 @@ pub fn load(path: &Path, device: &Device) -> Result<LoadedModel, WeightsError> {
             problem: format!("expected `{FORMAT}`"),
         });
     }
-    let seed: u64 = get("encoder_seed")?
-        .parse()
-        .map_err(|e| WeightsError::Metadata {
-            key: "encoder_seed",
-            problem: format!("{e}"),
-        })?;
-    let noise: f32 = get("encoder_noise")?
-        .parse()
-        .map_err(|e| WeightsError::Metadata {
-            key: "encoder_noise",
-            problem: format!("{e}"),
-        })?;
+    let seed: u64 = get("encoder_seed")?.parse().map_err(|e| WeightsError::Metadata {
+        key: "encoder_seed",
+        problem: format!("{e}"),
+    })?;
+    let noise: f32 = get("encoder_noise")?.parse().map_err(|e| WeightsError::Metadata {
+        key: "encoder_noise",
+        problem: format!("{e}"),
+    })?;
     let mut setup = ModelSetup::seeded(&get("config")?, seed)?;
     setup.encoder.noise_std = noise;
     let all = candle_core::safetensors::load_buffer(&bytes, device)?;
