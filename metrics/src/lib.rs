@@ -12,12 +12,14 @@
 pub mod error;
 pub mod fluency;
 pub mod results;
+pub mod summary;
 pub mod top_k;
 pub mod triplet_map;
 
 pub use error::InputError;
 pub use fluency::{ActivityLog, FluencyMetrics, fluency};
 pub use results::{BBox, FrameResult, ResultSet, iou};
+pub use summary::{MeanCi, mean_ci95};
 pub use top_k::{DEFAULT_KS, TopKMetrics, TopKOptions, person_wise_top_k};
 pub use triplet_map::{ClassAp, MapOptions, MapReport, TripletClass, triplet_map, voc07_ap};
 

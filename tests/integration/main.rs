@@ -2,4 +2,5 @@
 
 mod btcpp_compat;
 mod conformance;
+mod experiment;
 mod pour;

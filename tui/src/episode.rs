@@ -411,6 +411,11 @@ impl Episode {
         r
     }
 
+    /// The table's centre (m): the point [`SCENE_RADIUS_M`] is measured from.
+    pub fn table_centre(&self) -> [f64; 3] {
+        self.table.1
+    }
+
     /// The world (locked).
     pub fn world(&self) -> MutexGuard<'_, SimWorld> {
         lock(&self.sim)

@@ -16,7 +16,10 @@ fn re_recording_the_pour_gives_the_committed_csv_byte_for_byte() {
     let file: Waypoints = serde_yaml::from_str(&text).unwrap();
     let csv = record(&file, 0).unwrap();
     let committed = std::fs::read_to_string(skills().join("taught/pour.csv")).unwrap();
-    assert!(csv == committed, "the re-recorded skills/taught/pour.csv differs");
+    assert!(
+        csv == committed,
+        "the re-recorded skills/taught/pour.csv differs"
+    );
     // 1 kHz rows from 0 to the segments plus the settle time, the header first.
     let rows: Vec<&str> = csv.lines().collect();
     assert_eq!(rows[0], "t,x,y,z,qw,qx,qy,qz");
@@ -28,8 +31,9 @@ fn re_recording_the_pour_gives_the_committed_csv_byte_for_byte() {
         .map(|v| v.parse().unwrap())
         .collect();
     let goal = file.segments.last().unwrap().to;
-    let d = ((last[1] - goal[0]).powi(2) + (last[2] - goal[1]).powi(2) + (last[3] - goal[2]).powi(2))
-        .sqrt();
+    let d =
+        ((last[1] - goal[0]).powi(2) + (last[2] - goal[1]).powi(2) + (last[3] - goal[2]).powi(2))
+            .sqrt();
     assert!(d < 0.002, "ends {d} m from the last waypoint");
 }
 

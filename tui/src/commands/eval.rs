@@ -83,7 +83,9 @@ pub fn run(args: Args) -> miette::Result<ExitCode> {
         return model_eval::run(model, data, out, &args);
     }
     let Some(results_path) = &args.results else {
-        return Err(miette!("give --results FILE, or --model FILE --data DIR --out DIR"));
+        return Err(miette!(
+            "give --results FILE, or --model FILE --data DIR --out DIR"
+        ));
     };
     let path = results_path.display();
     let text = std::fs::read_to_string(results_path)
@@ -255,12 +257,15 @@ mod model_eval {
         Ok(serde_json::Value::Object(per_horizon))
     }
 
-    pub(super) fn run(model: &Path, data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode> {
-        let loaded = load_cpu(model)
-            .map_err(|e| miette!("{}: {e}", model.display()))?;
+    pub(super) fn run(
+        model: &Path,
+        data: &Path,
+        out: &Path,
+        args: &Args,
+    ) -> miette::Result<ExitCode> {
+        let loaded = load_cpu(model).map_err(|e| miette!("{}: {e}", model.display()))?;
         let metadata = loaded.metadata.clone();
-        let predictor =
-            Predictor::new(loaded.model, loaded.setup).map_err(|e| miette!("{e}"))?;
+        let predictor = Predictor::new(loaded.model, loaded.setup).map_err(|e| miette!("{e}"))?;
         let episodes = read_episodes(data).map_err(|e| miette!("{e}"))?;
         std::fs::create_dir_all(out)
             .map_err(|e| miette!("cannot create `{}`: {e}", out.display()))?;
@@ -298,11 +303,25 @@ mod model_eval {
         let mut summary = serde_json::Map::new();
         summary.insert(
             "model".into(),
-            write_source(out, "model", &episodes, &windows, &model_predictions, args.threshold)?,
+            write_source(
+                out,
+                "model",
+                &episodes,
+                &windows,
+                &model_predictions,
+                args.threshold,
+            )?,
         );
         summary.insert(
             "oracle".into(),
-            write_source(out, "oracle", &episodes, &windows, &oracle_preds, args.threshold)?,
+            write_source(
+                out,
+                "oracle",
+                &episodes,
+                &windows,
+                &oracle_preds,
+                args.threshold,
+            )?,
         );
         if let Some(prior_dir) = &args.prior_data {
             let train = read_episodes(prior_dir).map_err(|e| miette!("{e}"))?;
@@ -313,7 +332,10 @@ mod model_eval {
                 write_source(out, "prior", &episodes, &windows, &preds, args.threshold)?,
             );
         }
-        summary.insert("anticipation".into(), anticipation(data, &episodes, &predictor)?);
+        summary.insert(
+            "anticipation".into(),
+            anticipation(data, &episodes, &predictor)?,
+        );
         summary.insert(
             "episodes".into(),
             json!({ "count": episodes.len(), "windows": windows.len(), "data": data.display().to_string() }),
@@ -336,8 +358,8 @@ mod model_eval {
         let Ok(text) = std::fs::read_to_string(&manifest) else {
             return Ok(json!(null));
         };
-        let listed: Vec<serde_json::Value> = serde_json::from_str(&text)
-            .map_err(|e| miette!("{}: {e}", manifest.display()))?;
+        let listed: Vec<serde_json::Value> =
+            serde_json::from_str(&text).map_err(|e| miette!("{}: {e}", manifest.display()))?;
         let tau3 = HORIZONS_S
             .iter()
             .position(|t| (*t - 3.0).abs() < 1e-9)
@@ -349,10 +371,9 @@ mod model_eval {
         let mut leads = Vec::new();
         let mut per_episode = Vec::new();
         for entry in &listed {
-            let (Some(file), Some(target)) = (
-                entry["file"].as_str(),
-                entry["target_track"].as_u64(),
-            ) else {
+            let (Some(file), Some(target)) =
+                (entry["file"].as_str(), entry["target_track"].as_u64())
+            else {
                 continue;
             };
             let Some((index, episode)) = episodes
@@ -384,8 +405,10 @@ mod model_eval {
                 continue;
             };
             leads.push(lead.lead_s);
-            per_episode.push(json!({ "file": file, "kind": entry["kind"], "speed": entry["speed"],
-                                     "onset_s": lead.onset_s, "lead_s": lead.lead_s }));
+            per_episode.push(
+                json!({ "file": file, "kind": entry["kind"], "speed": entry["speed"],
+                                     "onset_s": lead.onset_s, "lead_s": lead.lead_s }),
+            );
         }
         let hit = leads.iter().filter(|l| **l >= 1.5).count();
         let mut sorted = leads.clone();

@@ -7,6 +7,7 @@ pub mod bench_reload;
 pub mod bench_sim;
 pub mod convert;
 pub mod eval;
+pub mod experiment;
 pub mod fluency;
 pub mod nodes;
 pub mod replay;
@@ -53,6 +54,8 @@ pub enum Command {
     Eval(eval::Args),
     /// Fluency metrics of an activity log: H-IDLE, R-IDLE, C-ACT and F-DEL.
     Fluency(fluency::Args),
+    /// The paper's pouring study in simulation: every (τ, θ) × trials; CSV, Markdown, SVG.
+    Experiment(experiment::Args),
     /// Learn DMP skills from one demonstration and roll them out (`fit`, `rollout`).
     Skill(skill::Args),
     /// Run a scenario in the simulated world; record observations and ground-truth labels.
@@ -77,6 +80,7 @@ impl Command {
             Command::Bench(a) => bench::run(a, app),
             Command::Eval(args) => eval::run(args),
             Command::Fluency(args) => fluency::run(args),
+            Command::Experiment(args) => experiment::run(args, app),
             Command::Skill(args) => skill::run(args),
             Command::Sim(args) => sim::run(args),
             Command::Replay(args) => replay::run(args),

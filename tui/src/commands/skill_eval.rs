@@ -418,7 +418,8 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
                 if let (Some(b), Some(c)) = (w.object_pose("bottle"), w.object_pose("cup#1")) {
                     let spec_b = CylinderSpec::liquid_bottle();
                     let spec_c = CylinderSpec::cup();
-                    let mouth = b.to_isometry() * nalgebra::Point3::new(0.0, 0.0, spec_b.height / 2.0);
+                    let mouth =
+                        b.to_isometry() * nalgebra::Point3::new(0.0, 0.0, spec_b.height / 2.0);
                     let rim = c.position + Vector3::new(0.0, 0.0, spec_c.height / 2.0);
                     let d = mouth.coords - rim;
                     mouth_from_rim_m = Some([d.x, d.y, d.z]);

@@ -157,7 +157,11 @@ pub fn variation(seed: u64, split: Split) -> (Scenario, Variation) {
         Split::Train => (TRAIN_APPROACH_SPEEDS, TRAIN_START_Y),
         Split::HeldOut => (HELD_OUT_APPROACH_SPEEDS, HELD_OUT_START_Y),
     };
-    let side = if rng.uniform(0.0, 1.0) < 0.5 { -1.0 } else { 1.0 };
+    let side = if rng.uniform(0.0, 1.0) < 0.5 {
+        -1.0
+    } else {
+        1.0
+    };
     let start_x = rng.uniform(3.0, 4.2);
     let start_y = side * ys.draw(&mut rng);
     let exit = [rng.uniform(3.2, 4.2), -side * rng.uniform(1.2, 2.2)];
@@ -237,8 +241,7 @@ pub fn variation(seed: u64, split: Split) -> (Scenario, Variation) {
 
 /// Writes the data set of `args` (`--generate`).
 fn generate(dir: &Path, args: &Args) -> miette::Result<ExitCode> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| miette!("cannot create `{}`: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|e| miette!("cannot create `{}`: {e}", dir.display()))?;
     let mut listed = Vec::with_capacity(args.episodes);
     for i in 0..args.episodes {
         let seed = args.seed + i as u64;
@@ -252,8 +255,8 @@ fn generate(dir: &Path, args: &Args) -> miette::Result<ExitCode> {
         )
         .map_err(|e| miette!("episode {seed}: cannot build the scene: {e}"))?;
         let path = dir.join(&description.file);
-        let file = File::create(&path)
-            .map_err(|e| miette!("cannot create `{}`: {e}", path.display()))?;
+        let file =
+            File::create(&path).map_err(|e| miette!("cannot create `{}`: {e}", path.display()))?;
         let mut out = BufWriter::new(file);
         let recorded = record_frames(&mut world, scenario.duration_s, GENERATED_FPS, &mut out)
             .map_err(|e| match e {
@@ -329,7 +332,10 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
     let episodes = read_episodes(data).map_err(|e| miette!("{e}"))?;
     let windows = all_windows(&episodes, 1);
     if windows.is_empty() {
-        return Err(miette!("{}: no window with 5 s of history and a pair in view", data.display()));
+        return Err(miette!(
+            "{}: no window with 5 s of history and a pair in view",
+            data.display()
+        ));
     }
     let setup = ModelSetup::seeded(&s.config, args.seed).map_err(|e| miette!("{e}"))?;
     let options = TrainOptions {
