@@ -2,5 +2,6 @@
 
 mod btcpp_compat;
 mod conformance;
+mod experiment;
 mod plugins;
 mod pour;
