@@ -35,17 +35,26 @@ fn demo_yaml_is_demo_xml() {
     assert_eq!(&parse(Format::Xml, &format::xml::print(doc)), doc);
 }
 
+/// Every YAML tree in `trees/` loads (tree-test files, `*.test.yaml`, are not trees); the ones
+/// of built-in nodes only also validate here (the application's tests validate the rest with
+/// the robot and perception nodes registered).
 #[test]
-fn every_yaml_tree_in_trees_validates() {
+fn every_yaml_tree_in_trees_loads() {
     let r = Registry::with_builtins();
+    let mut validated = 0;
     for e in std::fs::read_dir("../trees").unwrap() {
         let p = e.unwrap().path();
-        if Format::from_path(&p) == Some(Format::Yaml) {
+        let is_test = p.to_string_lossy().ends_with(".test.yaml");
+        if Format::from_path(&p) == Some(Format::Yaml) && !is_test {
             let set = format::load_file(&p).unwrap_or_else(|d| panic!("{}", d.to_plain()));
-            bt_engine::validate(&r, &set, None, None)
-                .unwrap_or_else(|d| panic!("{}", d.to_plain()));
+            if p.file_name().is_some_and(|n| n == "demo.yaml") {
+                bt_engine::validate(&r, &set, None, None)
+                    .unwrap_or_else(|d| panic!("{}", d.to_plain()));
+                validated += 1;
+            }
         }
     }
+    assert_eq!(validated, 1, "trees/demo.yaml is missing");
 }
 
 // ---------------------------------------------------------------------------------------

@@ -15,7 +15,7 @@
 //!
 //! Halting (the engine's contract: the arm is commanded before `on_halted` returns) is a
 //! planned deceleration: the node replaces its own setpoint by a filtered rest target at
-//! `p + v·T/2` with zero desired velocity (`T` = 0.3 s, the stop of a constant deceleration
+//! `p + v·T/2` with zero desired velocity (`T` = 0.45 s, the stop of a constant deceleration
 //! from the current TCP velocity `v`); the controller's target filter and damping bring the arm
 //! to rest there. If another node's command has already replaced this one (BT.CPP starts the
 //! new child before halting the old), the halt changes nothing. If the rest target is refused,
@@ -37,7 +37,7 @@ use crate::pose::PoseValue;
 use crate::robot_resource::{RobotResource, SharedRobot, SkillLibrary, load_skill};
 
 /// Time over which a halted motion decelerates to rest (s).
-pub const HALT_DECELERATION_S: f64 = 0.3;
+pub const HALT_DECELERATION_S: f64 = 0.45;
 
 /// A trajectory sampled at the time since its start.
 enum Trajectory {

@@ -114,7 +114,7 @@ impl Rig {
     }
 }
 
-const GRASP_OFFSET: &str = "0;0;0.065;0;1;0;0";
+const GRASP_OFFSET: &str = "0;0;0.065;0.353553;0.612372;0.612372;-0.353553";
 
 #[test]
 fn a_tree_grasps_the_bottle_moves_it_and_places_it() {
@@ -221,13 +221,16 @@ fn the_skill_after_a_halted_one_starts_from_the_current_pose() {
     interrupt(&mut rig, &mut poses);
     rig.sim.lock().unwrap().drain_safety_events();
     let at_switch = rig.state().tcp.position;
+    let speed = rig.state().tcp_twist.fixed_rows::<3>(0).norm();
     // The switching tick starts the move (from the TCP's pose now), then halts the skill; the
-    // halt must not stop the move it was replaced by.
+    // halt must not stop the move it was replaced by. In that tick the TCP coasts on its
+    // speed; a setpoint jump would add to it.
     assert_eq!(rig.tick(&mut poses), Status::Running);
     let after_one_tick = rig.state().tcp.position;
+    let coast = speed * TICK_MS as f64 / 1000.0;
     assert!(
-        (after_one_tick - at_switch).norm() < 0.01,
-        "the TCP jumped {} m at the switch",
+        (after_one_tick - at_switch).norm() < coast + 0.005,
+        "the TCP jumped {} m at the switch (coasting at {speed:.3} m/s: {coast:.4} m)",
         (after_one_tick - at_switch).norm()
     );
     let mut max_speed: f64 = 0.0;
@@ -240,11 +243,16 @@ fn the_skill_after_a_halted_one_starts_from_the_current_pose() {
         }
     }
     assert_eq!(status, Status::Success);
+    // While the arm still coasts out of the halted skill, a direct setpoint may be refused
+    // as a jump and is then sent through the controller's filter (the motion's fallback);
+    // any other refusal is a failure.
     let refusals: Vec<_> = rig.sim.lock().unwrap().drain_safety_events();
     assert!(
-        !refusals
-            .iter()
-            .any(|e| matches!(e, hoi_robot::SafetyEvent::Refused(_))),
+        !refusals.iter().any(|e| matches!(
+            e,
+            hoi_robot::SafetyEvent::Refused(r)
+                if !matches!(r, hoi_robot::CommandRefused::SetpointJump { .. })
+        )),
         "{refusals:?}"
     );
     assert!(max_speed < 0.6, "peak TCP speed {max_speed} m/s");

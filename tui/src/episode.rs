@@ -44,7 +44,9 @@ use hoi_perception::{
 use hoi_robot::Robot;
 use hoi_sim::CylinderSpec;
 use hoi_sim::labels::{HoiLabel, forecast_labels};
-use hoi_sim::object_poses::{DEFAULT_POSE_NOISE_M, DetectedObject, NoisyPoseSource};
+use hoi_sim::object_poses::{
+    DEFAULT_POSE_NOISE_M, DetectedObject, NoisyPoseSource, StaticPoseAverager,
+};
 use hoi_sim::scenario::{ObjectKind, Scenario};
 use hoi_sim::world::{SimConfig, human_track_id};
 use hoi_sim::{SIM_DT, SimError, SimWorld};
@@ -267,6 +269,9 @@ pub struct Episode {
     truth: Option<Arc<Mutex<TruthLog>>>,
     horizons_max_s: f64,
     poses: NoisyPoseSource,
+    /// The detector's tracker: still objects' positions averaged over their frames (as
+    /// `hoi-bt skill eval` does; a single σ = 5 mm frame misses the gripper's capture range).
+    tracker: StaticPoseAverager,
     detected: Vec<DetectedObject>,
     perception_period: Duration,
     next_perception: Duration,
@@ -377,6 +382,7 @@ impl Episode {
             truth,
             horizons_max_s,
             poses: NoisyPoseSource::new(config.seed ^ 0x5eed, config.pose_noise_m),
+            tracker: StaticPoseAverager::new(crate::commands::skill_eval::TRACK_JUMP_M),
             detected: Vec::new(),
             perception_period,
             next_perception: Duration::ZERO,
@@ -861,7 +867,7 @@ impl WorldStepper for Episode {
             let w = lock(&self.sim);
             self.poses.observe(&w)
         };
-        self.detected = seen;
+        self.detected = self.tracker.update(&seen);
         let write = write_object_poses(
             tree,
             self.detected.iter().map(|d| (d.instance.as_str(), d.pose)),

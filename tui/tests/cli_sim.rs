@@ -122,10 +122,12 @@ fn the_record_is_json_lines_of_observations_and_labels() {
         })
     };
     assert!(has("next_to") && has("hold"), "{last:?}");
+    // Contact predicates only ever name the cup (the bottle may be watched or be behind).
     assert!(
         frames
             .iter()
             .flat_map(|f| f["labels"].as_array().unwrap())
+            .filter(|l| l["interaction"] == "next_to" || l["interaction"] == "hold")
             .all(|l| l["object"] == 2)
     );
     assert!(summary["label_counts"]["hold"].as_u64().unwrap() >= 1);
