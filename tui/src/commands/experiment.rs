@@ -43,7 +43,8 @@ use crate::app::App;
 use crate::diagnostics::eprint_diagnostics;
 use crate::episode::PerceptionSpec;
 use plot::{Plot, Series};
-use table::{CellSummary, TrialRow};
+pub use table::CellSummary;
+use table::TrialRow;
 pub use trial::{TrialResult, TrialSpec, is_active, prepare_scenario};
 
 /// The default scenarios, in equal parts.

@@ -227,8 +227,10 @@ impl Recorder {
         self.grab_running = grab;
     }
 
-    /// Samples the world after its steps: the humans in the scene, the robot home.
-    fn sample(&mut self) {
+    /// Samples the world after its steps: the humans in the scene, the robot home (at the
+    /// tree's end, `settling`: the last motion may still be converging, so only its position
+    /// counts).
+    fn sample(&mut self, settling: bool) {
         if self.closed_s.is_some() {
             return;
         }
@@ -248,7 +250,7 @@ impl Recorder {
         }
         let home = self.home.is_some_and(|h| {
             (state.tcp.position - h).norm() <= HOME_TOLERANCE_M
-                && state.tcp_twist.fixed_rows::<3>(0).norm() <= HOME_SPEED
+                && (settling || state.tcp_twist.fixed_rows::<3>(0).norm() <= HOME_SPEED)
         });
         let served = self.pour_starts_s.last().is_some_and(|p| *p < t);
         if home && (served || self.left_s.is_some()) {
@@ -265,7 +267,7 @@ impl WorldStepper for Recorder {
     fn advance(&mut self, tree: &mut Tree, clock: &SimClock, dt: Duration) {
         self.watch_nodes(tree, clock.now_duration().as_secs_f64());
         self.episode.advance(tree, clock, dt);
-        self.sample();
+        self.sample(false);
         if self.closed_s.is_some() && !self.quit_sent {
             self.quit_sent = true;
             // The loop reads it before the next tick; a closed channel only means it ended.
@@ -274,6 +276,7 @@ impl WorldStepper for Recorder {
     }
 
     fn on_end(&mut self, tree: &mut Tree, clock: &SimClock, end: &End) {
+        self.sample(true);
         self.episode.on_end(tree, clock, end);
     }
 
