@@ -4,6 +4,8 @@
 //! resumed from a partial `trials.csv` it reruns only the missing trials and writes the same
 //! `summary.csv` byte for byte (the same seeds give the same results).
 
+#![allow(clippy::unwrap_used)] // test helpers, outside `#[test]` functions
+
 use std::path::{Path, PathBuf};
 
 use clap::Parser;
