@@ -116,7 +116,10 @@ pub fn run_pour(setup: &PourSetup) -> Result<PourOutcome, SimError> {
         .object_pose("bottle")
         .ok_or_else(|| SimError::UnknownObject("bottle".into()))?
         .orientation;
-    let cup_axis = nalgebra::Vector2::new(CUP_BOTTOM.x, CUP_BOTTOM.y);
+    let cup_pose = Pose::new(
+        Vector3::new(CUP_BOTTOM.x, CUP_BOTTOM.y, CUP_BOTTOM.z + cup.height / 2.0),
+        UnitQuaternion::identity(),
+    );
     let mut bottle_hit_cup = false;
     let ticks = ((setup.tilt_s + setup.hold_s) / SIM_DT).round() as u64;
     for tick in 1..=ticks {
@@ -131,7 +134,7 @@ pub fn run_pour(setup: &PourSetup) -> Result<PourOutcome, SimError> {
         let axis = rot * Vector3::z();
         let centre = mouth_now - axis * (bottle.height / 2.0);
         let pose = Pose::new(centre, rot);
-        bottle_hit_cup |= surface_enters_cup(&pose, &bottle, &cup, &cup_axis);
+        bottle_hit_cup |= bottle_enters_cup(&pose, &bottle, &cup_pose, &cup);
         world.set_object_pose("bottle", &pose)?;
         world.step();
     }
@@ -144,24 +147,34 @@ pub fn run_pour(setup: &PourSetup) -> Result<PourOutcome, SimError> {
     })
 }
 
-/// Whether any of 24 × 12 points on the bottle's outer surface lies inside the cup's outer
-/// cylinder below its rim.
-fn surface_enters_cup(
-    pose: &Pose,
-    bottle: &CylinderSpec,
-    cup: &CylinderSpec,
-    cup_axis: &nalgebra::Vector2<f64>,
+/// Whether any of 24 × 12 points of the bottle's outer surface lies inside the cup's outer
+/// cylinder (below its rim), both given by their centre poses: the collision rule of the pour
+/// (robotics-notes §5) that `hoi-bt skill eval` and the run loop apply too.
+pub fn bottle_enters_cup(
+    bottle: &Pose,
+    bottle_spec: &CylinderSpec,
+    cup: &Pose,
+    cup_spec: &CylinderSpec,
 ) -> bool {
-    let iso = pose.to_isometry();
-    let rim = CUP_BOTTOM.z + cup.height;
+    // Far apart: nothing to check.
+    let reach = bottle_spec.height + cup_spec.height + bottle_spec.radius + cup_spec.radius;
+    if (bottle.position - cup.position).norm() > reach {
+        return false;
+    }
+    let iso = bottle.to_isometry();
+    let inv = cup.to_isometry().inverse();
     (0..12).any(|k| {
-        let z = -bottle.height / 2.0 + bottle.height * f64::from(k) / 11.0;
+        let z = -bottle_spec.height / 2.0 + bottle_spec.height * f64::from(k) / 11.0;
         (0..24).any(|j| {
             let phi = std::f64::consts::TAU * f64::from(j) / 24.0;
-            let p = iso * Point3::new(bottle.radius * phi.cos(), bottle.radius * phi.sin(), z);
-            (nalgebra::Vector2::new(p.x, p.y) - cup_axis).norm() <= cup.radius
-                && p.z <= rim
-                && p.z >= CUP_BOTTOM.z
+            let local = Point3::new(
+                bottle_spec.radius * phi.cos(),
+                bottle_spec.radius * phi.sin(),
+                z,
+            );
+            let p = inv * (iso * local);
+            nalgebra::Vector2::new(p.x, p.y).norm() <= cup_spec.radius
+                && p.z.abs() <= cup_spec.height / 2.0
         })
     })
 }

@@ -638,18 +638,7 @@ impl Episode {
             })
         });
         let mut f = Map::new();
-        f.insert(
-            "tcp".into(),
-            json!([
-                p.position.x,
-                p.position.y,
-                p.position.z,
-                p.orientation.w,
-                p.orientation.i,
-                p.orientation.j,
-                p.orientation.k
-            ]),
-        );
+        f.insert("tcp".into(), pose_array(p));
         f.insert(
             "tcp_speed".into(),
             json!(state.tcp_twist.fixed_rows::<3>(0).norm()),
@@ -838,26 +827,15 @@ fn merge_detected(state: &mut PerceptionState, detected: &[DetectedObject], now:
     }
 }
 
-/// Whether any of 24 × 12 points of the bottle's outer surface lies inside the cup's outer
-/// cylinder (below its rim), both given by their centre poses (as `sim/src/pour.rs` checks).
+/// The pour's collision rule ([`hoi_sim::pour::bottle_enters_cup`]) for the shipped bottle
+/// and cup.
 pub fn bottle_enters_cup(bottle: &hoi_robot::Pose, cup: &hoi_robot::Pose) -> bool {
-    let b = CylinderSpec::liquid_bottle();
-    let c = CylinderSpec::cup();
-    // Far apart: nothing to check.
-    if (bottle.position - cup.position).norm() > b.height + c.height + b.radius + c.radius {
-        return false;
-    }
-    let iso = bottle.to_isometry();
-    let inv = cup.to_isometry().inverse();
-    (0..12).any(|k| {
-        let z = -b.height / 2.0 + b.height * f64::from(k) / 11.0;
-        (0..24).any(|j| {
-            let phi = std::f64::consts::TAU * f64::from(j) / 24.0;
-            let p =
-                inv * (iso * nalgebra::Point3::new(b.radius * phi.cos(), b.radius * phi.sin(), z));
-            (p.x * p.x + p.y * p.y).sqrt() <= c.radius && p.z.abs() <= c.height / 2.0
-        })
-    })
+    hoi_sim::pour::bottle_enters_cup(
+        bottle,
+        &CylinderSpec::liquid_bottle(),
+        cup,
+        &CylinderSpec::cup(),
+    )
 }
 
 impl WorldStepper for Episode {
