@@ -308,25 +308,7 @@ pub fn handle_key(
     controls: &Sender<Control>,
     resume: &Sender<Resume>,
 ) -> KeyResult {
-    if let Some(input) = &mut ui.search_input {
-        match code {
-            KeyCode::Esc => ui.search_input = None,
-            KeyCode::Enter => {
-                ui.search = input.clone();
-                ui.search_input = None;
-                let q = ui.search.clone();
-                ui.message = Some(if ui.find_next() {
-                    format!("found `{q}` (n: next)")
-                } else {
-                    format!("no node matches `{q}`")
-                });
-            }
-            KeyCode::Backspace => {
-                input.pop();
-            }
-            KeyCode::Char(c) => input.push(c),
-            _ => {}
-        }
+    if ui.search_key(code) {
         return KeyResult::Continue;
     }
     let at_break = ui.run.at_breakpoint.is_some();

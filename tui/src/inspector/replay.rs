@@ -732,25 +732,7 @@ impl Player {
 
 /// Applies one key in a replay; `true` to quit. Keys: see [`super::view::REPLAY_KEYS`].
 pub fn handle_key(player: &mut Player, ui: &mut InspectorState, code: KeyCode) -> bool {
-    if let Some(input) = &mut ui.search_input {
-        match code {
-            KeyCode::Esc => ui.search_input = None,
-            KeyCode::Enter => {
-                ui.search = input.clone();
-                ui.search_input = None;
-                let q = ui.search.clone();
-                ui.message = Some(if ui.find_next() {
-                    format!("found `{q}` (n: next)")
-                } else {
-                    format!("no node matches `{q}`")
-                });
-            }
-            KeyCode::Backspace => {
-                input.pop();
-            }
-            KeyCode::Char(c) => input.push(c),
-            _ => {}
-        }
+    if ui.search_key(code) {
         return false;
     }
     ui.message = None;

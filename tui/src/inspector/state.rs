@@ -377,6 +377,34 @@ pub struct InspectorState {
 }
 
 impl InspectorState {
+    /// Applies a key to the search line while one is being typed (live and in replay);
+    /// `false` when no search is being typed and the key is the caller's.
+    pub fn search_key(&mut self, code: ratatui::crossterm::event::KeyCode) -> bool {
+        use ratatui::crossterm::event::KeyCode;
+        let Some(input) = &mut self.search_input else {
+            return false;
+        };
+        match code {
+            KeyCode::Esc => self.search_input = None,
+            KeyCode::Enter => {
+                self.search = input.clone();
+                self.search_input = None;
+                let q = self.search.clone();
+                self.message = Some(if self.find_next() {
+                    format!("found `{q}` (n: next)")
+                } else {
+                    format!("no node matches `{q}`")
+                });
+            }
+            KeyCode::Backspace => {
+                input.pop();
+            }
+            KeyCode::Char(c) => input.push(c),
+            _ => {}
+        }
+        true
+    }
+
     /// An empty state for `file`.
     pub fn new(file: impl Into<String>, color: bool) -> Self {
         InspectorState {
