@@ -2,8 +2,11 @@
 //! 1000, μ = 0, with `length_unit = 0.05`). The balls are laid out on a staggered grid inside an
 //! upright container and settled in a world of their own; the settled layout (in the container's
 //! frame) is computed once per process for each container, liquid and settling time, so every
-//! trial starts from the same, already settled liquid. In a scene the balls sleep until the
-//! container first moves, so a scene pays for the liquid only once the bottle is picked up.
+//! trial starts from the same, already settled liquid. In a scene the balls sleep — frozen in
+//! their container's frame, carried with it as one rigid load — until the container tilts far
+//! enough for the liquid to flow, and balls that came to rest in an upright container freeze
+//! again (the rules and thresholds are on [`crate::world::SimWorld::fill_with_liquid`]), so a
+//! scene pays for the liquid only while it can actually move.
 
 use std::sync::Mutex;
 
@@ -83,12 +86,19 @@ pub struct Liquid {
     pub particles: Vec<RigidBodyHandle>,
     /// Their parameters.
     pub spec: LiquidSpec,
-    /// Index of the container in the world's objects.
+    /// Index of the container it was filled into, in the world's objects.
     pub container: usize,
-    /// Whether the balls were put to sleep and have not been woken since.
-    pub asleep: bool,
-    /// Container pose when the balls were put to sleep.
-    pub rest_pose: Isometry3<f64>,
+    /// Per ball (same order as `particles`): while it is frozen, the object it is frozen in (an
+    /// index into the world's objects) and its centre in that object's body frame; `None` while
+    /// it moves freely.
+    pub frozen_in: Vec<Option<(usize, Vector3<f64>)>>,
+}
+
+impl Liquid {
+    /// Mass of one ball (kg).
+    pub fn ball_mass(&self) -> f64 {
+        self.spec.mass() / self.spec.count.max(1) as f64
+    }
 }
 
 /// Inserts the balls at `positions` (container frame) of a container at `container_pose`.
@@ -115,13 +125,24 @@ pub fn insert_particles(
         .collect()
 }
 
-/// World positions of the balls.
-pub fn particle_positions(world: &PhysicsWorld, liquid: &Liquid) -> Vec<Vector3<f64>> {
-    liquid
-        .particles
-        .iter()
-        .filter_map(|h| world.bodies.get(*h).map(|rb| from_glam(rb.translation())))
-        .collect()
+/// World position of ball `i` of `liquid`: a frozen ball's centre in its container's current
+/// pose (`container_pose(object index)`), a free ball's body position.
+pub fn particle_position(
+    world: &PhysicsWorld,
+    liquid: &Liquid,
+    i: usize,
+    container_pose: impl Fn(usize) -> Option<Isometry3<f64>>,
+) -> Option<Vector3<f64>> {
+    match liquid.frozen_in.get(i).copied().flatten() {
+        Some((object, local)) => {
+            container_pose(object).map(|pose| (pose * Point3::from(local)).coords)
+        }
+        None => liquid
+            .particles
+            .get(i)
+            .and_then(|h| world.bodies.get(*h))
+            .map(|rb| from_glam(rb.translation())),
+    }
 }
 
 /// Settled layouts computed so far, keyed by the bits of their inputs.

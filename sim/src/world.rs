@@ -30,7 +30,7 @@ use crate::human::{
     TORSO_HEIGHT, TORSO_RADIUS,
 };
 use crate::labels::{ForecastObject, HoiLabel, PoseFeatures, labels_of};
-use crate::liquid::{Liquid, LiquidSpec, insert_particles, particle_positions, settled_layout};
+use crate::liquid::{Liquid, LiquidSpec, insert_particles, particle_position, settled_layout};
 use crate::objects::{
     CylinderSpec, ObjectMotion, SimObject, body_pose, insert_cylinder, insert_table,
 };
@@ -45,6 +45,41 @@ pub const LIQUID_SETTLE_S: f64 = 1.0;
 
 /// Most safety events kept between two drains (older ones are counted, not kept).
 const MAX_PENDING_EVENTS: usize = 4096;
+
+/// Tilt of a container's axis from the vertical beyond which the balls frozen in it wake (rad):
+/// 30°. Below it the settled, frictionless pile only leans against the wall; it reaches the
+/// mouth of the filled bottle only past about 60°.
+pub const LIQUID_WAKE_TILT_RAD: f64 = std::f64::consts::PI / 6.0;
+
+/// Tilt from the vertical under which balls that came to rest in a container freeze again
+/// (rad): 15°, half the wake tilt so that a container near the threshold does not flip.
+pub const LIQUID_FREEZE_TILT_RAD: f64 = std::f64::consts::PI / 12.0;
+
+/// Speed relative to their container under which balls count as at rest (m/s).
+pub const LIQUID_FREEZE_SPEED: f64 = 0.02;
+
+/// Ticks between two checks for liquid at rest (100: 10 Hz); balls freeze when two checks in a
+/// row find every free ball in the container's intake at rest.
+const LIQUID_FREEZE_CHECK_TICKS: u64 = 100;
+
+/// How far above a container's rim its intake reaches (m): a free ball in the intake (the
+/// interior, extended this far up) wakes the balls frozen in the container before it lands.
+const LIQUID_INTAKE_ABOVE_RIM: f64 = 0.02;
+
+/// Angle between a pose's z axis and the world's vertical (rad).
+fn tilt_from_vertical(pose: &Isometry3<f64>) -> f64 {
+    (pose.rotation * Vector3::z()).z.clamp(-1.0, 1.0).acos()
+}
+
+/// Whether `local` (a container's body frame) lies in the container's intake: its interior,
+/// extended [`LIQUID_INTAKE_ABOVE_RIM`] above the rim.
+fn in_intake(spec: &CylinderSpec, local: &Vector3<f64>) -> bool {
+    let bottom = spec.hollow.map_or(0.0, |h| h.bottom);
+    let half = spec.height / 2.0;
+    (local.x * local.x + local.y * local.y).sqrt() <= spec.inner_radius()
+        && local.z >= -half + bottom
+        && local.z <= half + LIQUID_INTAKE_ABOVE_RIM
+}
 
 /// How a [`SimWorld`] is set up.
 #[derive(Debug, Clone)]
@@ -73,17 +108,30 @@ impl Default for SimConfig {
     }
 }
 
-/// Freezes a liquid ball (fixed body, collider disabled: no broad-phase or contact work) or
-/// releases it (dynamic, collider enabled, awake).
-fn set_particle_frozen(physics: &mut PhysicsWorld, body: RigidBodyHandle, frozen: bool) {
+/// Freezes a liquid ball (fixed body, collider disabled: no broad-phase or contact work) or,
+/// given its position and velocity, releases it there (dynamic, collider enabled, awake).
+fn set_particle_frozen(
+    physics: &mut PhysicsWorld,
+    body: RigidBodyHandle,
+    release: Option<(Vector3<f64>, Vector3<f64>)>,
+) {
     let Some(rb) = physics.bodies.get_mut(body) else {
         return;
     };
-    if frozen {
-        rb.set_body_type(RigidBodyType::Fixed, false);
-    } else {
-        rb.set_body_type(RigidBodyType::Dynamic, true);
-        rb.wake_up(true);
+    let frozen = release.is_none();
+    match release {
+        None => {
+            rb.set_linvel(Vector::ZERO, false);
+            rb.set_angvel(Vector::ZERO, false);
+            rb.set_body_type(RigidBodyType::Fixed, false);
+        }
+        Some((position, velocity)) => {
+            rb.set_body_type(RigidBodyType::Dynamic, true);
+            rb.set_translation(to_glam(&position), true);
+            rb.set_linvel(to_glam(&velocity), true);
+            rb.set_angvel(Vector::ZERO, true);
+            rb.wake_up(true);
+        }
     }
     let colliders: Vec<ColliderHandle> = rb.colliders().to_vec();
     for c in colliders {
@@ -138,6 +186,10 @@ pub struct SimWorld {
     robot_log: ActivityLog,
     /// Whether the last tick's motion exceeded a speed limit (a stop is raised once per excursion).
     overspeed: bool,
+    /// Per object: how many liquid balls are frozen in it.
+    frozen_balls: Vec<usize>,
+    /// Per object: whether the last liquid check found every free ball in its intake at rest.
+    liquid_calm: Vec<bool>,
 }
 
 impl SimWorld {
@@ -178,6 +230,8 @@ impl SimWorld {
             humans: Vec::new(),
             human_bodies: Vec::new(),
             robot_log: ActivityLog::default(),
+            frozen_balls: Vec::new(),
+            liquid_calm: Vec::new(),
         }
     }
 
@@ -262,6 +316,8 @@ impl SimWorld {
             body,
             spec,
         });
+        self.frozen_balls.push(0);
+        self.liquid_calm.push(false);
         Ok(())
     }
 
@@ -307,10 +363,24 @@ impl SimWorld {
     }
 
     /// Fills the container `name` with a particle liquid settled for `settle_s` (see
-    /// [`crate::liquid`]; the clock does not advance) and puts the balls to sleep — frozen as
-    /// fixed bodies without contacts — until the container moves by more than 0.5 mm or 0.3°.
-    /// Switches the world to `length_unit = 0.05`, which millimetre balls need (notes §4: at 1
-    /// they interpenetrate and jam).
+    /// [`crate::liquid`]; the clock does not advance) and puts the balls to sleep. Switches the
+    /// world to `length_unit = 0.05`, which millimetre balls need (notes §4: at 1 they
+    /// interpenetrate and jam).
+    ///
+    /// Sleeping balls are *frozen in a container*: fixed bodies with disabled colliders (no
+    /// broad-phase, contact or solver work) whose positions follow the container's pose, while
+    /// their mass rides on the container as additional mass at their centroid, so an arm that
+    /// carries the bottle feels the liquid's weight. The rules, checked every tick before the
+    /// physics step:
+    /// - the balls frozen in a container wake (dynamic again, at their place in its current
+    ///   pose, with its velocity there) when its axis tilts more than
+    ///   [`LIQUID_WAKE_TILT_RAD`] (30°) from the vertical, or when a free ball enters its intake
+    ///   (the interior extended 2 cm above the rim), so poured balls land on real ones;
+    /// - every 0.1 s, the free balls in the intake of a container tilted less than
+    ///   [`LIQUID_FREEZE_TILT_RAD`] (15°) freeze in it when this check and the previous one found
+    ///   all of them moving slower than [`LIQUID_FREEZE_SPEED`] (2 cm/s) relative to it.
+    ///
+    /// Balls outside every container (spilled on the table) are left to rapier's own sleeping.
     pub fn fill_with_liquid(
         &mut self,
         name: &str,
@@ -336,17 +406,19 @@ impl SimWorld {
         self.physics.integration_parameters.length_unit = 0.05;
         let particles = insert_particles(&mut self.physics, &pose, &layout, &spec);
         // Frozen rather than rapier-asleep: rapier wakes a force-slept pile ball by ball within
-        // ~50 ticks; fixed balls with disabled colliders cost nothing until the bottle moves.
+        // ~50 ticks; fixed balls with disabled colliders cost nothing until the bottle tilts.
         for h in &particles {
-            set_particle_frozen(&mut self.physics, *h, true);
+            set_particle_frozen(&mut self.physics, *h, None);
         }
+        let frozen_in = layout.iter().map(|p| Some((index, *p))).collect();
+        self.frozen_balls[index] += particles.len();
         self.liquids.push(Liquid {
             particles,
             spec,
             container: index,
-            asleep: true,
-            rest_pose: pose,
+            frozen_in,
         });
+        self.update_frozen_mass(index);
         Ok(())
     }
 
@@ -358,9 +430,8 @@ impl SimWorld {
             .ok_or_else(|| SimError::UnknownObject(name.to_owned()))?;
         let inverse = pose.inverse();
         Ok(self
-            .liquids
-            .iter()
-            .flat_map(|l| particle_positions(&self.physics, l))
+            .particle_positions()
+            .into_iter()
             .filter(|p| {
                 object
                     .spec
@@ -418,9 +489,11 @@ impl SimWorld {
         Ok(out)
     }
 
-    /// Whether every liquid still sleeps since it settled.
+    /// Whether every liquid ball is frozen in a container (see [`Self::fill_with_liquid`]).
     pub fn liquid_asleep(&self) -> bool {
-        self.liquids.iter().all(|l| l.asleep)
+        self.liquids
+            .iter()
+            .all(|l| l.frozen_in.iter().all(Option::is_some))
     }
 
     /// What `camera` sees now: every object in view with its box (see [`crate::camera`] for the
@@ -534,11 +607,19 @@ impl SimWorld {
         })
     }
 
-    /// World positions of every liquid ball.
+    /// World positions of every liquid ball (frozen ones where their container now holds them).
     pub fn particle_positions(&self) -> Vec<Vector3<f64>> {
+        let container_pose = |i: usize| {
+            self.objects
+                .get(i)
+                .and_then(|o| body_pose(&self.physics, o.body))
+        };
         self.liquids
             .iter()
-            .flat_map(|l| particle_positions(&self.physics, l))
+            .flat_map(|l| {
+                (0..l.particles.len())
+                    .filter_map(move |i| particle_position(&self.physics, l, i, container_pose))
+            })
             .collect()
     }
 
@@ -558,25 +639,175 @@ impl SimWorld {
         (total, sleeping)
     }
 
-    /// Wakes a sleeping liquid once its container has left the pose it settled in.
-    fn wake_moved_liquids(&mut self) {
-        for liquid in self.liquids.iter_mut().filter(|l| l.asleep) {
-            let Some(pose) = body_pose(&self.physics, self.objects[liquid.container].body) else {
-                continue;
-            };
-            let moved = (pose.translation.vector - liquid.rest_pose.translation.vector).norm()
-                > 5e-4
-                || pose.rotation.angle_to(&liquid.rest_pose.rotation) > 5e-3;
-            let kinematic_moving = self.physics.bodies[self.objects[liquid.container].body]
-                .next_position()
-                != self.physics.bodies[self.objects[liquid.container].body].position();
-            if moved || kinematic_moving {
-                for h in &liquid.particles {
-                    set_particle_frozen(&mut self.physics, *h, false);
+    /// Puts the liquid balls frozen in container `object` on it as additional mass (at their
+    /// centroid, with their inertia about it as point masses); none when no ball is frozen there.
+    fn update_frozen_mass(&mut self, object: usize) {
+        let mut mass = 0.0;
+        let mut moment = Vector3::zeros();
+        let mut second = Vector3::zeros();
+        for liquid in &self.liquids {
+            let m = liquid.ball_mass();
+            for (o, local) in liquid.frozen_in.iter().flatten() {
+                if *o == object {
+                    mass += m;
+                    moment += local * m;
+                    second += local.component_mul(local) * m;
                 }
-                liquid.asleep = false;
             }
         }
+        let props = if mass > 0.0 {
+            let com = moment / mass;
+            // Σ m (x² + …) about the centroid, per axis.
+            let spread = second / mass - com.component_mul(&com);
+            let inertia = Vector3::new(
+                spread.y + spread.z,
+                spread.x + spread.z,
+                spread.x + spread.y,
+            ) * mass;
+            MassProperties::new(
+                to_glam(&com),
+                mass as f32,
+                to_glam(&inertia.map(|v| v.max(0.0))),
+            )
+        } else {
+            MassProperties::default()
+        };
+        if let Some(rb) = self.physics.bodies.get_mut(self.objects[object].body) {
+            rb.set_additional_mass_properties(props, true);
+        }
+    }
+
+    /// Wakes every ball frozen in container `object`, now at `pose`.
+    fn thaw_container(&mut self, object: usize, pose: &Isometry3<f64>) {
+        let body = self.objects[object].body;
+        for liquid in &mut self.liquids {
+            for (h, frozen) in liquid.particles.iter().zip(liquid.frozen_in.iter_mut()) {
+                let Some((o, local)) = *frozen else {
+                    continue;
+                };
+                if o != object {
+                    continue;
+                }
+                let p = (pose * nalgebra::Point3::from(local)).coords;
+                let v = self
+                    .physics
+                    .bodies
+                    .get(body)
+                    .map_or(Vector3::zeros(), |rb| {
+                        from_glam(rb.velocity_at_point(to_glam(&p)))
+                    });
+                set_particle_frozen(&mut self.physics, *h, Some((p, v)));
+                *frozen = None;
+            }
+        }
+        self.frozen_balls[object] = 0;
+        self.liquid_calm[object] = false;
+        self.update_frozen_mass(object);
+    }
+
+    /// Whether a free liquid ball lies in the intake of container `object` at `pose`.
+    fn free_ball_in_intake(&self, object: usize, pose: &Isometry3<f64>) -> bool {
+        let inverse = pose.inverse();
+        let spec = &self.objects[object].spec;
+        self.liquids.iter().any(|l| {
+            l.particles
+                .iter()
+                .zip(&l.frozen_in)
+                .filter(|(_, f)| f.is_none())
+                .filter_map(|(h, _)| self.physics.bodies.get(*h))
+                .any(|rb| {
+                    let p = inverse * nalgebra::Point3::from(from_glam(rb.translation()));
+                    in_intake(spec, &p.coords)
+                })
+        })
+    }
+
+    /// Wakes and freezes liquid balls by the rules of [`Self::fill_with_liquid`].
+    fn update_liquid_sleep(&mut self) {
+        if self.liquids.is_empty() {
+            return;
+        }
+        for object in 0..self.objects.len() {
+            if self.frozen_balls[object] == 0 {
+                continue;
+            }
+            let Some(pose) = body_pose(&self.physics, self.objects[object].body) else {
+                continue;
+            };
+            if tilt_from_vertical(&pose) > LIQUID_WAKE_TILT_RAD
+                || self.free_ball_in_intake(object, &pose)
+            {
+                self.thaw_container(object, &pose);
+            }
+        }
+        if self.tick % LIQUID_FREEZE_CHECK_TICKS == 0 {
+            for object in 0..self.objects.len() {
+                self.freeze_calm_liquid(object);
+            }
+        }
+    }
+
+    /// The freezing rule of [`Self::fill_with_liquid`] for container `object`.
+    fn freeze_calm_liquid(&mut self, object: usize) {
+        let spec = self.objects[object].spec;
+        let body = self.objects[object].body;
+        let Some(pose) = body_pose(&self.physics, body) else {
+            return;
+        };
+        if spec.hollow.is_none() || tilt_from_vertical(&pose) > LIQUID_FREEZE_TILT_RAD {
+            self.liquid_calm[object] = false;
+            return;
+        }
+        let Some(container) = self.physics.bodies.get(body) else {
+            return;
+        };
+        let inverse = pose.inverse();
+        let mut found = 0usize;
+        let mut calm = true;
+        for liquid in &self.liquids {
+            for (h, _) in liquid
+                .particles
+                .iter()
+                .zip(&liquid.frozen_in)
+                .filter(|(_, f)| f.is_none())
+            {
+                let Some(rb) = self.physics.bodies.get(*h) else {
+                    continue;
+                };
+                let local = inverse * nalgebra::Point3::from(from_glam(rb.translation()));
+                if !in_intake(&spec, &local.coords) {
+                    continue;
+                }
+                found += 1;
+                let relative = rb.linvel() - container.velocity_at_point(rb.translation());
+                if f64::from(relative.length()) >= LIQUID_FREEZE_SPEED {
+                    calm = false;
+                }
+            }
+        }
+        let was_calm = self.liquid_calm[object];
+        self.liquid_calm[object] = found > 0 && calm;
+        if !(found > 0 && calm && was_calm) {
+            return;
+        }
+        for liquid in &mut self.liquids {
+            for (h, frozen) in liquid.particles.iter().zip(liquid.frozen_in.iter_mut()) {
+                if frozen.is_some() {
+                    continue;
+                }
+                let Some(rb) = self.physics.bodies.get(*h) else {
+                    continue;
+                };
+                let local = (inverse * nalgebra::Point3::from(from_glam(rb.translation()))).coords;
+                if in_intake(&spec, &local) {
+                    set_particle_frozen(&mut self.physics, *h, None);
+                    *frozen = Some((object, local));
+                    self.frozen_balls[object] += 1;
+                }
+            }
+        }
+        self.liquid_calm[object] = false;
+        self.update_frozen_mass(object);
     }
 
     /// Builds a scenario's world for one trial: floor, table, the objects at their seeded
@@ -950,7 +1181,7 @@ impl SimWorld {
                 Activity::Idle
             },
         );
-        self.wake_moved_liquids();
+        self.update_liquid_sleep();
         if self.external_force != Vector3::zeros() || self.external_torque != Vector3::zeros() {
             let tcp = to_glam(&self.tcp_pose().position);
             if let Some(rb) = self.physics.bodies.get_mut(self.arm.tool_link()) {
