@@ -5,8 +5,9 @@
 //!   stepping 10 cm back and forth every second (`hoi_sim::bench::arm_rtf`);
 //! - `scene_rtf`: the same for one whole default-scenario episode *with the robot's pour*:
 //!   `hoi-bt run trees/pour.xml --headless` (the serving tree and its skills driving the arm, the
-//!   oracle's perception, 400 balls asleep until the bottle moves), simulated over wall seconds
-//!   of the whole run (world construction included); `--no-episode` leaves it out;
+//!   oracle's perception, 400 balls asleep — frozen in their container's frame — until the
+//!   bottle tilts past 30°, and again once at rest in an upright container), simulated over
+//!   wall seconds of the whole run (world construction included); `--no-episode` leaves it out;
 //! - `scene_rtf_idle_arm`: the default scenario's whole episode (world construction and liquid
 //!   settling included) with the arm holding its home pose: humans walking, reaching, grabbing and
 //!   waiting, the 400-ball liquid asleep because nobody moves the bottle;
