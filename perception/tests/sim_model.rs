@@ -59,8 +59,8 @@ fn the_source_scores_every_pair_in_view_at_every_horizon() {
     }
     let now = Duration::from_secs_f64(7.0);
     let out = source.step(now);
-    // Two objects × 2 predicates × 4 horizons.
-    assert_eq!(out.predictions.len(), 16);
+    // Two objects × the tiny preset's 3 predicates (next_to, hold, towards) × 4 horizons.
+    assert_eq!(out.predictions.len(), 24);
     assert!(
         out.predictions
             .iter()

@@ -75,6 +75,7 @@ fn options(seed: u64) -> TrainOptions {
     TrainOptions {
         detection_epochs: 6,
         anticipation_epochs: 2,
+        fine_tune_epochs: 1,
         epoch_size: 32,
         batch_size: 8,
         peak_learning_rate: 1e-2,
@@ -100,7 +101,8 @@ fn a_few_epochs_of_the_tiny_preset_lower_the_loss_and_repeat_per_seed() {
         batches += 1;
     })
     .expect("training runs");
-    assert_eq!(batches, 8 * 4);
+    // Stages of 6 + 2 + 1 epochs, 4 batches each.
+    assert_eq!(batches, 9 * 4);
     let stage1: Vec<f32> = trained
         .epoch_losses
         .iter()

@@ -28,19 +28,19 @@ pub struct TrainingBatch {
 }
 
 /// The output columns of the model's C classes that hold [`SIM_PREDICATES`]: their VidHOI
-/// indices when the model has VidHOI's 50 classes, else the first columns.
+/// indices when the model has VidHOI's 50 classes; else the first `min(C, 8)` columns hold
+/// the first `min(C, 8)` predicates (the `tiny` preset's 3 outputs are `next_to`, `hold`,
+/// `towards`). Its length is the number of predicates such a model is trained on and predicts.
 pub fn predicate_columns(classes: usize) -> Vec<u32> {
-    SIM_PREDICATES
-        .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            if classes >= 50 {
-                p.vidhoi_index().map_or(i as u32, |k| k as u32)
-            } else {
-                i as u32
-            }
-        })
-        .collect()
+    if classes >= 50 {
+        SIM_PREDICATES
+            .iter()
+            .enumerate()
+            .map(|(i, p)| p.vidhoi_index().map_or(i as u32, |k| k as u32))
+            .collect()
+    } else {
+        (0..SIM_PREDICATES.len().min(classes) as u32).collect()
+    }
 }
 
 /// The input for clips of observed frames: each clip is its key frames (oldest first) and the

@@ -21,8 +21,21 @@ pub const WINDOW_FRAMES: usize = 6;
 /// The anticipation horizons of the Hydra heads (s).
 pub const HORIZONS_S: [f64; 4] = [0.0, 1.0, 3.0, 5.0];
 
-/// The predicates the simulator labels, in the order of the model's outputs.
-pub const SIM_PREDICATES: [Interaction; 2] = [Interaction::NextTo, Interaction::Hold];
+/// The predicates the simulator labels (`hoi_sim::labels::labels_of`), in the order of the
+/// model's outputs: `next_to` and `hold` (the two the pouring task reads) first, then the
+/// motion, gaze and occlusion predicates. Training every one of them makes the backbone's
+/// detection features carry where a person walks and looks, and makes the mAP over triplet
+/// classes meaningful (with two predicates nearly every frame's candidates are positives).
+pub const SIM_PREDICATES: [Interaction; 8] = [
+    Interaction::NextTo,
+    Interaction::Hold,
+    Interaction::Towards,
+    Interaction::Away,
+    Interaction::Watch,
+    Interaction::Carry,
+    Interaction::InFrontOf,
+    Interaction::Behind,
+];
 
 /// One recorded episode.
 #[derive(Debug, Clone, PartialEq)]

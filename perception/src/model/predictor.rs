@@ -39,8 +39,15 @@ impl Predictor {
         &self.setup
     }
 
-    /// Per clip, per pair, per horizon, per simulator predicate: the probability. A clip is its
-    /// key frames (oldest first) and its (person, object) track pairs.
+    /// The simulator predicates the model predicts, in the order of [`Self::predict_clips`]'s
+    /// innermost vectors: the first [`Self::predicate_count`] of [`SIM_PREDICATES`](crate::model::dataset::SIM_PREDICATES).
+    pub fn predicate_count(&self) -> usize {
+        self.columns.dims1().unwrap_or(0)
+    }
+
+    /// Per clip, per pair, per horizon, per predicted simulator predicate (the first
+    /// [`Self::predicate_count`] of [`SIM_PREDICATES`](crate::model::dataset::SIM_PREDICATES)): the probability. A clip is its key
+    /// frames (oldest first) and its (person, object) track pairs.
     pub fn predict_clips(&self, clips: &[Clip<'_>]) -> Result<Vec<WindowPrediction>, WeightsError> {
         let batch = clips_to_batch(clips, &self.encoder, &self.setup.classes, &self.device)?;
         if batch.pairs.is_empty() {

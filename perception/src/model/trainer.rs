@@ -1,9 +1,12 @@
 //! The Hydra training loop: stage 1 trains the backbone and the τ = 0 head on detection, stage 2
-//! freezes the backbone and trains the τ > 0 heads on anticipation. Each stage runs ST-Gaze's
-//! per-epoch learning-rate schedule ([`learning_rate`]) with AdamW (weight decay 1e-2), the
-//! class-balanced focal BCE ([`focal_bce`]) over the simulator's predicates, and gradient
-//! clipping by global norm. An epoch is `epoch_size` windows drawn by the
-//! [`ChangeFocusedSampler`], in batches of `batch_size` windows.
+//! freezes the backbone and trains the τ > 0 heads on anticipation. Stages 1 and 2 each run
+//! ST-Gaze's per-epoch learning-rate schedule ([`learning_rate`]) with AdamW (weight decay
+//! 1e-2), the class-balanced focal BCE ([`focal_bce`]) over the simulator's predicates, and
+//! gradient clipping by global norm. An optional stage 3 (an addition to the paper's two
+//! stages) fine-tunes everything — backbone and every head, on the mean loss over all horizons —
+//! at a tenth of the schedule's decaying part ([`fine_tune_learning_rate`]), so that the
+//! backbone's features can learn what the anticipation heads need. An epoch is `epoch_size`
+//! windows drawn by the [`ChangeFocusedSampler`], in batches of `batch_size` windows.
 
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW, VarBuilder, VarMap};
@@ -12,8 +15,8 @@ use crate::model::batch::{predicate_columns, training_batch};
 use crate::model::dataset::{ChangeFocusedSampler, Episode, WindowSample, positives};
 use crate::model::hoi4abot::{Model, TrainStage, trainable_vars};
 use crate::model::training::{
-    CLASS_BALANCE_BETA, FOCAL_GAMMA, class_balanced_weights, clip_gradients, focal_bce,
-    learning_rate,
+    CLASS_BALANCE_BETA, FOCAL_GAMMA, class_balanced_weights, clip_gradients,
+    fine_tune_learning_rate, focal_bce, learning_rate,
 };
 use crate::model::weights::{ModelSetup, WeightsError};
 use crate::rng::{fnv1a, unit};
@@ -25,6 +28,8 @@ pub struct TrainOptions {
     pub detection_epochs: usize,
     /// Epochs of stage 2 (τ > 0 heads).
     pub anticipation_epochs: usize,
+    /// Epochs of stage 3 (everything, all horizons; 0 skips it).
+    pub fine_tune_epochs: usize,
     /// Windows per epoch.
     pub epoch_size: usize,
     /// Windows per batch.
@@ -44,6 +49,7 @@ impl Default for TrainOptions {
         Self {
             detection_epochs: 24,
             anticipation_epochs: 12,
+            fine_tune_epochs: 0,
             epoch_size: 1024,
             batch_size: 16,
             peak_learning_rate: crate::model::training::PEAK_LEARNING_RATE,
@@ -57,7 +63,7 @@ impl Default for TrainOptions {
 /// What the loop reports after each batch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Progress {
-    /// 1 (detection) or 2 (anticipation).
+    /// 1 (detection), 2 (anticipation) or 3 (fine-tuning).
     pub stage: u8,
     /// Epoch within the stage.
     pub epoch: usize,
@@ -79,7 +85,7 @@ pub struct Trained {
     pub varmap: VarMap,
     /// The model over them.
     pub model: Model,
-    /// Mean loss per epoch, stage 1 then stage 2.
+    /// Mean loss per epoch, stage 1, then 2, then 3.
     pub epoch_losses: Vec<(u8, f32)>,
 }
 
@@ -100,12 +106,15 @@ pub fn train(
     )?;
     reseed(&varmap, options.seed, setup.config.fourier_scale)?;
     let encoder = setup.frame_encoder();
-    let columns = Tensor::new(predicate_columns(setup.config.classes).as_slice(), &device)?;
+    let column_list = predicate_columns(setup.config.classes);
+    let predicates = column_list.len();
+    let columns = Tensor::new(column_list.as_slice(), &device)?;
     let sampler = ChangeFocusedSampler::new(windows, options.seed);
     let heads = setup.config.horizons_s.len();
     let weights: Vec<Tensor> = (0..heads)
         .map(|h| {
-            let w = class_balanced_weights(&positives(windows, h), CLASS_BALANCE_BETA);
+            let counts = positives(windows, h);
+            let w = class_balanced_weights(&counts[..predicates], CLASS_BALANCE_BETA);
             Tensor::new(w.as_slice(), &device)
         })
         .collect::<candle_core::Result<_>>()?;
@@ -114,19 +123,31 @@ pub fn train(
     for (stage, epochs, train_stage) in [
         (1u8, options.detection_epochs, TrainStage::Detection),
         (2u8, options.anticipation_epochs, TrainStage::Anticipation),
+        (3u8, options.fine_tune_epochs, TrainStage::All),
     ] {
+        if epochs == 0 {
+            continue;
+        }
         let vars = trainable_vars(&varmap, train_stage);
+        let stage_lr = |epoch: usize| match stage {
+            3 => fine_tune_learning_rate(epoch, options.peak_learning_rate),
+            _ => learning_rate(epoch, options.peak_learning_rate),
+        };
         let mut optimizer = AdamW::new(
             vars.clone(),
             ParamsAdamW {
-                lr: learning_rate(0, options.peak_learning_rate),
+                lr: stage_lr(0),
                 weight_decay: options.weight_decay,
                 ..ParamsAdamW::default()
             },
         )?;
-        let horizon_range = if stage == 1 { 0..1 } else { 1..heads };
+        let horizon_range = match stage {
+            1 => 0..1,
+            2 => 1..heads,
+            _ => 0..heads,
+        };
         for epoch in 0..epochs {
-            let lr = learning_rate(epoch, options.peak_learning_rate);
+            let lr = stage_lr(epoch);
             optimizer.set_learning_rate(lr);
             let order = sampler.epoch((u64::from(stage) << 32) | epoch as u64, options.epoch_size);
             let mut total = 0f32;
@@ -137,13 +158,8 @@ pub fn train(
                 let mut loss = Tensor::zeros((), DType::F32, &device)?;
                 for h in horizon_range.clone() {
                     let logits = out.logits.get(h)?.index_select(&columns, 1)?;
-                    let l = focal_bce(
-                        &logits,
-                        &tb.targets[h],
-                        &tb.masks[h],
-                        &weights[h],
-                        FOCAL_GAMMA,
-                    )?;
+                    let targets = tb.targets[h].narrow(1, 0, predicates)?;
+                    let l = focal_bce(&logits, &targets, &tb.masks[h], &weights[h], FOCAL_GAMMA)?;
                     loss = (loss + l)?;
                 }
                 let loss = (loss / horizon_range.len() as f64)?;

@@ -44,6 +44,13 @@ pub fn learning_rate(epoch: usize, peak: f64) -> f64 {
     }
 }
 
+/// The learning rate of epoch `epoch` of the fine-tuning stage (stage 3, an addition to the
+/// paper's two Hydra stages): a tenth of the decaying part of ST-Gaze's schedule, without its
+/// warm-up (the weights are trained already): `learning_rate(epoch + 3, peak) / 10`.
+pub fn fine_tune_learning_rate(epoch: usize, peak: f64) -> f64 {
+    learning_rate(epoch + 3, peak) / 10.0
+}
+
 /// The class-balanced focal BCE of logits `x` `(N, C)` against 0/1 targets `y` `(N, C)`, with
 /// rows masked by `mask` `(N)` (1 keeps a row, 0 drops it) and class weights `weights` `(C)`:
 /// the mean over kept rows × classes of `w_c · (1 − p_t)^γ · BCE`, the BCE in its stable form
@@ -126,6 +133,8 @@ mod tests {
         assert!((learning_rate(22, 1e-4) - 1e-4 * 10f64.powf(-19.0 / 20.0)).abs() < 1e-12);
         assert_eq!(learning_rate(23, 1e-4), 1e-6);
         assert_eq!(learning_rate(39, 1e-4), 1e-6);
+        assert!((fine_tune_learning_rate(0, 1e-3) - 1e-4).abs() < 1e-15);
+        assert!(fine_tune_learning_rate(5, 1e-3) < fine_tune_learning_rate(4, 1e-3));
     }
 
     #[test]

@@ -100,6 +100,7 @@ impl ModelSetup {
                 "predicates".to_owned(),
                 crate::model::dataset::SIM_PREDICATES
                     .iter()
+                    .take(crate::model::batch::predicate_columns(self.config.classes).len())
                     .map(|p| p.name().to_owned())
                     .collect::<Vec<_>>()
                     .join(","),

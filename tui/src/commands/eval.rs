@@ -247,11 +247,27 @@ mod model_eval {
             std::fs::write(&file, text)
                 .map_err(|e| miette!("cannot write `{}`: {e}", file.display()))?;
             let set = ResultSet::new(frames).map_err(|e| miette!("{source} τ = {tau}: {e}"))?;
-            let r = report(&set, threshold, false)?;
+            let r = report(&set, threshold, true)?;
+            // The AP of every triplet class, named `predicate/object-class-id`.
+            let per_class: serde_json::Map<String, serde_json::Value> = r
+                .per_class
+                .iter()
+                .flatten()
+                .map(|c| {
+                    let predicate = SIM_PREDICATES
+                        .get(c.class.predicate)
+                        .map_or("?", |p| p.name());
+                    (
+                        format!("{predicate}/{}", c.class.object),
+                        json!({ "ap": c.ap, "gt": c.gt_count }),
+                    )
+                })
+                .collect();
             per_horizon.insert(
                 format!("tau{tau}"),
                 json!({ "map": r.map_full, "top5_f1": r.top5.f1, "top5_recall": r.top5.recall,
-                        "top5_precision": r.top5.precision, "file": file.display().to_string() }),
+                        "top5_precision": r.top5.precision, "file": file.display().to_string(),
+                        "per_class": per_class }),
             );
         }
         Ok(serde_json::Value::Object(per_horizon))
@@ -283,6 +299,13 @@ mod model_eval {
                     .predict_windows(&episodes, chunk)
                     .map_err(|e| miette!("model: {e}"))?,
             );
+        }
+        // A model with fewer outputs than the simulator's predicates (the `tiny` preset) scores
+        // the rest 0, so its result files have the ground truth's columns.
+        for by_pair in model_predictions.iter_mut().flatten() {
+            for by_predicate in by_pair.iter_mut() {
+                by_predicate.resize(SIM_PREDICATES.len(), 0.0);
+            }
         }
         let mut oracle_preds = Vec::with_capacity(windows.len());
         for (i, e) in episodes.iter().enumerate() {

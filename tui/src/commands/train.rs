@@ -307,6 +307,10 @@ pub struct TrainSettings {
     /// Epochs of stage 2 (τ > 0 heads, backbone frozen).
     #[arg(long, value_name = "N", default_value_t = 12)]
     pub anticipation_epochs: usize,
+    /// Epochs of stage 3: everything (backbone and all heads) fine-tuned on every horizon at a
+    /// tenth of the schedule's decaying part (0: the paper's two stages only).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub fine_tune_epochs: usize,
     /// Windows per epoch (drawn by the change-focused sampler).
     #[arg(long, value_name = "N", default_value_t = 1024)]
     pub epoch_size: usize,
@@ -341,6 +345,7 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
     let options = TrainOptions {
         detection_epochs: s.detection_epochs,
         anticipation_epochs: s.anticipation_epochs,
+        fine_tune_epochs: s.fine_tune_epochs,
         epoch_size: s.epoch_size,
         batch_size: s.batch_size,
         peak_learning_rate: s.peak_lr,
@@ -380,13 +385,14 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
     })
     .map_err(|e| miette!("training failed: {e}"))?;
     let command = format!(
-        "hoi-bt train --data {} --config {} --out {} --seed {} --detection-epochs {} --anticipation-epochs {} --epoch-size {} --batch-size {} --peak-lr {} --clip-norm {}",
+        "hoi-bt train --data {} --config {} --out {} --seed {} --detection-epochs {} --anticipation-epochs {} --fine-tune-epochs {} --epoch-size {} --batch-size {} --peak-lr {} --clip-norm {}",
         data.display(),
         s.config,
         out.display(),
         args.seed,
         s.detection_epochs,
         s.anticipation_epochs,
+        s.fine_tune_epochs,
         s.epoch_size,
         s.batch_size,
         s.peak_lr,
