@@ -116,6 +116,15 @@ fn a_few_epochs_of_the_tiny_preset_lower_the_loss_and_repeat_per_seed() {
         "stage-1 loss {first} → {last}: {stage1:?}"
     );
 
+    // Stage 3 (fine-tuning, every head) ran once and kept the loss finite.
+    let stage3: Vec<f32> = trained
+        .epoch_losses
+        .iter()
+        .filter(|(s, _)| *s == 3)
+        .map(|(_, l)| *l)
+        .collect();
+    assert!(stage3.len() == 1 && stage3[0].is_finite(), "{stage3:?}");
+
     let again = train(&setup, &episodes, &windows, &options(3), |_| {}).expect("training runs");
     assert_eq!(trained.epoch_losses, again.epoch_losses);
 

@@ -5,8 +5,8 @@
 //! (person, object) both in view at `t`; its targets are the simulator's ground-truth labels at
 //! `t + τ` for each horizon τ of [`HORIZONS_S`]. A pair that is no longer in view at `t + τ`, or
 //! whose `t + τ` lies past the end of the episode, is masked out at that horizon (`exists` is
-//! false) as ST-Gaze masks pairs that disappear. A sample *changes* when some pair's labels at
-//! `t + τ` differ from those at `t` for some τ > 0: [`ChangeFocusedSampler`] draws half of each
+//! false) as ST-Gaze masks pairs that disappear. A sample *changes* when some pair's `next_to`
+//! or `hold` label at `t + τ` differs from that at `t` for some τ > 0: [`ChangeFocusedSampler`] draws half of each
 //! epoch from those (the paper's remedy for "people already hold the cup").
 
 use std::path::{Path, PathBuf};
@@ -14,6 +14,12 @@ use std::path::{Path, PathBuf};
 use crate::interaction::Interaction;
 use crate::model::record::{FrameRecord, Observation, RecordParseError, parse_records};
 use crate::rng::{mix64, unit};
+
+/// The first this many of [`SIM_PREDICATES`] (`next_to`, `hold`) are the task's: a window
+/// *changes* (for the [`ChangeFocusedSampler`]) when one of them changes within a horizon. The
+/// others (`towards`, `watch`, `behind`, …) flip whenever a person walks, so counting them
+/// would call most windows changing and dilute the sampler's focus.
+pub const TASK_PREDICATES: usize = 2;
 
 /// Key frames per window (the paper's reference T = 6).
 pub const WINDOW_FRAMES: usize = 6;
@@ -170,7 +176,8 @@ pub struct WindowSample {
     pub frames: Vec<usize>,
     /// The pairs.
     pub pairs: Vec<PairSample>,
-    /// Whether some pair's labels change between `t` and some `t + τ`, τ > 0.
+    /// Whether some pair's `next_to` or `hold` label ([`TASK_PREDICATES`]) changes between `t`
+    /// and some `t + τ`, τ > 0.
     pub changes: bool,
 }
 
@@ -240,7 +247,7 @@ pub fn window_at(episode: &Episode, index: usize, end: usize) -> Option<WindowSa
                 } else {
                     vec![0.0; SIM_PREDICATES.len()]
                 };
-                if in_view && tau > 0.0 && labels != current {
+                if in_view && tau > 0.0 && labels[..TASK_PREDICATES] != current[..TASK_PREDICATES] {
                     changes = true;
                 }
                 targets.push(labels);
