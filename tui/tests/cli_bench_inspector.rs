@@ -40,6 +40,9 @@ fn bench_inspector_prints_one_json_line() {
         "headless_ms_per_sim_s",
         "inspector_ms_per_sim_s",
         "overhead_pct",
+        "cpu_overhead_pct",
+        "headless_cpu_ms_per_sim_s",
+        "inspector_cpu_ms_per_sim_s",
         "frame_ms",
     ] {
         assert!(line.get(k).is_some(), "{k} missing: {line}");

@@ -6,6 +6,11 @@
 //! figure is the cost per simulated second of ticking alone. Same tree, same arguments (pass the
 //! seed there), runs alternated; the median of `--runs` is reported.
 //!
+//! Besides wall time, each side's CPU time (user + system, every thread of the `hoi-bt`
+//! process, from Linux's `/proc`) is reported the same way: on a loaded machine the wall
+//! clock measures the other processes too, CPU time only this run. `cpu_overhead_pct` is the
+//! figure to quote there.
+//!
 //! Until the run loop steps the simulated world, measure on trees/demo.xml (`--forever -- --bb
 //! human_present=true`): a tree of microsecond ticks, so the figure is the observation cost per
 //! tick itself; on trees/pour.xml, with 1 kHz physics per simulated second, the same absolute
@@ -105,14 +110,17 @@ impl Side<'_> {
         a
     }
 
-    /// Wall seconds of a headless run and its simulated seconds.
-    fn headless(&self, seconds: f64) -> miette::Result<(f64, f64)> {
+    /// Wall seconds of a headless run, its CPU seconds (when `/proc` tells) and its simulated
+    /// seconds.
+    fn headless(&self, seconds: f64) -> miette::Result<(f64, Option<f64>, f64)> {
+        let cpu_before = children_cpu_s();
         let start = Instant::now();
         let out = Command::new(self.exe)
             .args(self.args(seconds, true))
             .output()
             .map_err(|e| miette::miette!("cannot start {}: {e}", self.exe.display()))?;
         let wall = start.elapsed().as_secs_f64();
+        let cpu = children_cpu_s().zip(cpu_before).map(|(a, b)| a - b);
         let stdout = String::from_utf8_lossy(&out.stdout);
         if !out.status.success() && out.status.code() != Some(1) {
             return Err(miette::miette!(
@@ -126,7 +134,7 @@ impl Side<'_> {
             .and_then(|(_, r)| r.split_whitespace().next())
             .and_then(|x| x.parse::<f64>().ok())
             .unwrap_or(f64::NAN);
-        Ok((wall, sim))
+        Ok((wall, cpu, sim))
     }
 
     fn tmux(&self, args: &[&str]) -> miette::Result<std::process::Output> {
@@ -138,13 +146,22 @@ impl Side<'_> {
             .map_err(|e| miette::miette!("tmux is needed for the pseudo-terminal: {e}"))
     }
 
-    /// Wall seconds from starting the inspector until its header says the run ended.
-    fn inspector(&self, seconds: f64) -> miette::Result<f64> {
-        let mut cmd = vec![self.exe.display().to_string()];
+    /// Wall seconds from starting the inspector until its header says the run ended, and the
+    /// inspector's CPU seconds by then (when `/proc` tells).
+    fn inspector(&self, seconds: f64) -> miette::Result<(f64, Option<f64>)> {
+        // `exec`: the pane's process is the inspector itself, whose CPU time is read below.
+        let mut cmd = vec!["exec".to_string(), self.exe.display().to_string()];
         cmd.extend(self.args(seconds, false));
         let quoted: Vec<String> = cmd
             .iter()
-            .map(|a| format!("'{}'", a.replace('\'', r"'\''")))
+            .enumerate()
+            .map(|(i, a)| {
+                if i == 0 {
+                    a.clone()
+                } else {
+                    format!("'{}'", a.replace('\'', r"'\''"))
+                }
+            })
             .collect();
         let (cols, rows) = (self.size.0.to_string(), self.size.1.to_string());
         let start = Instant::now();
@@ -165,13 +182,22 @@ impl Side<'_> {
                 String::from_utf8_lossy(&out.stderr)
             ));
         }
+        let pid = self
+            .tmux(&["list-panes", "-t", "bench", "-F", "#{pane_pid}"])
+            .ok()
+            .and_then(|o| {
+                String::from_utf8_lossy(&o.stdout)
+                    .trim()
+                    .parse::<u32>()
+                    .ok()
+            });
         let limit = Duration::from_secs_f64(600.0 + seconds);
-        let wall = loop {
+        let (wall, cpu) = loop {
             let screen = self.tmux(&["capture-pane", "-p", "-t", "bench"])?;
             let text = String::from_utf8_lossy(&screen.stdout);
             let head = text.lines().next().unwrap_or("");
             if head.contains("ENDED") || head.contains("FINISHED") {
-                break start.elapsed().as_secs_f64();
+                break (start.elapsed().as_secs_f64(), pid.and_then(process_cpu_s));
             }
             if !screen.status.success() {
                 return Err(miette::miette!(
@@ -198,8 +224,38 @@ impl Side<'_> {
             std::thread::sleep(Duration::from_millis(10));
         }
         let _ = self.tmux(&["kill-server"]);
-        Ok(wall)
+        Ok((wall, cpu))
     }
+}
+
+/// User + system CPU seconds in `/proc/…/stat`'s fields from `first` (1-based, as in proc(5))
+/// and the next one; Linux's clock tick is 100 Hz for these fields.
+fn stat_cpu_s(stat: &str, first: usize) -> Option<f64> {
+    // The command name (field 2) is in parentheses and may hold spaces: count after it.
+    let rest = &stat[stat.rfind(')')? + 1..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let at = first.checked_sub(3)?;
+    let a: f64 = fields.get(at)?.parse().ok()?;
+    let b: f64 = fields.get(at + 1)?.parse().ok()?;
+    Some((a + b) / 100.0)
+}
+
+/// CPU seconds of process `pid` so far, every thread (utime + stime).
+fn process_cpu_s(pid: u32) -> Option<f64> {
+    stat_cpu_s(
+        &std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?,
+        14,
+    )
+}
+
+/// CPU seconds of this process's waited-for children (cutime + cstime).
+fn children_cpu_s() -> Option<f64> {
+    stat_cpu_s(&std::fs::read_to_string("/proc/self/stat").ok()?, 16)
+}
+
+/// The median of the values present, when all are.
+fn median_cpu(v: &[Option<f64>]) -> Option<f64> {
+    v.iter().copied().collect::<Option<Vec<f64>>>().map(median)
 }
 
 /// Runs the benchmark; prints one JSON line.
@@ -231,15 +287,22 @@ pub fn run(args: InspectorArgs) -> miette::Result<ExitCode> {
     let mut inspector = Vec::new();
     let mut headless_0 = Vec::new();
     let mut inspector_0 = Vec::new();
+    let mut cpu = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
     let mut sim = f64::NAN;
     for _ in 0..args.runs {
-        let (w0, _) = side.headless(0.0)?;
+        let (w0, c0, _) = side.headless(0.0)?;
         headless_0.push(w0);
-        let (w, s) = side.headless(args.seconds)?;
+        cpu[0].push(c0);
+        let (w, c, s) = side.headless(args.seconds)?;
         headless.push(w);
+        cpu[1].push(c);
         sim = s;
-        inspector_0.push(side.inspector(0.0)?);
-        inspector.push(side.inspector(args.seconds)?);
+        let (w0, c0) = side.inspector(0.0)?;
+        inspector_0.push(w0);
+        cpu[2].push(c0);
+        let (w, c) = side.inspector(args.seconds)?;
+        inspector.push(w);
+        cpu[3].push(c);
     }
     let _ = std::fs::remove_dir_all(&dir);
     if !(sim.is_finite() && sim > 0.0) {
@@ -249,6 +312,15 @@ pub fn run(args: InspectorArgs) -> miette::Result<ExitCode> {
     }
     let h = (median(headless.clone()) - median(headless_0.clone())).max(0.0) / sim;
     let i = (median(inspector.clone()) - median(inspector_0.clone())).max(0.0) / sim;
+    let [h0_cpu, h_cpu, i0_cpu, i_cpu] = cpu.map(|v| median_cpu(&v));
+    let per_sim =
+        |run: Option<f64>, start: Option<f64>| run.zip(start).map(|(r, s)| (r - s).max(0.0) / sim);
+    let h_cpu_rate = per_sim(h_cpu, h0_cpu);
+    let i_cpu_rate = per_sim(i_cpu, i0_cpu);
+    let cpu_overhead = h_cpu_rate
+        .zip(i_cpu_rate)
+        .filter(|(h, _)| *h > 0.0)
+        .map(|(h, i)| (i / h - 1.0) * 100.0);
     let line = serde_json::json!({
         "tree": args.file.display().to_string(),
         "forever": args.forever,
@@ -264,6 +336,13 @@ pub fn run(args: InspectorArgs) -> miette::Result<ExitCode> {
         "headless_ms_per_sim_s": h * 1000.0,
         "inspector_ms_per_sim_s": i * 1000.0,
         "overhead_pct": if h > 0.0 { (i / h - 1.0) * 100.0 } else { f64::NAN },
+        "headless_cpu_s": h_cpu,
+        "headless_startup_cpu_s": h0_cpu,
+        "inspector_cpu_s": i_cpu,
+        "inspector_startup_cpu_s": i0_cpu,
+        "headless_cpu_ms_per_sim_s": h_cpu_rate.map(|x| x * 1000.0),
+        "inspector_cpu_ms_per_sim_s": i_cpu_rate.map(|x| x * 1000.0),
+        "cpu_overhead_pct": cpu_overhead,
     });
     println!("{line}");
     Ok(ExitCode::SUCCESS)

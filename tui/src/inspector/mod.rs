@@ -186,7 +186,11 @@ pub fn run(mut run_loop: RunLoop, log: &Path) -> Result<(End, RunLoop), Inspecto
                     gate.store(true, Ordering::Relaxed);
                     last_record = Some(now);
                 }
-                if changed || now.saturating_duration_since(last) >= FRAME / 2 || ls.paused {
+                // While running, a new snapshot only once the last one was taken: one per
+                // frame drawn, none built for nobody.
+                let due = now.saturating_duration_since(last) >= FRAME / 2
+                    && publish.lock().map_or(true, |s| s.snapshot.is_none());
+                if changed || ls.paused || due {
                     last = now;
                     last_state = Some(ls);
                     let snap = tree.snapshot();
@@ -247,46 +251,66 @@ fn ui_loop(
         feed,
         rejected,
     } = sources;
+    // Drawn when something changed (a snapshot, the feed, the run's state, a key, a resize):
+    // paused or finished, the inspector costs next to nothing.
+    let mut dirty = true;
     loop {
         if let Ok(mut s) = shared.lock() {
             if let Some(snap) = s.snapshot.take() {
                 ui.set_snapshot(snap);
+                dirty = true;
             }
-            ui.run = RunView {
-                paused: s.run.paused,
-                speed: s.run.speed,
-                finished: s.run.finished,
-                at_breakpoint: s.run.at_breakpoint.clone(),
-                ended: s.run.ended.clone(),
-            };
+            if ui.run != s.run {
+                ui.run = RunView {
+                    paused: s.run.paused,
+                    speed: s.run.speed,
+                    finished: s.run.finished,
+                    at_breakpoint: s.run.at_breakpoint.clone(),
+                    ended: s.run.ended.clone(),
+                };
+                dirty = true;
+            }
         }
         if let Ok(f) = feed.lock() {
+            let seen = (ui.feed_version, ui.feed_pushed);
             ui.set_feed(&f);
+            dirty |= seen != (ui.feed_version, ui.feed_pushed);
         }
         // The full diagnostic (with its snippet) replaces the event's one-line form.
         if let Some(full) = rejected.and_then(|r| r.lock().ok().and_then(|g| g.clone())) {
-            if ui.reload_error.is_some() {
+            if ui.reload_error.is_some() && ui.reload_error.as_ref() != Some(&full) {
                 ui.reload_error = Some(full);
+                dirty = true;
             }
         }
-        terminal.draw(|frame| view::draw(frame, ui))?;
+        if dirty {
+            terminal.draw(|frame| view::draw(frame, ui))?;
+            dirty = false;
+        }
         let deadline = Instant::now() + FRAME;
         while let Some(left) = deadline.checked_duration_since(Instant::now()) {
             if !event::poll(left)? {
                 break;
             }
-            if let TermEvent::Key(key) = event::read()? {
-                if key.kind != KeyEventKind::Press {
+            let key = match event::read()? {
+                TermEvent::Key(key) => key,
+                TermEvent::Resize(..) => {
+                    dirty = true;
                     continue;
                 }
-                let ctrl_c =
-                    key.modifiers.contains(KeyModifiers::CONTROL) && key.code == KeyCode::Char('c');
-                if ctrl_c {
-                    return Ok(());
-                }
-                if handle_key(ui, key.code, controls, resume) == KeyResult::Quit {
-                    return Ok(());
-                }
+                _ => continue,
+            };
+            if key.kind != KeyEventKind::Press {
+                continue;
+            }
+            dirty = true;
+            let ctrl_c =
+                key.modifiers.contains(KeyModifiers::CONTROL) && key.code == KeyCode::Char('c');
+            if ctrl_c {
+                return Ok(());
+            }
+            if handle_key(ui, key.code, controls, resume) == KeyResult::Quit {
+                return Ok(());
             }
         }
     }

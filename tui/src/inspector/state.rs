@@ -51,17 +51,22 @@ pub struct Feed {
     pub dropped: u64,
     /// The diagnostic of the last rejected reload, until a reload succeeds.
     pub reload_error: Option<String>,
+    /// The last reload attempt: its tick and whether it was applied.
+    pub last_reload: Option<(u64, bool)>,
     /// The latest `robot`, `scene` and `prediction` events.
     pub world: WorldState,
     /// Events a sampled sink skipped (fast ticking).
     pub skipped: u64,
     /// Bumped at every change, so readers copy only when something changed.
     pub version: u64,
+    /// Lines pushed so far (dropped ones included), so readers copy only the new ones.
+    pub pushed: u64,
 }
 
 impl Feed {
     /// Adds a line, dropping the oldest when full.
     pub fn push(&mut self, line: EventLine) {
+        self.pushed += 1;
         if self.lines.len() >= FEED_CAPACITY {
             self.lines.pop_front();
             self.dropped += 1;
@@ -94,6 +99,7 @@ impl Feed {
                 file,
                 diagnostic,
             } => {
+                self.last_reload = Some((*tick, *ok));
                 if *ok {
                     self.reload_error = None;
                     self.push(EventLine {
@@ -344,8 +350,12 @@ pub struct InspectorState {
     pub skipped: u64,
     /// The feed version last copied.
     pub feed_version: Option<u64>,
+    /// The feed's [`Feed::pushed`] when it was last copied.
+    pub feed_pushed: u64,
     /// The diagnostic of the last rejected reload, until fixed.
     pub reload_error: Option<String>,
+    /// The last reload attempt (tick, applied), shown in the header: the events scroll by fast.
+    pub last_reload: Option<(u64, bool)>,
     /// The run loop's state.
     pub run: RunView,
     /// The selected node's uid.
@@ -414,7 +424,9 @@ impl InspectorState {
             dropped: 0,
             skipped: 0,
             feed_version: None,
+            feed_pushed: 0,
             reload_error: None,
+            last_reload: None,
             run: RunView::default(),
             selected: 0,
             collapsed: BTreeSet::new(),
@@ -445,16 +457,28 @@ impl InspectorState {
         }
     }
 
-    /// Copies the feed's lines.
+    /// Copies what changed in the feed: the lines pushed since the last copy (all of them
+    /// when the feed is another one, e.g. rebuilt after a seek), the counters, the world.
     pub fn set_feed(&mut self, feed: &Feed) {
-        if self.feed_version == Some(feed.version) {
+        if self.feed_version == Some(feed.version) && self.feed_pushed == feed.pushed {
             return;
         }
         self.feed_version = Some(feed.version);
         self.skipped = feed.skipped;
-        self.events = feed.lines.iter().cloned().collect();
+        let new = feed.pushed.wrapping_sub(self.feed_pushed);
+        if feed.pushed < self.feed_pushed || new >= feed.lines.len() as u64 {
+            self.events.clear();
+            self.events.extend(feed.lines.iter().cloned());
+        } else if new > 0 {
+            let from = feed.lines.len() - new as usize;
+            self.events.extend(feed.lines.range(from..).cloned());
+            let over = self.events.len().saturating_sub(FEED_CAPACITY);
+            self.events.drain(..over);
+        }
+        self.feed_pushed = feed.pushed;
         self.dropped = feed.dropped;
         self.reload_error = feed.reload_error.clone();
+        self.last_reload = feed.last_reload;
         if self.world != feed.world {
             self.world = feed.world.clone();
         }

@@ -310,6 +310,16 @@ fn rejected_reload_keeps_its_diagnostic_on_screen() {
 }
 
 #[test]
+fn the_header_keeps_the_last_reload() {
+    let mut s = state_after(4);
+    s.last_reload = Some((3, true));
+    let ok = render(&s, 100, 6);
+    assert!(ok.contains(" reloaded at tick 3 "), "{ok}");
+    s.last_reload = Some((4, false));
+    insta::assert_snapshot!(render(&s, 100, 6));
+}
+
+#[test]
 fn breakpoint_and_help_overlay() {
     let mut s = state_after(4);
     s.run.at_breakpoint = Some(("Serve/serve/pour".to_string(), 5));
@@ -601,4 +611,48 @@ fn a_gated_feed_records_only_ticks_that_began_with_the_gate_open() {
     assert_eq!(f.world.robot.as_ref().map(|r| r.tick), Some(1));
     // Skips are handed over with the next recorded event: ticks 1 and 3.
     assert_eq!(f.skipped, 2);
+}
+
+#[test]
+fn the_feed_is_copied_incrementally_and_matches_a_full_copy() {
+    use super::state::{EventKind, EventLine, FEED_CAPACITY, Feed};
+    let line = |i: u64| EventLine {
+        tick: i,
+        kind: EventKind::Reloaded,
+        text: format!("line {i}"),
+    };
+    let mut feed = Feed::default();
+    let mut incremental = InspectorState::new("x.xml", false);
+    // Copied after every few pushes, past the feed's capacity (the oldest are dropped).
+    for i in 0..(FEED_CAPACITY as u64 * 2 + 7) {
+        feed.push(line(i));
+        feed.version += 1;
+        if i % 3 == 0 || i % 97 == 0 {
+            incremental.set_feed(&feed);
+        }
+    }
+    incremental.set_feed(&feed);
+    let mut full = InspectorState::new("x.xml", false);
+    full.set_feed(&feed);
+    assert_eq!(incremental.events, full.events);
+    assert_eq!(incremental.events.len(), FEED_CAPACITY);
+    assert_eq!(
+        incremental.events.last().map(|e| e.tick),
+        Some(FEED_CAPACITY as u64 * 2 + 6)
+    );
+    // A far-behind reader (more pushed than the feed holds) gets the whole feed again.
+    let mut late = InspectorState::new("x.xml", false);
+    late.set_feed(&feed);
+    for i in 0..(FEED_CAPACITY as u64 + 1) {
+        feed.push(line(10_000 + i));
+    }
+    feed.version += 1;
+    late.set_feed(&feed);
+    assert_eq!(late.events, feed.lines.iter().cloned().collect::<Vec<_>>());
+    // Another feed (a replay rebuilt after seeking back) replaces the lines.
+    let mut rebuilt = Feed::default();
+    rebuilt.push(line(1));
+    rebuilt.version += 1;
+    late.set_feed(&rebuilt);
+    assert_eq!(late.events, vec![line(1)]);
 }

@@ -269,7 +269,7 @@ fn draw_header(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
     } else {
         Span::raw(" ▶ ")
     };
-    let line = Line::from(vec![
+    let mut spans = vec![
         Span::styled(" hoi-bt ", Style::default().add_modifier(Modifier::BOLD)),
         Span::raw(format!("{} ", state.file)),
         Span::raw("root "),
@@ -279,7 +279,19 @@ fn draw_header(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
             speed_text(state.run.speed)
         )),
         mode,
-    ]);
+    ];
+    match state.last_reload {
+        Some((tick, true)) => spans.push(Span::styled(
+            format!(" reloaded at tick {tick} "),
+            fg(state, Color::Green),
+        )),
+        Some((tick, false)) => spans.push(Span::styled(
+            format!(" reload rejected at tick {tick} "),
+            fg(state, Color::Red),
+        )),
+        None => {}
+    }
+    let line = Line::from(spans);
     frame.render_widget(Paragraph::new(line), area);
 }
 
