@@ -1,14 +1,405 @@
-//! End-to-end: the real binary's inspector in a pseudo-terminal (tmux). The tree appears,
-//! pause, step and breakpoints work, an invalid edit shows its diagnostic while ticks go on,
-//! a valid edit is applied, and `q` exits 0. Skipped (with a note) where tmux is not installed.
+//! End-to-end (issue 10's acceptance): the real binary's inspector over a copy of
+//! `trees/pour.xml` and the simulated world, in a pseudo-terminal (portable-pty, the screen
+//! read back through vt100). The tree appears; pause holds the tick counter, a step advances
+//! it by exactly one, a breakpoint on the selected node stops the tree when that node is
+//! ticked; a valid edit (saved by rename, as editors do) is applied while the arm keeps moving
+//! and its running skill is kept; an invalid edit shows its `file:line:col` diagnostic while
+//! the ticks go on, and fixing it clears it; `q` exits 0. Also at 80×24 (tabs).
+//!
+//! Every wait polls the screen with a generous limit (a loaded CI machine may be slow); nothing
+//! is asserted about speed. Perception is `sim-oracle` and the seed fixed.
+//!
+//! A toy tree (no world) checks the rest in the same terminal: `NO_COLOR` draws no colour, `?`
+//! lists the keys, `/` searches by name, and the log file gets the engine's events.
 
 #![allow(clippy::unwrap_used)] // helpers outside #[test] fns; clippy.toml allows it in those only
 
-use std::path::Path;
-use std::process::Command;
+use std::io::{Read, Write};
+use std::num::NonZeroU16;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-const TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Main">
+use portable_pty::{Child, CommandBuilder, MasterPty, PtySize, native_pty_system};
+
+/// How long any one step may take before the test gives up (a loaded machine, a debug build).
+const STEP_LIMIT: Duration = Duration::from_secs(90);
+
+/// The workspace root (the default `skills/` and `scenarios/` are found from there).
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The binary running in a pseudo-terminal, its output parsed into a screen.
+struct Pty {
+    screen: Arc<Mutex<vt100::Parser>>,
+    writer: Box<dyn Write + Send>,
+    child: Box<dyn Child + Send + Sync>,
+    _master: Box<dyn MasterPty + Send>,
+    reader: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Pty {
+    /// Starts `hoi-bt ARGS…` in a `cols × rows` terminal, in the workspace root.
+    fn spawn(args: &[&str], cols: u16, rows: u16, env: &[(&str, &str)]) -> Pty {
+        let pair = native_pty_system()
+            .openpty(PtySize {
+                rows,
+                cols,
+                pixel_width: 0,
+                pixel_height: 0,
+            })
+            .unwrap();
+        let mut cmd = CommandBuilder::new(env!("CARGO_BIN_EXE_hoi-bt"));
+        cmd.args(args);
+        cmd.cwd(root());
+        cmd.env("TERM", "xterm-256color");
+        for (k, v) in env {
+            cmd.env(k, v);
+        }
+        let child = pair.slave.spawn_command(cmd).unwrap();
+        // Only the child holds the terminal's slave side: the reader sees the end when it exits.
+        drop(pair.slave);
+        let parser = vt100::Parser::new(
+            NonZeroU16::new(rows).unwrap(),
+            NonZeroU16::new(cols).unwrap(),
+            0,
+        );
+        let screen = Arc::new(Mutex::new(parser));
+        let mut out = pair.master.try_clone_reader().unwrap();
+        let feed = screen.clone();
+        let reader = std::thread::spawn(move || {
+            let mut buf = [0u8; 8192];
+            loop {
+                match out.read(&mut buf) {
+                    Ok(0) | Err(_) => break,
+                    Ok(n) => feed.lock().unwrap().process(&buf[..n]),
+                }
+            }
+        });
+        let writer = pair.master.take_writer().unwrap();
+        Pty {
+            screen,
+            writer,
+            child,
+            _master: pair.master,
+            reader: Some(reader),
+        }
+    }
+
+    /// The screen as text, one line per row.
+    fn screen(&self) -> String {
+        self.screen.lock().unwrap().screen().contents()
+    }
+
+    /// Types `keys`.
+    fn keys(&mut self, keys: &str) {
+        self.writer.write_all(keys.as_bytes()).unwrap();
+        self.writer.flush().unwrap();
+    }
+
+    /// Polls the screen until `done` holds; panics with the screen after [`STEP_LIMIT`].
+    fn wait(&self, what: &str, done: impl Fn(&str) -> bool) -> String {
+        let start = Instant::now();
+        loop {
+            let s = self.screen();
+            if done(&s) {
+                return s;
+            }
+            assert!(
+                start.elapsed() < STEP_LIMIT,
+                "timed out waiting for {what}; the screen:\n{s}"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    /// Several screens over `span`, to check that something holds still.
+    fn screens_over(&self, span: Duration) -> Vec<String> {
+        let start = Instant::now();
+        let mut out = vec![self.screen()];
+        while start.elapsed() < span {
+            std::thread::sleep(Duration::from_millis(100));
+            out.push(self.screen());
+        }
+        out
+    }
+
+    /// Waits for the program to exit; its exit code.
+    fn exit_code(&mut self) -> u32 {
+        let start = Instant::now();
+        loop {
+            if let Some(status) = self.child.try_wait().unwrap() {
+                return status.exit_code();
+            }
+            assert!(
+                start.elapsed() < STEP_LIMIT,
+                "the inspector did not exit; the screen:\n{}",
+                self.screen()
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+}
+
+impl Drop for Pty {
+    fn drop(&mut self) {
+        if let Ok(None) = self.child.try_wait() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+        if let Some(r) = self.reader.take() {
+            let _ = r.join();
+        }
+    }
+}
+
+/// The tick number in the header (`tick 123`).
+fn header_tick(screen: &str) -> Option<u64> {
+    let line = screen.lines().next()?;
+    let at = line.find(" tick ")? + 6;
+    line[at..]
+        .split(|c: char| !c.is_ascii_digit())
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// The robot panel's TCP position (`TCP     x 0.452 y -0.081 z 0.312`), as shown.
+fn tcp(screen: &str) -> Option<String> {
+    screen.lines().find_map(|l| {
+        let at = l.find("TCP ")?;
+        let rest = l[at + 4..].trim_start();
+        let end = rest.find(" z ")? + 3;
+        let tail = &rest[end..];
+        let z_end = tail
+            .find(|c: char| c.is_whitespace() || c == '│')
+            .unwrap_or(tail.len());
+        Some(rest[..end + z_end].to_string())
+    })
+}
+
+/// The footer's message line, e.g. `breakpoint before Pour/…`.
+fn footer(screen: &str) -> &str {
+    screen.lines().last().unwrap_or("")
+}
+
+/// Saves like an editor does: a new file renamed over the old one.
+fn save(path: &Path, text: &str) {
+    let tmp = path.with_extension("xml.swp");
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
+
+/// The DmpSkill rows running on screen (their names).
+fn running_skills(screen: &str) -> Vec<String> {
+    screen
+        .lines()
+        .filter_map(|l| {
+            let cell = l.split('│').nth(1)?;
+            let words: Vec<&str> = cell.split_whitespace().collect();
+            let at = words.iter().position(|w| *w == "DmpSkill")?;
+            (words.first() == Some(&"RUNNING"))
+                .then(|| words.get(at + 1).map(|s| s.to_string()))
+                .flatten()
+        })
+        .collect()
+}
+
+fn pour_args<'a>(tree: &'a str, log: &'a str, speed: &'a str) -> Vec<&'a str> {
+    vec![
+        "run",
+        tree,
+        "--perception",
+        "sim-oracle",
+        "--seed",
+        "7",
+        "--particles",
+        "30",
+        "--speed",
+        speed,
+        "--log",
+        log,
+        // Serve on after the drink and never hit the scenario's time limit, so the ticks go
+        // on for the whole test however slow the machine is.
+        "--bb",
+        "serve_forever=true",
+        "--seconds",
+        "100000",
+    ]
+}
+
+#[test]
+fn pour_in_a_pty_pauses_steps_breaks_reloads_while_the_arm_moves_and_quits_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("pour.xml");
+    let original = std::fs::read_to_string(root().join("trees/pour.xml")).unwrap();
+    std::fs::write(&file, &original).unwrap();
+    let log = dir.path().join("inspector.log");
+    let (tree_arg, log_arg) = (file.display().to_string(), log.display().to_string());
+    let mut pty = Pty::spawn(&pour_args(&tree_arg, &log_arg, "2"), 120, 40, &[]);
+
+    // The tree appears, with the world's robot panel.
+    let first = pty.wait("the tree", |s| {
+        s.contains("Sequence bartender") && s.contains("root RUNNING") && tcp(s).is_some()
+    });
+    assert!(first.contains("pour.xml"), "{first}");
+
+    // Pause: the tick counter holds still.
+    pty.keys(" ");
+    pty.wait("PAUSED", |s| s.contains(" PAUSED "));
+    let held = pty.screens_over(Duration::from_millis(600));
+    let t0 = header_tick(held.last().unwrap()).unwrap();
+    // The first screen may still show the tick in flight when the pause arrived.
+    for s in &held[1..] {
+        assert_eq!(header_tick(s), Some(t0), "paused means no ticks:\n{s}");
+    }
+    // A step is exactly one tick.
+    pty.keys("s");
+    pty.wait("one step", |s| header_tick(s) == Some(t0 + 1));
+    for s in pty.screens_over(Duration::from_millis(600)) {
+        assert_eq!(header_tick(&s), Some(t0 + 1), "a step is one tick:\n{s}");
+    }
+
+    // A breakpoint on the selected node (the inspector follows the deepest running node),
+    // then resume: the tree stops before that node's next tick.
+    pty.keys("b");
+    let set = pty.wait("the breakpoint set", |s| {
+        footer(s).contains("breakpoint before ")
+    });
+    let path = footer(&set)
+        .split("breakpoint before ")
+        .nth(1)
+        .unwrap()
+        .trim()
+        .to_string();
+    pty.keys(" ");
+    let at_break = pty.wait("the breakpoint", |s| s.contains(" BREAK before "));
+    let shown = at_break.lines().next().unwrap();
+    let leaf = path.rsplit('/').next().unwrap();
+    assert!(shown.contains(leaf), "BREAK names {leaf}:\n{at_break}");
+    // The header shows the last tick completed: the breakpoint stopped the next one.
+    let t_break = header_tick(&at_break).unwrap();
+    assert!(t_break > t0, "{at_break}");
+    for s in pty.screens_over(Duration::from_millis(400)) {
+        assert!(
+            s.contains(" BREAK before "),
+            "the tree waits at the breakpoint:\n{s}"
+        );
+        assert_eq!(header_tick(&s), Some(t_break));
+    }
+    // Clear the breakpoints and continue: the ticks go on.
+    pty.keys("B");
+    pty.keys("c");
+    pty.wait("ticks after the breakpoint", |s| {
+        !s.contains(" BREAK before ") && header_tick(s).is_some_and(|t| t > t_break + 2)
+    });
+
+    // Wait until the arm moves (a skill runs and the TCP changes), then edit a subtree that
+    // is not running: the edit is applied and the arm keeps moving.
+    let moving = pty.wait("a running skill", |s| !running_skills(s).is_empty());
+    let tcp_before = tcp(&moving).unwrap();
+    pty.wait("the arm moving", |s| {
+        tcp(s).is_some_and(|t| t != tcp_before)
+    });
+    let edited = original.replace(
+        r#"<AlwaysSuccess name="wait"/>"#,
+        r#"<AlwaysSuccess name="wait_edited"/>"#,
+    );
+    assert_ne!(edited, original, "the edit must change the file");
+    save(&file, &edited);
+    // The header keeps the last reload (the events view scrolls by fast at speed).
+    let reloaded = pty.wait("the reload applied", |s| {
+        s.lines()
+            .next()
+            .is_some_and(|h| h.contains(" reloaded at tick "))
+    });
+    let tcp_at_reload = tcp(&reloaded).unwrap();
+    pty.wait("the arm still moving after the reload", |s| {
+        tcp(s).is_some_and(|t| t != tcp_at_reload)
+    });
+    let logged = std::fs::read_to_string(&log).unwrap();
+    let reload_ok = logged
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .find(|e| e["event"] == "reload" && e["ok"] == true);
+    assert!(
+        reload_ok.is_some(),
+        "no ok reload event in the log:\n{logged}"
+    );
+    let kept = logged
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .find(|e| e["event"] == "reload_nodes")
+        .unwrap_or_else(|| panic!("no reload_nodes event in the log:\n{logged}"));
+    let halted = kept["halted"].as_array().unwrap();
+    assert!(
+        halted.is_empty(),
+        "an edit outside the running branch halts nothing: {kept}"
+    );
+
+    // An invalid edit: the diagnostic, with its file:line:col, stays while the ticks go on.
+    let broken = edited.replace(
+        r#"<AlwaysSuccess name="wait_edited"/>"#,
+        r#"<AlwaysSucces name="wait_edited"/>"#,
+    );
+    save(&file, &broken);
+    let bad = pty.wait("the diagnostic", |s| s.contains("the old tree runs on"));
+    assert!(
+        bad.lines()
+            .next()
+            .unwrap()
+            .contains(" reload rejected at tick "),
+        "{bad}"
+    );
+    let line_no = broken
+        .lines()
+        .position(|l| l.contains("AlwaysSucces name"))
+        .unwrap()
+        + 1;
+    let location = format!("pour.xml:{line_no}:");
+    assert!(
+        bad.contains(&location),
+        "expected {location} on screen:\n{bad}"
+    );
+    let t_bad = header_tick(&bad).unwrap();
+    pty.wait("ticks after the invalid edit", |s| {
+        s.contains("the old tree runs on") && header_tick(s).is_some_and(|t| t > t_bad + 5)
+    });
+    // Fixing it clears the diagnostic.
+    save(&file, &edited);
+    pty.wait("the diagnostic cleared", |s| {
+        !s.contains("the old tree runs on")
+            && s.lines()
+                .next()
+                .is_some_and(|h| h.contains(" reloaded at tick "))
+    });
+
+    pty.keys("q");
+    assert_eq!(pty.exit_code(), 0, "q exits 0");
+}
+
+#[test]
+fn pour_at_80x24_shows_the_tree_beside_tabs_and_quits_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("pour.xml");
+    std::fs::copy(root().join("trees/pour.xml"), &file).unwrap();
+    let log = dir.path().join("inspector.log");
+    let (tree_arg, log_arg) = (file.display().to_string(), log.display().to_string());
+    let mut pty = Pty::spawn(&pour_args(&tree_arg, &log_arg, "1"), 80, 24, &[]);
+    let s = pty.wait("the tree and the tabs", |s| {
+        s.contains("KeepRunningUntilFailure") && s.contains("1 BB") && s.contains("3 Robot")
+    });
+    let t = header_tick(&s).unwrap();
+    pty.keys("3");
+    pty.wait("the robot tab", |s| tcp(s).is_some());
+    pty.wait("ticks", |s| header_tick(s).is_some_and(|x| x > t + 2));
+    pty.keys("q");
+    assert_eq!(pty.exit_code(), 0, "q exits 0");
+}
+
+/// A tree of built-in nodes (no world): one action running for ever under a reactive guard.
+const TOY_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Main">
   <BehaviorTree ID="Main">
     <ReactiveSequence name="root">
       <AlwaysSuccess name="check"/>
@@ -20,284 +411,91 @@ const TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Main">
 </root>
 "#;
 
-struct Tmux {
-    socket: String,
-}
-
-impl Tmux {
-    fn cmd(&self, args: &[&str]) -> std::process::Output {
-        Command::new("tmux")
-            .arg("-L")
-            .arg(&self.socket)
-            .args(args)
-            .output()
-            .unwrap()
-    }
-
-    fn screen(&self) -> String {
-        String::from_utf8_lossy(&self.cmd(&["capture-pane", "-p", "-t", "inspector"]).stdout)
-            .into_owned()
-    }
-
-    fn keys(&self, keys: &str) {
-        self.cmd(&["send-keys", "-t", "inspector", keys]);
-    }
-
-    /// Waits (a generous limit, never asserting on speed) until the screen satisfies `done`.
-    fn wait_screen(&self, what: &str, done: impl Fn(&str) -> bool) -> String {
-        let start = Instant::now();
-        loop {
-            let s = self.screen();
-            if done(&s) {
-                return s;
-            }
-            assert!(
-                start.elapsed() < Duration::from_secs(60),
-                "timed out waiting for {what}; the screen:\n{s}"
-            );
-            std::thread::sleep(Duration::from_millis(50));
-        }
-    }
-}
-
-impl Drop for Tmux {
-    fn drop(&mut self) {
-        let _ = self.cmd(&["kill-server"]);
-    }
-}
-
-/// The tick number in the header (`tick 123`).
-fn header_tick(screen: &str) -> Option<u64> {
-    let line = screen.lines().next()?;
-    let at = line.find("tick ")? + 5;
-    line[at..]
-        .split(|c: char| !c.is_ascii_digit())
-        .next()?
-        .parse()
-        .ok()
-}
-
-/// Saves like an editor does: a new file renamed over the old one.
-fn save(path: &Path, text: &str) {
-    let tmp = path.with_extension("xml.swp");
-    std::fs::write(&tmp, text).unwrap();
-    std::fs::rename(&tmp, path).unwrap();
-}
-
-fn wait_file(path: &Path) -> String {
-    let start = Instant::now();
-    loop {
-        if let Ok(s) = std::fs::read_to_string(path) {
-            if s.contains('\n') {
-                return s;
-            }
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(30),
-            "the inspector did not exit"
-        );
-        std::thread::sleep(Duration::from_millis(50));
-    }
-}
-
 #[test]
-fn inspector_shows_the_tree_pauses_steps_breaks_reloads_and_quits_cleanly() {
-    if Command::new("tmux").arg("-V").output().is_err() {
-        eprintln!("note: tmux is not installed; the pseudo-terminal test is skipped");
-        return;
-    }
+fn toy_tree_breakpoint_edits_and_the_log_file() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("tree.xml");
-    std::fs::write(&file, TREE).unwrap();
-    let exit = dir.path().join("exit");
+    std::fs::write(&file, TOY_TREE).unwrap();
     let log = dir.path().join("inspector.log");
-    let shell = format!(
-        "{} run {} --log {}; echo EXIT=$? > {}",
-        env!("CARGO_BIN_EXE_hoi-bt"),
-        file.display(),
-        log.display(),
-        exit.display()
-    );
-    let tmux = Tmux {
-        socket: format!("hoi-bt-test-{}", std::process::id()),
-    };
-    let out = tmux.cmd(&[
-        "new-session",
-        "-d",
-        "-s",
-        "inspector",
-        "-x",
-        "100",
-        "-y",
-        "30",
-        &shell,
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-
-    tmux.wait_screen("the tree", |s| {
+    let (tree_arg, log_arg) = (file.display().to_string(), log.display().to_string());
+    let mut pty = Pty::spawn(&["run", &tree_arg, "--log", &log_arg], 100, 30, &[]);
+    pty.wait("the tree", |s| {
         s.contains("ReactiveSequence root") && s.contains("TestAction") && s.contains("RUNNING")
     });
-    tmux.keys("Space");
-    let paused = tmux.wait_screen("PAUSED", |s| s.contains("PAUSED"));
-    // Paused: the tick number holds still.
-    std::thread::sleep(Duration::from_millis(300));
-    let t0 = header_tick(&tmux.screen()).unwrap();
-    assert!(header_tick(&paused).is_some());
-    std::thread::sleep(Duration::from_millis(300));
-    assert_eq!(
-        header_tick(&tmux.screen()),
-        Some(t0),
-        "paused means no ticks"
-    );
-    tmux.keys("s");
-    tmux.wait_screen("one step", |s| header_tick(s) == Some(t0 + 1));
-    std::thread::sleep(Duration::from_millis(300));
-    assert_eq!(
-        header_tick(&tmux.screen()),
-        Some(t0 + 1),
-        "a step is one tick"
-    );
-
-    // A breakpoint on the selected node (the inspector follows the running action).
-    tmux.keys("b");
-    tmux.keys("Space");
-    let at_break = tmux.wait_screen("the breakpoint", |s| s.contains("BREAK before"));
+    // A breakpoint on the followed node (the running action).
+    pty.keys("b");
+    let at_break = pty.wait("the breakpoint", |s| s.contains(" BREAK before "));
     assert!(at_break.contains("TestAction"), "{at_break}");
     let t_break = header_tick(&at_break).unwrap();
-    std::thread::sleep(Duration::from_millis(300));
-    assert!(
-        tmux.screen().contains("BREAK before"),
-        "the tree waits at the breakpoint"
-    );
-    // Clear the breakpoints, continue, and the ticks go on.
-    tmux.keys("B");
-    tmux.keys("c");
-    tmux.wait_screen("ticks after the breakpoint", |s| {
-        !s.contains("BREAK before") && header_tick(s).is_some_and(|t| t > t_break + 2)
+    pty.keys("B");
+    pty.keys("c");
+    pty.wait("ticks after the breakpoint", |s| {
+        !s.contains(" BREAK before ") && header_tick(s).is_some_and(|t| t > t_break + 2)
     });
-
-    // An invalid edit: its diagnostic stays on screen while the ticks continue.
-    let bad = TREE.replace(
-        "AlwaysSuccess name=\"check\"",
-        "AlwaysSucces name=\"check\"",
+    // An invalid edit, then a valid one that shows the new node.
+    let bad = TOY_TREE.replace(
+        r#"AlwaysSuccess name="check""#,
+        r#"AlwaysSucces name="check""#,
     );
     save(&file, &bad);
-    let shown = tmux.wait_screen("the diagnostic", |s| s.contains("reload rejected"));
+    let shown = pty.wait("the diagnostic", |s| s.contains("the old tree runs on"));
     assert!(shown.contains("AlwaysSucces"), "{shown}");
-    let t_bad = header_tick(&shown).unwrap();
-    tmux.wait_screen("ticks after the invalid edit", |s| {
-        s.contains("reload rejected") && header_tick(s).is_some_and(|t| t > t_bad + 2)
-    });
-    // A valid edit replaces the diagnostic and shows the new node.
-    let good = TREE.replace(
-        "AlwaysSuccess name=\"check\"",
-        "AlwaysSuccess name=\"check_two\"",
-    );
+    assert!(shown.contains("tree.xml:4:"), "{shown}");
+    let good = TOY_TREE.replace(r#"name="check""#, r#"name="check_two""#);
     save(&file, &good);
-    tmux.wait_screen("the valid edit", |s| {
-        s.contains("check_two") && !s.contains("reload rejected")
+    pty.wait("the valid edit", |s| {
+        s.contains("check_two") && !s.contains("the old tree runs on")
     });
-
-    tmux.keys("q");
-    let status = wait_file(&exit);
-    assert_eq!(status.trim(), "EXIT=0");
-    // The log file got the engine's log and reload events meanwhile.
+    pty.keys("q");
+    assert_eq!(pty.exit_code(), 0, "q exits 0");
     let logged = std::fs::read_to_string(&log).unwrap();
     assert!(logged.contains("\"reload\""), "{logged}");
     assert!(logged.contains("breakpoint set on"), "{logged}");
 }
 
-/// SGR parameters that set a foreground or background colour (not the defaults 39/49).
-fn colour_codes(screen_with_escapes: &str) -> Vec<String> {
-    let mut found = Vec::new();
-    for part in screen_with_escapes.split("\x1b[").skip(1) {
-        let Some(end) = part.find(|c: char| c.is_ascii_alphabetic()) else {
-            continue;
-        };
-        if !part[end..].starts_with('m') {
-            continue;
-        }
-        let params: Vec<u32> = part[..end]
-            .split(';')
-            .filter_map(|p| p.parse().ok())
-            .collect();
-        if params
-            .iter()
-            .any(|p| matches!(p, 30..=38 | 40..=48 | 90..=97 | 100..=107))
-        {
-            found.push(part[..end].to_string());
-        }
-    }
-    found
-}
-
 #[test]
-fn no_color_help_and_search_in_the_real_terminal() {
-    if Command::new("tmux").arg("-V").output().is_err() {
-        eprintln!("note: tmux is not installed; the pseudo-terminal test is skipped");
-        return;
-    }
+fn toy_tree_no_color_help_and_search() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("tree.xml");
-    std::fs::write(&file, TREE).unwrap();
-    let exit = dir.path().join("exit");
+    std::fs::write(&file, TOY_TREE).unwrap();
     let log = dir.path().join("inspector.log");
-    let shell = format!(
-        "NO_COLOR=1 {} run {} --log {}; echo EXIT=$? > {}",
-        env!("CARGO_BIN_EXE_hoi-bt"),
-        file.display(),
-        log.display(),
-        exit.display()
+    let (tree_arg, log_arg) = (file.display().to_string(), log.display().to_string());
+    let mut pty = Pty::spawn(
+        &["run", &tree_arg, "--log", &log_arg],
+        100,
+        30,
+        &[("NO_COLOR", "1")],
     );
-    let tmux = Tmux {
-        socket: format!("hoi-bt-test-nc-{}", std::process::id()),
-    };
-    let out = tmux.cmd(&[
-        "new-session",
-        "-d",
-        "-s",
-        "inspector",
-        "-x",
-        "100",
-        "-y",
-        "30",
-        &shell,
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    tmux.wait_screen("the tree", |s| {
+    pty.wait("the tree", |s| {
         s.contains("TestAction") && s.contains("RUNNING")
     });
-    let escaped = String::from_utf8_lossy(
-        &tmux
-            .cmd(&["capture-pane", "-e", "-p", "-t", "inspector"])
-            .stdout,
-    )
-    .into_owned();
-    assert!(
-        colour_codes(&escaped).is_empty(),
-        "NO_COLOR=1 but colours were drawn: {:?}",
-        colour_codes(&escaped)
-    );
+    {
+        let parser = pty.screen.lock().unwrap();
+        let screen = parser.screen();
+        let (rows, cols) = screen.size();
+        let (rows, cols) = (rows.get(), cols.get());
+        for r in 0..rows {
+            for c in 0..cols {
+                let cell = screen.cell(r, c).unwrap();
+                assert!(
+                    cell.fgcolor() == vt100::Color::Default
+                        && cell.bgcolor() == vt100::Color::Default,
+                    "NO_COLOR=1 but ({r}, {c}) `{}` has a colour",
+                    cell.contents()
+                );
+            }
+        }
+    }
     // `?` lists the keys.
-    tmux.keys("?");
-    let help = tmux.wait_screen("the keys", |s| s.contains("keys (? to close)"));
+    pty.keys("?");
+    let help = pty.wait("the keys", |s| s.contains("keys (? to close)"));
     for k in ["pause / resume", "breakpoint", "search by name", "quit"] {
         assert!(help.contains(k), "{k}:\n{help}");
     }
-    tmux.keys("?");
+    pty.keys("?");
     // Search by name.
-    tmux.keys("/");
-    tmux.keys("check");
-    tmux.keys("Enter");
-    tmux.wait_screen("the search result", |s| s.contains("found `check`"));
-    tmux.keys("q");
-    assert_eq!(wait_file(&exit).trim(), "EXIT=0");
+    pty.keys("/check\r");
+    pty.wait("the search result", |s| s.contains("found `check`"));
+    pty.keys("q");
+    assert_eq!(pty.exit_code(), 0, "q exits 0");
 }

@@ -128,9 +128,11 @@ impl Side<'_> {
                 String::from_utf8_lossy(&out.stderr)
             ));
         }
-        // "… after N ticks (X s simulated)"
+        // "… after N ticks (X s simulated)", the summary's first line (the episode's follow).
         let sim = stdout
-            .rsplit_once('(')
+            .lines()
+            .find(|l| l.ends_with(" s simulated)"))
+            .and_then(|l| l.rsplit_once('('))
             .and_then(|(_, r)| r.split_whitespace().next())
             .and_then(|x| x.parse::<f64>().ok())
             .unwrap_or(f64::NAN);
