@@ -11,6 +11,7 @@ pub mod hoi4abot;
 pub mod batch;
 pub mod class_table;
 pub mod dataset;
+pub mod dinov2;
 pub mod evaluation;
 pub mod predictor;
 pub mod record;
