@@ -14,7 +14,7 @@
 
 use std::collections::VecDeque;
 use std::path::Path;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use crate::health::{Health, HealthThresholds};
 use crate::ids::TrackId;
@@ -41,6 +41,29 @@ pub struct SimModelSource {
     predicted_from: Option<f64>,
     last_update: Option<Duration>,
     stats: SourceStats,
+    compute: ComputeStats,
+}
+
+/// Wall-clock time the model's calls took (for reports; nothing on the simulated clock reads it).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ComputeStats {
+    /// Calls of the model (one per perception step with a new frame and a pair in view).
+    pub calls: u64,
+    /// Their total wall-clock time.
+    pub total: Duration,
+    /// The longest call.
+    pub max: Duration,
+}
+
+impl ComputeStats {
+    /// Mean wall-clock milliseconds per call (0 without calls).
+    pub fn mean_ms(&self) -> f64 {
+        if self.calls == 0 {
+            0.0
+        } else {
+            self.total.as_secs_f64() * 1000.0 / self.calls as f64
+        }
+    }
 }
 
 impl SimModelSource {
@@ -55,6 +78,7 @@ impl SimModelSource {
             predicted_from: None,
             last_update: None,
             stats: SourceStats::default(),
+            compute: ComputeStats::default(),
         }
     }
 
@@ -95,6 +119,11 @@ impl SimModelSource {
         self.objects = objects;
     }
 
+    /// How long the model's calls took so far (wall clock).
+    pub fn compute_stats(&self) -> ComputeStats {
+        self.compute
+    }
+
     /// The key frames of the window ending at the newest frame, oldest first.
     fn key_frames(&self) -> Option<Vec<&Observation>> {
         let newest = self.history.back()?;
@@ -125,7 +154,15 @@ impl SimModelSource {
             .map(|(_, o)| newest.entity(*o).map_or(String::new(), |e| e.class.clone()))
             .collect();
         let newest_time = newest.time_s;
-        match self.predictor.predict_clips(&[(frames, pairs.clone())]) {
+        let started = Instant::now();
+        let result = self.predictor.predict_clips(&[(frames, pairs.clone())]);
+        if !pairs.is_empty() {
+            let took = started.elapsed();
+            self.compute.calls += 1;
+            self.compute.total += took;
+            self.compute.max = self.compute.max.max(took);
+        }
+        match result {
             Ok(out) => {
                 let mut predictions = Vec::new();
                 for (((human, object), class), by_horizon) in

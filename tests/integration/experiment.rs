@@ -113,3 +113,35 @@ fn reduced_sweep_anticipation_serves_faster_and_resumes_to_the_same_summary() {
     assert_eq!(read(&b.path().join("trials.csv")), trials);
     assert_eq!(read(&b.path().join("summary.csv")), summary);
 }
+
+/// `--perception sim-model` loads the weights before any trial: here (the tests' working
+/// directory, `tests/`, has no `models/`) that is an error naming the file, and nothing runs.
+#[test]
+fn a_sim_model_sweep_without_its_weights_is_an_error_before_any_trial() {
+    let out = tempfile::tempdir().unwrap();
+    let tree = root().join("trees/pour.xml").display().to_string();
+    let dir = out.path().display().to_string();
+    let argv = [
+        "hoi-bt",
+        "experiment",
+        "--tree",
+        &tree,
+        "--perception",
+        "sim-model",
+        "--trials",
+        "1",
+        "--out",
+        &dir,
+    ];
+    let Command::Experiment(args) = Cli::try_parse_from(argv).unwrap().command else {
+        panic!("not an experiment command");
+    };
+    let err = execute(&args, &hoi_bt::App::new()).unwrap_err();
+    let text = format!("{err:?}");
+    assert!(
+        text.contains("models/hoi4abot-sim.safetensors")
+            && text.contains("cannot load the sim-model weights"),
+        "{text}"
+    );
+    assert!(!out.path().join("trials.csv").exists());
+}

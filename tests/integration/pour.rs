@@ -30,7 +30,9 @@ struct Episode {
     outcome: RunOutcome,
 }
 
-/// Runs `hoi-bt run TREE --headless …` in-process with a trace into a temporary file.
+/// Runs `hoi-bt run TREE --headless …` in-process with a trace into a temporary file; with
+/// `--perception sim-oracle` unless `extra` names a source (these tests rely on the oracle's
+/// behaviour, whatever the default source is).
 fn episode(tree: &str, extra: &[&str]) -> Episode {
     let dir = tempfile::tempdir().unwrap();
     let trace = dir.path().join("trace.jsonl");
@@ -48,17 +50,24 @@ fn episode(tree: &str, extra: &[&str]) -> Episode {
         "--trace",
         trace.to_str().unwrap(),
     ];
+    if !extra.contains(&"--perception") {
+        argv.extend_from_slice(&["--perception", "sim-oracle"]);
+    }
     argv.extend_from_slice(extra);
-    let Command::Run(args) = Cli::try_parse_from(&argv).unwrap().command else {
-        panic!("not a run command");
-    };
-    let outcome = execute(args, &hoi_bt::App::new()).unwrap();
+    let outcome = execute(run_args(&argv), &hoi_bt::App::new()).unwrap();
     let events = std::fs::read_to_string(&trace)
         .unwrap()
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())
         .collect();
     Episode { events, outcome }
+}
+
+fn run_args(argv: &[&str]) -> hoi_bt::commands::run::Args {
+    let Command::Run(args) = Cli::try_parse_from(argv).unwrap().command else {
+        panic!("not a run command");
+    };
+    args
 }
 
 impl Episode {
@@ -441,4 +450,102 @@ fn a_broken_stream_never_pours_on_stale_evidence_and_the_run_goes_on() {
             );
         }
     }
+}
+
+/// `--perception sim-model`: the learned model (the shipped small weights) on the simulated
+/// camera drives the serving tree. Whatever the weights' quality, every prediction comes from
+/// the model, published one model latency after its camera frame, and the robot stays safe:
+/// no safety event, it never pours before the human holds the cup, the bottle never hits a
+/// cup, and the run ends with the robot held.
+#[test]
+fn the_learned_model_feeds_the_tree_and_the_robot_stays_safe() {
+    let weights = path("models/hoi4abot-sim.safetensors");
+    let source = format!("sim-model:{weights}");
+    let ep = episode("trees/pour.xml", &["--perception", &source, "--seed", "1"]);
+    let r = ep.outcome.episode.clone().unwrap();
+    assert_ne!(ep.outcome.exit_code, 2, "{:?}", ep.logs());
+    assert_eq!(r.perception, "sim-model");
+    assert_eq!(r.perception_weights.as_deref(), Some(weights.as_str()));
+    assert_eq!(r.model_latency_s, Some(0.1));
+    assert!(r.model_calls > 50, "{r:?}");
+    // Every prediction event is the model's; frames are scored 0.1 s after they were taken.
+    let steps: Vec<&Value> = ep
+        .events
+        .iter()
+        .filter(|e| e["event"] == "prediction")
+        .collect();
+    assert!(steps.len() > 100);
+    let mut scored = 0;
+    let mut horizons = std::collections::BTreeSet::new();
+    for e in &steps {
+        assert_eq!(e["source"], "sim-model", "{e}");
+        for p in e["predictions"].as_array().unwrap() {
+            scored += 1;
+            let c = p["confidence"].as_f64().unwrap();
+            assert!((0.0..=1.0).contains(&c), "{p}");
+            assert!(
+                p["time"].as_f64().unwrap() <= Episode::time(e) - 0.1 + 1e-6,
+                "a prediction newer than its latency allows: {p} at {}",
+                Episode::time(e)
+            );
+            assert!(["next_to", "hold"].contains(&p["interaction"].as_str().unwrap()));
+            horizons.insert((p["horizon_s"].as_f64().unwrap() * 10.0) as i64);
+        }
+    }
+    assert!(scored > 0, "the model never scored a pair");
+    assert_eq!(horizons.into_iter().collect::<Vec<_>>(), [0, 10, 30, 50]);
+    // Safe: no safety event, no pour before the hold, no collision with a cup, held at the end.
+    for e in ep.events.iter().filter(|e| e["event"] == "robot") {
+        assert!(
+            ["ok", "hold"].contains(&e["safety"].as_str().unwrap()),
+            "{e}"
+        );
+    }
+    if let Some(pour) = ep.starts("pour").first() {
+        let hold = ep.gt_onsets("hold");
+        assert!(
+            hold.first().is_some_and(|(_, t)| t < pour),
+            "poured at {pour} s before any hold: {hold:?}"
+        );
+    }
+    assert!(!r.pour.cup_hit, "{r:?}");
+    assert_eq!(ep.last("robot")["safety"], "hold");
+    eprintln!(
+        "sim-model: {} ({} calls, {:.1} ms mean), grab {:?}, pour {:?}, serving {:?}, hold GT {:?}",
+        ep.outcome.summary["end"],
+        r.model_calls,
+        r.model_compute_ms_mean,
+        ep.starts("grab_bottle"),
+        ep.starts("pour"),
+        r.serving_times_s,
+        ep.gt_onsets("hold"),
+    );
+}
+
+/// A missing or corrupt weights file is an error naming the file, before anything runs.
+#[test]
+fn missing_or_corrupt_model_weights_are_an_error_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let corrupt = dir.path().join("corrupt.safetensors");
+    std::fs::write(&corrupt, b"not a safetensors file").unwrap();
+    let missing = dir.path().join("missing.safetensors");
+    let tree = path("trees/pour.xml");
+    for file in [&missing, &corrupt] {
+        let source = format!("sim-model:{}", file.display());
+        let argv = [
+            "hoi-bt",
+            "run",
+            tree.as_str(),
+            "--headless",
+            "--perception",
+            &source,
+        ];
+        let err = execute(run_args(&argv), &hoi_bt::App::new()).unwrap_err();
+        let text = format!("{err:?}");
+        assert!(
+            text.contains(&file.display().to_string()) && text.contains("model weights"),
+            "{text}"
+        );
+    }
+    assert!(Cli::try_parse_from(["hoi-bt", "run", "t.xml", "--perception", "sim-model:"]).is_err());
 }

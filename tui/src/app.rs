@@ -133,6 +133,11 @@ impl App {
         Ok(Arc::new(r))
     }
 
+    /// Whether a perception source was set ([`App::perception`]).
+    pub fn has_perception(&self) -> bool {
+        self.perception.is_some()
+    }
+
     /// Applies the user's perception source and robot driver (if any) to a new episode.
     pub fn customize_episode(
         &self,

@@ -11,8 +11,12 @@
 //! tracked objects of [`PerceptionState`], so `HoiCondition`'s `pose` output has them.
 //!
 //! Latency: the `sim-oracle` source observes the world as it was `latency_s` (default 0.1 s)
-//! before each step (its own model); `stream` and `replay` predictions carry whatever delay
-//! their producer had, stamped when a step receives them.
+//! before each step (its own model); the `sim-model` source gets a camera frame
+//! ([`PinholeCamera::default_view`], the view `hoi-bt sim --record` records) at every
+//! perception step and scores it `model_latency_s` (default 0.1 s, `--model-latency`) later —
+//! its compute latency on the simulated clock, fixed so runs stay deterministic (the wall-clock
+//! time of its calls is reported beside it); `stream` and `replay` predictions carry whatever
+//! delay their producer had, stamped when a step receives them.
 //!
 //! The `sim-oracle` needs the state at t + τ for its horizons τ > 0: it gets the world's own
 //! ground-truth labels for times already simulated (a 10 ms history) and, for later times, a
@@ -27,7 +31,7 @@
 //! the tree when it is back.
 
 use std::collections::VecDeque;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Duration;
 
@@ -35,6 +39,9 @@ use bt_engine::event::LogLevel;
 use bt_engine::{SimClock, Status, Tree};
 use hoi_nodes::motion::HALT_DECELERATION_S;
 use hoi_nodes::{PerceptionState, RobotResource, SharedRobot, SkillLibrary, write_object_poses};
+use hoi_perception::model::record::Observation as ModelObservation;
+use hoi_perception::model::weights::WeightsError;
+use hoi_perception::sim_model::{ComputeStats, DEFAULT_WEIGHTS_PATH, SimModelSource};
 use hoi_perception::wire::prediction_to_json;
 use hoi_perception::{
     GroundTruth, Health, Interaction, Label, ObjectInstance, ObjectPose, OracleConfig,
@@ -43,6 +50,7 @@ use hoi_perception::{
 };
 use hoi_robot::Robot;
 use hoi_sim::CylinderSpec;
+use hoi_sim::camera::PinholeCamera;
 use hoi_sim::labels::{HoiLabel, forecast_labels};
 use hoi_sim::object_poses::{
     DEFAULT_POSE_NOISE_M, DetectedObject, NoisyPoseSource, StaticPoseAverager,
@@ -65,10 +73,16 @@ const HISTORY_MS: u64 = 10;
 const FORECAST_SAMPLE_S: f64 = 0.05;
 /// Simulated time the liquid settles after the run before the pour is judged (s).
 const SETTLE_S: f64 = 0.5;
+/// The `sim-model`'s default latency (s): a frame's predictions are published this long
+/// after the frame, as the oracle's default latency.
+pub const DEFAULT_MODEL_LATENCY_S: f64 = 0.1;
 
 /// Which perception source feeds the tree.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PerceptionSpec {
+    /// The HOI4ABOT model over the simulator's camera observations, with the weights file
+    /// (`None`: [`DEFAULT_WEIGHTS_PATH`]).
+    SimModel(Option<PathBuf>),
     /// The simulator's ground truth through the oracle's noise model.
     SimOracle,
     /// Newline-delimited JSON from a socket or stdin (`docs/perception-stream.md`).
@@ -77,12 +91,64 @@ pub enum PerceptionSpec {
     Replay(PathBuf),
 }
 
+impl PerceptionSpec {
+    /// The default source: `sim-model` when the shipped weights ([`DEFAULT_WEIGHTS_PATH`],
+    /// relative to the working directory) are present, else `sim-oracle`; the second value is
+    /// the line to log about the choice.
+    pub fn default_source() -> (PerceptionSpec, String) {
+        if Path::new(DEFAULT_WEIGHTS_PATH).is_file() {
+            (
+                PerceptionSpec::SimModel(None),
+                format!("perception: sim-model (weights {DEFAULT_WEIGHTS_PATH})"),
+            )
+        } else {
+            (
+                PerceptionSpec::SimOracle,
+                format!(
+                    "perception: no model weights at {DEFAULT_WEIGHTS_PATH}; using sim-oracle \
+                     (give --perception sim-model:FILE for other weights)"
+                ),
+            )
+        }
+    }
+
+    /// The source's kind: `sim-model`, `sim-oracle`, `stream` or `replay`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            PerceptionSpec::SimModel(_) => "sim-model",
+            PerceptionSpec::SimOracle => "sim-oracle",
+            PerceptionSpec::Stream(_) => "stream",
+            PerceptionSpec::Replay(_) => "replay",
+        }
+    }
+
+    /// The weights file of a `sim-model` source.
+    pub fn weights(&self) -> Option<PathBuf> {
+        match self {
+            PerceptionSpec::SimModel(p) => Some(
+                p.clone()
+                    .unwrap_or_else(|| PathBuf::from(DEFAULT_WEIGHTS_PATH)),
+            ),
+            _ => None,
+        }
+    }
+}
+
 impl std::str::FromStr for PerceptionSpec {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let t = s.trim();
         if t == "sim-oracle" {
             return Ok(PerceptionSpec::SimOracle);
+        }
+        if t == "sim-model" {
+            return Ok(PerceptionSpec::SimModel(None));
+        }
+        if let Some(f) = t.strip_prefix("sim-model:") {
+            if f.is_empty() {
+                return Err("`sim-model:` needs a weights file: sim-model:FILE".into());
+            }
+            return Ok(PerceptionSpec::SimModel(Some(PathBuf::from(f))));
         }
         if let Some(a) = t.strip_prefix("stream:") {
             return a
@@ -97,7 +163,8 @@ impl std::str::FromStr for PerceptionSpec {
             return Ok(PerceptionSpec::Replay(PathBuf::from(f)));
         }
         Err(format!(
-            "`{s}` is not a perception source (expected sim-oracle, stream:ADDR or replay:FILE)"
+            "`{s}` is not a perception source (expected sim-model[:WEIGHTS], sim-oracle, \
+             stream:ADDR or replay:FILE)"
         ))
     }
 }
@@ -117,6 +184,9 @@ pub struct EpisodeConfig {
     pub scene_hz: f64,
     /// The oracle's noise model (its seed is replaced by `seed`).
     pub oracle: OracleConfig,
+    /// `sim-model`: how long after a camera frame its predictions are published (s): the
+    /// model's compute latency on the simulated clock.
+    pub model_latency_s: f64,
     /// Object-pose noise, σ per axis (m).
     pub pose_noise_m: f64,
     /// Where the skills are.
@@ -133,6 +203,7 @@ impl EpisodeConfig {
             perception_hz: 10.0,
             scene_hz: 10.0,
             oracle: OracleConfig::default(),
+            model_latency_s: DEFAULT_MODEL_LATENCY_S,
             pose_noise_m: DEFAULT_POSE_NOISE_M,
             skills: PathBuf::from("skills"),
         }
@@ -154,6 +225,78 @@ pub enum EpisodeError {
     /// A rate is not a positive number.
     #[error("{0}")]
     Rate(String),
+    /// The `sim-model` weights could not be loaded.
+    #[error("{}: cannot load the model weights: {source}", path.display())]
+    Weights {
+        /// The weights file.
+        path: PathBuf,
+        /// What went wrong.
+        #[source]
+        source: WeightsError,
+    },
+    /// The model latency is not a non-negative number.
+    #[error("--model-latency must be a non-negative number of seconds")]
+    Latency,
+}
+
+/// The `sim-model` source with its camera: a frame is taken at every perception step and
+/// handed to the model once the model latency has passed on the simulated clock.
+struct CameraFeed {
+    model: Arc<Mutex<SimModelSource>>,
+    camera: PinholeCamera,
+    /// Frames taken and not yet handed to the model, oldest first, with their times.
+    pending: VecDeque<(Duration, ModelObservation)>,
+    latency: Duration,
+}
+
+impl CameraFeed {
+    /// Takes a frame of `world` at `now` and hands the model every frame whose latency has
+    /// passed.
+    fn capture(&mut self, world: &SimWorld, now: Duration) -> Result<(), String> {
+        let seen = world.observe(&self.camera);
+        // The simulator's and perception's observations have the same fields.
+        let mut frame: ModelObservation = serde_json::to_value(&seen)
+            .and_then(serde_json::from_value)
+            .map_err(|e| format!("camera frame at {:.3} s: {e}", now.as_secs_f64()))?;
+        frame.time_s = now.as_secs_f64();
+        self.pending.push_back((now, frame));
+        let mut model = lock(&self.model);
+        while self
+            .pending
+            .front()
+            .is_some_and(|(t, _)| *t + self.latency <= now)
+        {
+            if let Some((_, f)) = self.pending.pop_front() {
+                model.observe(f, Vec::new());
+            }
+        }
+        Ok(())
+    }
+
+    fn compute(&self) -> ComputeStats {
+        lock(&self.model).compute_stats()
+    }
+}
+
+/// The shared `sim-model` source as the episode's [`Perception`].
+struct SharedModel(Arc<Mutex<SimModelSource>>);
+
+impl Perception for SharedModel {
+    fn name(&self) -> String {
+        lock(&self.0).name()
+    }
+
+    fn step(&mut self, now: Duration) -> hoi_perception::PerceptionFrame {
+        lock(&self.0).step(now)
+    }
+
+    fn health(&self, now: Duration) -> Health {
+        lock(&self.0).health(now)
+    }
+
+    fn stats(&self) -> SourceStats {
+        lock(&self.0).stats()
+    }
 }
 
 /// Ground truth shared between the world stepper (which records it) and the oracle.
@@ -238,6 +381,16 @@ pub struct EpisodeReport {
     pub seed: u64,
     /// The perception source's name.
     pub perception: String,
+    /// `sim-model`: the weights file.
+    pub perception_weights: Option<String>,
+    /// `sim-model`: the latency its predictions are published with (simulated s).
+    pub model_latency_s: Option<f64>,
+    /// `sim-model`: calls of the model.
+    pub model_calls: u64,
+    /// `sim-model`: mean wall-clock time per call (ms; varies from run to run).
+    pub model_compute_ms_mean: f64,
+    /// `sim-model`: the longest call (wall-clock ms).
+    pub model_compute_ms_max: f64,
     /// Every ground-truth label's onsets: `(human track, instance, predicate, s)`, at 10 ms.
     pub label_onsets: Vec<(u32, String, String, f64)>,
     /// Ground-truth moments a human's hand took an object: `(human track, instance, s)`.
@@ -266,6 +419,8 @@ pub struct Episode {
     /// The robot the nodes command: the simulated arm, or an `App`'s driver.
     robot: SharedRobot,
     source: Box<dyn Perception>,
+    /// The `sim-model`'s camera, when that is the source.
+    camera: Option<CameraFeed>,
     truth: Option<Arc<Mutex<TruthLog>>>,
     horizons_max_s: f64,
     poses: NoisyPoseSource,
@@ -345,8 +500,34 @@ impl Episode {
             .unwrap_or(0);
         let top = config.scenario.table_top_z;
         let mut truth = None;
+        let mut camera = None;
         let mut horizons_max_s: f64 = 0.0;
         let source: Box<dyn Perception> = match &config.perception {
+            PerceptionSpec::SimModel(path) => {
+                let latency = config.model_latency_s;
+                if !(latency.is_finite() && latency >= 0.0) {
+                    return Err(EpisodeError::Latency);
+                }
+                let path = path
+                    .clone()
+                    .unwrap_or_else(|| PathBuf::from(DEFAULT_WEIGHTS_PATH));
+                let model = SimModelSource::from_weights(
+                    &path,
+                    hoi_perception::HealthThresholds::default(),
+                )
+                .map_err(|source| EpisodeError::Weights {
+                    path: path.clone(),
+                    source,
+                })?;
+                let model = Arc::new(Mutex::new(model));
+                camera = Some(CameraFeed {
+                    model: Arc::clone(&model),
+                    camera: PinholeCamera::default_view(),
+                    pending: VecDeque::new(),
+                    latency: Duration::from_secs_f64(latency),
+                });
+                Box::new(SharedModel(model))
+            }
             PerceptionSpec::SimOracle => {
                 let log = Arc::new(Mutex::new(TruthLog::default()));
                 truth = Some(Arc::clone(&log));
@@ -376,9 +557,12 @@ impl Episode {
                 scenario: config.scenario.name.clone(),
                 seed: config.seed,
                 perception: source.name(),
+                perception_weights: config.perception.weights().map(|p| p.display().to_string()),
+                model_latency_s: camera.as_ref().map(|c| c.latency.as_secs_f64()),
                 ..EpisodeReport::default()
             },
             source,
+            camera,
             truth,
             horizons_max_s,
             poses: NoisyPoseSource::new(config.seed ^ 0x5eed, config.pose_noise_m),
@@ -414,7 +598,10 @@ impl Episode {
     /// Replaces the perception source (an `App`'s): the oracle's ground-truth feed is dropped.
     pub fn with_perception(mut self, source: Box<dyn Perception>) -> Self {
         self.report.perception = source.name();
+        self.report.perception_weights = None;
+        self.report.model_latency_s = None;
         self.source = source;
+        self.camera = None;
         self.truth = None;
         self.horizons_max_s = 0.0;
         self
@@ -459,6 +646,12 @@ impl Episode {
         r.messages = stats.messages;
         r.malformed = stats.malformed;
         r.disconnects = stats.disconnects;
+        if let Some(feed) = &self.camera {
+            let c = feed.compute();
+            r.model_calls = c.calls;
+            r.model_compute_ms_mean = c.mean_ms();
+            r.model_compute_ms_max = c.max.as_secs_f64() * 1000.0;
+        }
         r.pour = self.pour_result();
         r
     }
@@ -584,6 +777,12 @@ impl Episode {
     fn perceive(&mut self, tree: &mut Tree, now: Duration) {
         self.record_truth(tree, now);
         self.record_forecast(now);
+        if let Some(feed) = &mut self.camera {
+            let captured = feed.capture(&lock(&self.sim), now);
+            if let Err(e) = captured {
+                tree.log(LogLevel::Error, &e);
+            }
+        }
         let frame = self.source.step(now);
         let health = self.source.health(now);
         if health == Health::Fresh {
@@ -953,4 +1152,28 @@ pub fn with_liquid(mut scenario: Scenario, particles: usize) -> Scenario {
         }
     }
     scenario
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn perception_specs_parse_with_and_without_model_weights() {
+        assert_eq!("sim-model".parse(), Ok(PerceptionSpec::SimModel(None)));
+        assert_eq!(
+            "sim-model:w/x.safetensors".parse(),
+            Ok(PerceptionSpec::SimModel(Some(PathBuf::from(
+                "w/x.safetensors"
+            ))))
+        );
+        assert_eq!(" sim-oracle ".parse(), Ok(PerceptionSpec::SimOracle));
+        assert!("sim-model:".parse::<PerceptionSpec>().is_err());
+        let e = "model".parse::<PerceptionSpec>().unwrap_err();
+        assert!(e.contains("sim-model[:WEIGHTS]"), "{e}");
+        let spec = PerceptionSpec::SimModel(None);
+        assert_eq!(spec.kind(), "sim-model");
+        assert_eq!(spec.weights(), Some(PathBuf::from(DEFAULT_WEIGHTS_PATH)));
+        assert_eq!(PerceptionSpec::SimOracle.weights(), None);
+    }
 }

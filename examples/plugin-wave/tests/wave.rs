@@ -46,6 +46,8 @@ fn the_wave_tree_waves_at_a_human_who_leaves_without_a_drink() {
         scenario,
         "--seed",
         "3",
+        "--perception",
+        "sim-oracle",
         "--particles",
         "10",
         "--trace",

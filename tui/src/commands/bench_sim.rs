@@ -68,6 +68,8 @@ fn served_episode(
         tree.as_os_str(),
         "--headless".as_ref(),
         "--summary-stderr".as_ref(),
+        "--perception".as_ref(),
+        "sim-oracle".as_ref(),
         "--seed".as_ref(),
         seed.as_ref(),
     ])

@@ -34,7 +34,8 @@ use std::sync::mpsc;
 use std::time::Instant;
 
 use hoi_perception::OracleConfig;
-use hoi_perception::sim_model::DEFAULT_WEIGHTS_PATH;
+use hoi_perception::model::dataset::HORIZONS_S;
+use hoi_perception::sim_model::SimModelSource;
 use hoi_sim::scenario::{BUILTIN_SCENARIOS, Scenario};
 use miette::miette;
 use serde_json::json;
@@ -153,34 +154,30 @@ fn load_scenario(name: &str) -> miette::Result<Scenario> {
 }
 
 /// The perception source: `--perception`, or the default (sim-model when its weights exist).
+/// The weights are loaded once here, so a missing or broken file stops the sweep before any
+/// trial runs.
 fn choose_perception(choice: Option<PerceptionChoice>) -> miette::Result<PerceptionSpec> {
-    let weights = Path::new(DEFAULT_WEIGHTS_PATH).is_file();
-    match choice {
-        Some(PerceptionChoice::SimOracle) => Ok(PerceptionSpec::SimOracle),
-        Some(PerceptionChoice::SimModel) => Err(miette!(
-            help = "run with --perception sim-oracle",
-            "`--perception sim-model` cannot run yet: the episode's world (tui/src/episode.rs) \
-             has no sim-model source to feed the camera to{}",
-            if weights {
-                ""
-            } else {
-                " (and there are no weights at models/hoi4abot-sim.safetensors)"
-            }
-        )),
+    let spec = match choice {
+        Some(PerceptionChoice::SimOracle) => PerceptionSpec::SimOracle,
+        Some(PerceptionChoice::SimModel) => PerceptionSpec::SimModel(None),
         None => {
-            if weights {
-                eprintln!(
-                    "experiment: model weights are at {DEFAULT_WEIGHTS_PATH}, but the episode's \
-                     world has no sim-model source yet; using sim-oracle"
-                );
-            } else {
-                eprintln!(
-                    "experiment: no model weights at {DEFAULT_WEIGHTS_PATH}; using sim-oracle"
-                );
-            }
-            Ok(PerceptionSpec::SimOracle)
+            let (spec, line) = PerceptionSpec::default_source();
+            eprintln!("experiment: {line}");
+            spec
         }
+    };
+    if let Some(path) = spec.weights() {
+        SimModelSource::from_weights(&path, hoi_perception::HealthThresholds::default()).map_err(
+            |e| {
+                miette!(
+                    help = "train weights with `hoi-bt train`, or run with --perception sim-oracle",
+                    "{}: cannot load the sim-model weights: {e}",
+                    path.display()
+                )
+            },
+        )?;
     }
+    Ok(spec)
 }
 
 fn check_values(
@@ -209,16 +206,17 @@ fn settings_json(
     perception: &PerceptionSpec,
     scenarios: &[Scenario],
 ) -> serde_json::Value {
-    json!({
+    let mut settings = json!({
         "tree": args.tree.display().to_string(),
-        "perception": match perception {
-            PerceptionSpec::SimOracle => "sim-oracle",
-            _ => "other",
-        },
+        "perception": perception.kind(),
         "liquid": args.liquid == Liquid::On,
         "skills": args.skills.display().to_string(),
         "scenarios": scenarios.iter().map(|s| s.name.clone()).collect::<Vec<_>>(),
-    })
+    });
+    if let (Some(w), Some(map)) = (perception.weights(), settings.as_object_mut()) {
+        map.insert("weights".into(), json!(w.display().to_string()));
+    }
+    settings
 }
 
 /// Progress on stderr: a bar redrawn in place on a terminal, a line every 5 % otherwise.
@@ -321,6 +319,15 @@ pub fn execute(args: &Args, app: &App) -> miette::Result<Outcome> {
         .map(|s| load_scenario(s).map(|s| prepare_scenario(s, args.liquid == Liquid::On)))
         .collect::<miette::Result<Vec<_>>>()?;
     let perception = choose_perception(args.perception)?;
+    if perception.weights().is_some() {
+        if let Some(t) = args.taus.iter().find(|t| !HORIZONS_S.contains(t)) {
+            return Err(miette!(
+                help =
+                    "the model's heads predict τ = 0, 1, 3 and 5 s; or use --perception sim-oracle",
+                "--taus: the sim-model has no head for τ = {t} s"
+            ));
+        }
+    }
     let registry = app.registry().map_err(|e| miette!("{e}"))?;
     let tree = match bt_engine::format::load_file(&args.tree) {
         Ok(t) => t,
@@ -469,11 +476,7 @@ pub fn execute(args: &Args, app: &App) -> miette::Result<Outcome> {
 }
 
 fn perception_name(p: &PerceptionSpec) -> &'static str {
-    match p {
-        PerceptionSpec::SimOracle => "sim-oracle",
-        PerceptionSpec::Stream(_) => "stream",
-        PerceptionSpec::Replay(_) => "replay",
-    }
+    p.kind()
 }
 
 /// Runs `todo` on `jobs` threads, handing each finished row to `sink` on this thread; the

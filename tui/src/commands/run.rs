@@ -6,7 +6,9 @@
 //! `ImpedanceMove`, `Gripper`, `HoiCondition`, or a plugin's), or any run given `--scenario`,
 //! runs over the simulated world ([`crate::episode`]): the scenario (default
 //! `scenarios/approach-grab.yaml`, or its built-in copy), stepped at 1 kHz between ticks, with
-//! the perception source of `--perception` (default `sim-oracle`) at `--perception-hz`. A tree
+//! the perception source of `--perception` at `--perception-hz` (default: `sim-model` over
+//! `models/hoi4abot-sim.safetensors` when that file is present, else `sim-oracle`, with a line
+//! on stderr saying so; an `App`'s own source replaces the default). A tree
 //! of built-in nodes only runs on the bare clock, as before. The run ends at the tree's end,
 //! a limit, or after the scenario's `duration_s` when no `--seconds`/`--ticks` is given; the
 //! summary then says the serving time, the pour's result and the particles in the cups
@@ -24,7 +26,9 @@ use serde_json::json;
 
 use crate::app::App;
 use crate::diagnostics::eprint_diagnostics;
-use crate::episode::{Episode, EpisodeConfig, EpisodeReport, PerceptionSpec, with_liquid};
+use crate::episode::{
+    Episode, EpisodeConfig, EpisodeError, EpisodeReport, PerceptionSpec, with_liquid,
+};
 use crate::run_loop::{End, RunConfig, RunLoop};
 
 /// Arguments of `hoi-bt run`.
@@ -74,10 +78,13 @@ pub struct Args {
     /// Seed of the scene's placements, the oracle's noise and the pose noise.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub seed: u64,
-    /// The perception source: `sim-oracle`, `stream:ADDR` (tcp:HOST:PORT, HOST:PORT,
-    /// unix:PATH, stdin; docs/perception-stream.md) or `replay:FILE`.
-    #[arg(long, value_name = "SOURCE", default_value = "sim-oracle")]
-    pub perception: PerceptionSpec,
+    /// The perception source: `sim-model[:WEIGHTS]` (the HOI4ABOT model on the simulated
+    /// camera; default weights models/hoi4abot-sim.safetensors), `sim-oracle`, `stream:ADDR`
+    /// (tcp:HOST:PORT, HOST:PORT, unix:PATH, stdin; docs/perception-stream.md) or
+    /// `replay:FILE`. Default: `sim-model` when models/hoi4abot-sim.safetensors is present,
+    /// else `sim-oracle`.
+    #[arg(long, value_name = "SOURCE")]
+    pub perception: Option<PerceptionSpec>,
     /// Perception steps per simulated second.
     #[arg(long, value_name = "HZ", default_value_t = 10.0)]
     pub perception_hz: f64,
@@ -91,6 +98,10 @@ pub struct Args {
     /// The oracle's latency in seconds (default 0.1).
     #[arg(long, value_name = "S")]
     pub oracle_latency: Option<f64>,
+    /// The `sim-model`'s latency in seconds: a camera frame's predictions are published this
+    /// long after it, on the simulated clock (default 0.1).
+    #[arg(long, value_name = "S")]
+    pub model_latency: Option<f64>,
     /// Directory of the skills.
     #[arg(long, value_name = "DIR", default_value = "skills")]
     pub skills: PathBuf,
@@ -173,10 +184,13 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
             return Err(miette::miette!("--seconds must be a non-negative number"));
         }
     }
-    if let Some(l) = args.oracle_latency {
-        if !(l.is_finite() && l >= 0.0) {
+    for (flag, value) in [
+        ("--oracle-latency", args.oracle_latency),
+        ("--model-latency", args.model_latency),
+    ] {
+        if value.is_some_and(|l| !(l.is_finite() && l >= 0.0)) {
             return Err(miette::miette!(
-                "--oracle-latency must be a non-negative number of seconds"
+                "{flag} must be a non-negative number of seconds"
             ));
         }
     }
@@ -224,14 +238,34 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         scenario_duration = Some(scenario.duration_s);
         let mut config = EpisodeConfig::new(scenario);
         config.seed = args.seed;
-        config.perception = args.perception.clone();
+        config.perception = match &args.perception {
+            Some(p) => p.clone(),
+            // The `App`'s own source replaces the default (App::customize_episode).
+            None if app.has_perception() => PerceptionSpec::SimOracle,
+            None => {
+                let (spec, line) = PerceptionSpec::default_source();
+                eprintln!("hoi-bt: {line}");
+                spec
+            }
+        };
         config.perception_hz = args.perception_hz;
         config.scene_hz = args.scene_hz;
         config.skills = args.skills.clone();
         if let Some(l) = args.oracle_latency {
             config.oracle.latency_s = l;
         }
-        let e = Episode::new(&config).map_err(|e| miette::miette!("{source}: {e}"))?;
+        if let Some(l) = args.model_latency {
+            config.model_latency_s = l;
+        }
+        let e = Episode::new(&config).map_err(|e| match e {
+            EpisodeError::Weights { path, source } => miette::miette!(
+                help = "train weights with `hoi-bt train`, give another file with \
+                        --perception sim-model:FILE, or run with --perception sim-oracle",
+                "{}: cannot load the sim-model weights: {source}",
+                path.display()
+            ),
+            e => miette::miette!("{source}: {e}"),
+        })?;
         // The `App`'s perception source and robot driver, when it has them.
         let e = app
             .customize_episode(e, &config)
@@ -364,9 +398,16 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
     })
 }
 
-/// The summary lines of an episode: serving time, pour result, particles in the cups.
+/// The summary lines of an episode: perception source, serving time, pour result, particles
+/// in the cups.
 fn episode_lines(r: &EpisodeReport) -> Vec<String> {
-    let mut out = Vec::new();
+    let mut out = vec![match (&r.perception_weights, r.model_latency_s) {
+        (Some(w), Some(l)) => format!(
+            "perception: {} ({w}; latency {l:.2} s simulated; {} calls, {:.1} ms mean, {:.1} ms max wall-clock)",
+            r.perception, r.model_calls, r.model_compute_ms_mean, r.model_compute_ms_max
+        ),
+        _ => format!("perception: {}", r.perception),
+    }];
     match r.serving_times_s.as_slice() {
         [] => out.push("serving time: n/a (the `pour` node never started after a hold)".into()),
         [t] => out.push(format!("serving time: {t:.2} s")),
