@@ -96,7 +96,8 @@ impl App {
     }
 
     /// Sets the perception source of `hoi-bt run` over the simulated world: it replaces the
-    /// default `sim-oracle` (an explicit `--perception stream:…` or `replay:…` still wins).
+    /// default source (`sim-model` or `sim-oracle`) and an explicit `--perception sim-oracle`
+    /// (an explicit `--perception sim-model…`, `stream:…` or `replay:…` still wins).
     pub fn perception<F>(mut self, factory: F) -> Self
     where
         F: Fn(&EpisodeConfig) -> Result<Box<dyn Perception>, String> + Send + Sync + 'static,

@@ -150,6 +150,22 @@ impl Config {
         (self.hidden_size as f64 * self.mlp_ratio) as usize
     }
 
+    /// The parameters [`Model::new`] loads: HF's count less the mask token (pre-training
+    /// only). ViT-S/14: 22,056,192 (HF: 22,056,576 with the 384-wide mask token).
+    pub fn parameter_count(&self) -> usize {
+        let (d, m, p, g) = (
+            self.hidden_size,
+            self.mlp_hidden(),
+            self.patch_size,
+            self.position_grid(),
+        );
+        let embeddings = d * self.num_channels * p * p + d + d + (1 + g * g) * d;
+        let qkv_bias = if self.qkv_bias { 3 * d } else { 0 };
+        // Two LayerNorms, Q/K/V/O, two layer scales, the MLP.
+        let block = 4 * d + 4 * d * d + qkv_bias + d + 2 * d + d * m + m + m * d + d;
+        embeddings + self.num_hidden_layers * block + 2 * d
+    }
+
     fn check(&self) -> Result<(), Dinov2Error> {
         let bad = |m: String| Err(Dinov2Error::Config(m));
         if self.use_swiglu_ffn {
@@ -652,6 +668,23 @@ mod tests {
         assert!(matches!(swiglu.check(), Err(Dinov2Error::Config(_))));
         let json = r#"{"hidden_size": 384, "num_attention_heads": 6, "image_size": 518, "model_type": "dinov2"}"#;
         assert_eq!(Config::from_json(json).unwrap(), Config::vit_small_14());
+    }
+
+    #[test]
+    fn vit_small_14_loads_22_056_192_parameters() {
+        let cfg = Config::vit_small_14();
+        assert_eq!(cfg.parameter_count(), 22_056_192);
+        let varmap = candle_nn::VarMap::new();
+        let vb = VarBuilder::from_varmap(&varmap, DType::F32, &Device::Cpu);
+        let model = Model::new(&cfg, vb).unwrap();
+        let loaded: usize = varmap.all_vars().iter().map(|v| v.elem_count()).sum();
+        assert_eq!(loaded, cfg.parameter_count());
+        // At the paper's 224 px the 37 × 37 position grid is interpolated to 16 × 16.
+        assert_eq!(model.grid_for(224, 224), (16, 16));
+        assert_eq!(
+            model.position_embeddings(16, 16).unwrap().dims(),
+            &[257, 384]
+        );
     }
 
     #[test]
