@@ -26,6 +26,11 @@
 //! [`Model::forward`] runs the Human Blender for that one token. [`Model::forward_traced`]
 //! runs the full human window (for golden tensors) and gives the same logits.
 //!
+//! Inference (not training) also folds projections into the short side of each attention:
+//! the Object Blender's query and output projections into the human window's 8 keys/values
+//! per head (per human), the Human Blender's key and value projections into its one query
+//! token per pair — the same function with ≈ 27 % fewer multiply-adds at the paper's sizes.
+//!
 //! Variables are named `backbone.…` (trained with the τ = 0 head, then frozen),
 //! `heads.{i}.…` (one per horizon) and `buffers.…` (fixed, never trained); see
 //! [`trainable_vars`].
@@ -611,8 +616,41 @@ impl Block {
     /// Queries x (n, Lq, W) attending to `context`.
     fn forward(&self, x: &Tensor, context: Context, train: bool) -> Result<Tensor> {
         let (_, lq, w) = x.dims3()?;
+        let attention = match context {
+            Context::Grouped(kv, groups) if !train => {
+                self.attention_grouped_folded(x, kv, groups)?
+            }
+            Context::Normed(normed) => self.attention_folded(x, normed)?,
+            _ => self.attention(x, context, lq, w, train)?,
+        };
+        let x = (x + attention)?;
+        let hidden = self
+            .fc1
+            .forward(&self.norm_mlp.forward(&x, train)?)?
+            .gelu_erf()?;
+        let x = (&x + self.drop(self.fc2.forward(&hidden)?, train)?)?;
+        Ok(x)
+    }
+
+    /// The attention branch `Out(Attn(Q(LN(x)), K, V))` (before the residual), computed the
+    /// straightforward way.
+    fn attention(
+        &self,
+        x: &Tensor,
+        context: Context,
+        lq: usize,
+        w: usize,
+        train: bool,
+    ) -> Result<Tensor> {
         let q = self.query.forward(&self.norm_query.forward(x, train)?)?;
         let attended = match context {
+            Context::Normed(normed) => {
+                let kv = KeyValues {
+                    keys: self.split_heads(&self.key.forward(normed)?)?,
+                    values: self.split_heads(&self.value.forward(normed)?)?,
+                };
+                self.attend(&q, &kv.keys, &kv.values, train)?
+            }
             Context::PerRow(kv) => self.attend(&q, &kv.keys, &kv.values, train)?,
             Context::Grouped(kv, groups) => {
                 // All rows of a group share one key/value set: their queries stack into one
@@ -635,13 +673,146 @@ impl Block {
                 }
             }
         };
-        let x = (x + self.drop(self.out.forward(&attended)?, train)?)?;
-        let hidden = self
-            .fc1
-            .forward(&self.norm_mlp.forward(&x, train)?)?
-            .gelu_erf()?;
-        let x = (&x + self.drop(self.fc2.forward(&hidden)?, train)?)?;
-        Ok(x)
+        self.drop(self.out.forward(&attended)?, train)
+    }
+
+    /// Inference attention branch for rows in groups sharing one (short) key/value set, with
+    /// the query and output projections folded into the keys and values: for head h and key
+    /// j, `score = (LN(x)·Wq_hᵀ + bq_h)·k_hj / √d = LN(x)·r_hj + c_hj` with `r_hj = Wq_hᵀ k_hj / √d`,
+    /// and `Out(Σ_j a_hj v_hj) = Σ_hj a_hj u_hj + bo` with `u_hj = Wo_h v_hj`. With heads × keys
+    /// (e.g. 8 × 8) well below the width (768) this replaces the two W × W projections per
+    /// query token by two W × (heads · keys) products. Exact up to float rounding.
+    fn attention_grouped_folded(
+        &self,
+        x: &Tensor,
+        kv: &KeyValues,
+        groups: &[Group],
+    ) -> Result<Tensor> {
+        let (n, lq, w) = x.dims3()?;
+        let heads = self.heads;
+        let head_dim = w / heads;
+        let scale = 1.0 / (head_dim as f64).sqrt();
+        let normed = self.norm_query.forward(x, false)?;
+        let wq = self.query.weight().reshape((heads, head_dim, w))?;
+        let bq = self
+            .query
+            .bias()
+            .ok_or_else(|| ModelError::InvalidConfig("query projection without bias".into()))?
+            .reshape((heads, head_dim, 1))?;
+        let bo = self
+            .out
+            .bias()
+            .ok_or_else(|| ModelError::InvalidConfig("output projection without bias".into()))?;
+        // Wo (W_out, W_in) seen per head: (heads, W_out, head_dim).
+        let wo = self
+            .out
+            .weight()
+            .reshape((w, heads, head_dim))?
+            .transpose(0, 1)?;
+        let mut parts = groups
+            .iter()
+            .map(|g| {
+                let keys = kv.keys.get(g.context)?; // (heads, Lk, d)
+                let values = kv.values.get(g.context)?;
+                let lk = keys.dim(1)?;
+                // r (heads · Lk, W), c (heads · Lk)
+                let r = (keys.matmul(&wq)? * scale)?.reshape((heads * lk, w))?;
+                let c = (keys.matmul(&bq)? * scale)?.reshape(heads * lk)?;
+                // u (heads · Lk, W): (heads, W_out, d) @ (heads, d, Lk) → (heads, W_out, Lk)
+                let u = wo
+                    .matmul(&values.transpose(1, 2)?)?
+                    .transpose(1, 2)?
+                    .contiguous()?
+                    .reshape((heads * lk, w))?;
+                let rows = normed.narrow(0, g.start, g.len)?.reshape((g.len * lq, w))?;
+                let scores =
+                    rows.matmul(&r.t()?)?
+                        .broadcast_add(&c)?
+                        .reshape((g.len * lq, heads, lk))?;
+                let weights = candle_nn::ops::softmax_last_dim(&scores)?;
+                Ok(weights
+                    .reshape((g.len * lq, heads * lk))?
+                    .matmul(&u)?
+                    .broadcast_add(bo)?
+                    .reshape((g.len, lq, w))?)
+            })
+            .collect::<Result<Vec<_>>>()?;
+        if parts.len() == 1
+            && let Some(only) = parts.pop()
+        {
+            return Ok(only);
+        }
+        Ok(Tensor::cat(&parts, 0)?.reshape((n, lq, w))?)
+    }
+
+    /// Inference attention branch of queries x (n, Lq, W) to their own row's normalised
+    /// context tokens (n, Lk, W), with the key and value projections folded into the queries:
+    /// `score = q_h·(Wk_h c_j + bk_h) = (Wk_hᵀ q_h)·c_j + q_h·bk_h`, and
+    /// `Σ_j a_hj (Wv_h c_j + bv_h) = Wv_h (Σ_j a_hj c_j) + bv_h` (the weights sum to 1). For
+    /// few query tokens per row (the Human Blender's last token) this replaces the per-row
+    /// key and value projections of all Lk context tokens (2 · Lk · W² multiply-adds) by two
+    /// W² products per query token. Exact up to float rounding.
+    fn attention_folded(&self, x: &Tensor, normed_context: &Tensor) -> Result<Tensor> {
+        let (n, lq, w) = x.dims3()?;
+        let heads = self.heads;
+        let head_dim = w / heads;
+        let scale = 1.0 / (head_dim as f64).sqrt();
+        let bias = |l: &Linear, what: &str| -> Result<Tensor> {
+            l.bias()
+                .cloned()
+                .ok_or_else(|| ModelError::InvalidConfig(format!("{what} projection without bias")))
+        };
+        let q = (self.query.forward(&self.norm_query.forward(x, false)?)? * scale)?; // (n, Lq, W)
+        // Per head: (heads, n · Lq, d)
+        let q_heads = q
+            .reshape((n * lq, heads, head_dim))?
+            .transpose(0, 1)?
+            .contiguous()?;
+        let wk = self.key.weight().reshape((heads, head_dim, w))?;
+        let bk = bias(&self.key, "key")?.reshape((heads, head_dim, 1))?;
+        // q'_h = Wk_hᵀ q_h: (heads, n · Lq, W) → (n, heads · Lq, W)
+        let folded = q_heads
+            .matmul(&wk)?
+            .reshape((heads, n, lq, w))?
+            .transpose(0, 1)?
+            .contiguous()?
+            .reshape((n, heads * lq, w))?;
+        // q_h·bk_h: (heads, n · Lq, 1) → (n, heads · Lq, 1)
+        let offset = q_heads
+            .matmul(&bk)?
+            .reshape((heads, n, lq))?
+            .transpose(0, 1)?
+            .contiguous()?
+            .reshape((n, heads * lq, 1))?;
+        let scores = folded
+            .matmul(&normed_context.t()?)?
+            .broadcast_add(&offset)?;
+        let weights = candle_nn::ops::softmax_last_dim(&scores)?; // (n, heads · Lq, Lk)
+        // Σ_j a_hj c_j: (n, heads, Lq, W) → (heads, n · Lq, W)
+        let mixed = weights
+            .matmul(normed_context)?
+            .reshape((n, heads, lq, w))?
+            .transpose(0, 1)?
+            .contiguous()?
+            .reshape((heads, n * lq, w))?;
+        // Wv_h (Σ_j a_hj c_j) + bv_h: (heads, n · Lq, d) → (n, Lq, W)
+        let wv = self.value.weight().reshape((heads, head_dim, w))?;
+        let attended = mixed
+            .matmul(&wv.transpose(1, 2)?)?
+            .reshape((heads, n, lq, head_dim))?
+            .permute((1, 2, 0, 3))?
+            .contiguous()?
+            .reshape((n, lq, w))?
+            .broadcast_add(&bias(&self.value, "value")?)?;
+        Ok(self.out.forward(&attended)?)
+    }
+
+    /// The normalised context tokens for [`Context::Normed`].
+    fn normed_context(&self, context: &Tensor) -> Result<Tensor> {
+        match &self.norm_context {
+            Some(norm) => norm.forward(context, false),
+            None => self.norm_query.forward(context, false),
+        }
     }
 }
 
@@ -660,6 +831,9 @@ enum Context<'a> {
     PerRow(&'a KeyValues),
     /// Query rows in groups, each group attending to one key/value set.
     Grouped(&'a KeyValues, &'a [Group]),
+    /// One set of context tokens per query row, already normalised by the block's context
+    /// norm, (n, Lk, W); inference only (the keys and values are folded into the queries).
+    Normed(&'a Tensor),
 }
 
 /// The HOI4ABOT model.
@@ -1080,6 +1254,11 @@ impl Model {
         let x = human_window.index_select(pair_humans, 0)?;
         let mut x = if full { x } else { x.narrow(1, l - 1, 1)? };
         for block in &self.human_blender {
+            if !train && context_of_pairs.is_none() {
+                let normed = block.normed_context(context)?;
+                x = block.forward(&x, Context::Normed(&normed), train)?;
+                continue;
+            }
             let kv = block.key_values(context, train)?;
             let kv = match context_of_pairs {
                 Some(index) => kv.gather(index)?,
