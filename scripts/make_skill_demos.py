@@ -11,10 +11,10 @@ Geometry (see docs/skills.md): a side grasp from the upstream side — the hand 
 its approach axis pointing -y and 30 deg down, the fingers closing along world x — with the
 TCP on the bottle's axis 2 cm below its top (bottle centre + 6.5 cm). (A top grasp puts the
 hand beyond the mouth: tilted, the palm hung into the cup and pressed on it.) Pouring goes
-toward -y by a tilt of 120 deg about world x, the hand above the bottle: the mouth ends 4 cm
-upstream (+y) of the cup axis and 5 cm above its rim; the bottle starts upright, its mouth
-8 cm further upstream and 5 cm higher, and reaches the pouring point during the first 60 deg
-of the tilt (as sim/src/pour.rs does).
+toward -y by a tilt of 120 deg about world x, the hand above the bottle: the mouth ends 3 cm
+upstream (+y) of the cup axis and 4.8 cm above its rim; the bottle starts upright beside the
+cup, its mouth 8 cm further upstream and 5.7 cm higher, and follows MOUTH_KNOTS, which keep it
+clear of the cup and the table (scripts/pour_clearance.py).
 
 Run from the repository root: python3 scripts/make_skill_demos.py
 """
@@ -30,8 +30,22 @@ HOME = (0.307, 0.0, 0.487)
 DOWN = (0.0, 1.0, 0.0, 0.0)                # w, x, y, z: TCP z pointing down
 APPROACH_DOWN_DEG = 30.0                   # side grasp: approach -y, tilted this much down
 TILT_DEG = 120.0                           # about world x: the mouth tips toward -y
-POUR_OFFSET = 0.03                         # mouth upstream (+y) of the cup axis
-MOUTH_ABOVE_RIM = 0.04
+PRE_GRASP = 0.045                          # pre-grasp distance back along the approach
+# The mouth's path during the tilt: (tilt deg, mouth upstream (+y) of the cup axis, mouth above
+# the rim), m, interpolated monotonically (PCHIP) in the tilt angle. The bottle (a 6.6 x 16.9 cm
+# cylinder) stays at least 1.9 cm from the cup (outer radius 4.3 cm, 9 cm high) and 2.1 cm above
+# the table all along (scripts/pour_clearance.py checks it): it first tilts beside the cup, the
+# mouth comes over the cup between 30 and 65 deg while the body is still high (before any liquid
+# flows), then only descends, to the pouring point (3 cm upstream, 4.8 cm above the rim) at
+# 120 deg, so the stream leaves a mouth that no longer moves along the pour. (The first path moved the
+# mouth in a straight line to the pouring point during the first 60 deg: at 50-75 deg the
+# bottle's lower side went 5 mm into the cup's upstream rim, and at 20-40 deg its bottom corner
+# swung 8 mm below the table top.)
+MOUTH_KNOTS = [(0, 0.11, 0.105), (30, 0.11, 0.100), (45, 0.10, 0.087), (60, 0.07, 0.075),
+               (70, 0.04, 0.068), (75, 0.03, 0.065), (90, 0.03, 0.059), (105, 0.03, 0.055),
+               (120, 0.03, 0.048)]
+POUR_OFFSET = MOUTH_KNOTS[-1][1]
+MOUTH_ABOVE_RIM = MOUTH_KNOTS[-1][2]
 
 
 def qmul(a, b):
@@ -65,6 +79,29 @@ def slerp(a, b, s):
                   for x, y in zip(a, b))
     n = math.sqrt(sum(x * x for x in q))
     return tuple(x / n for x in q)
+
+
+def pchip(xs, ys):
+    """Monotone piecewise-cubic (Fritsch-Carlson) interpolant, flat at both ends."""
+    n = len(xs)
+    h = [xs[i + 1] - xs[i] for i in range(n - 1)]
+    d = [(ys[i + 1] - ys[i]) / h[i] for i in range(n - 1)]
+    m = [0.0] * n
+    for i in range(1, n - 1):
+        if d[i - 1] * d[i] > 0:
+            w1, w2 = 2 * h[i] + h[i - 1], h[i] + 2 * h[i - 1]
+            m[i] = (w1 + w2) / (w1 / d[i - 1] + w2 / d[i])
+
+    def f(x):
+        i = next((k for k in range(n - 1) if x <= xs[k + 1]), n - 2)
+        t = min(max((x - xs[i]) / h[i], 0.0), 1.0)
+        return ((2 * t ** 3 - 3 * t ** 2 + 1) * ys[i] + (t ** 3 - 2 * t ** 2 + t) * h[i] * m[i]
+                + (-2 * t ** 3 + 3 * t ** 2) * ys[i + 1] + (t ** 3 - t ** 2) * h[i] * m[i + 1])
+    return f
+
+
+MOUTH_Y = pchip([k[0] for k in MOUTH_KNOTS], [k[1] for k in MOUTH_KNOTS])
+MOUTH_Z = pchip([k[0] for k in MOUTH_KNOTS], [k[2] for k in MOUTH_KNOTS])
 
 
 def minjerk(u):
@@ -157,11 +194,11 @@ def tcp_for_mouth(mouth, q):
 
 grasp = (add(BOTTLE, (0, 0, GRASP_DZ)), SIDE)
 approach = rotate(SIDE, (0.0, 0.0, 1.0))
-pre_grasp = (tuple(p - 0.10 * a for p, a in zip(grasp[0], approach)), SIDE)
+pre_grasp = (tuple(p - PRE_GRASP * a for p, a in zip(grasp[0], approach)), SIDE)
 above_grasp = (add(grasp[0], (0, 0, 0.12)), SIDE)
 rim = add(CUP, (0, 0, 0.045))
 mouth_final = add(rim, (0, POUR_OFFSET, MOUTH_ABOVE_RIM))
-mouth_start = add(mouth_final, (0, 0.08, 0.05))
+mouth_start = add(rim, (0, MOUTH_KNOTS[0][1], MOUTH_KNOTS[0][2]))
 pre_pour = (tcp_for_mouth(mouth_start, SIDE), SIDE)
 home = (HOME, DOWN)
 
@@ -170,19 +207,15 @@ def pour_rows(reverse):
     rows, n = [], round(2.0 * HZ)
     for k in range(n + 1):
         s = minjerk(k / n)
-        angle = TILT_DEG * s
-        travel = min(abs(angle) / 60.0, 1.0)
-        mouth = tuple(a + (b - a) * travel for a, b in zip(mouth_start, mouth_final))
-        q = qmul(rot_x(angle), SIDE)
-        rows.append((k / HZ, tcp_for_mouth(mouth, q), q))
+        p, q = pour_pose(TILT_DEG * s)
+        rows.append((k / HZ, p, q))
     if reverse:
         rows = [(i / HZ, p, q) for i, (_, p, q) in enumerate(rows[::-1])]
     return rows
 
 
 def pour_pose(angle):
-    travel = min(abs(angle) / 60.0, 1.0)
-    mouth = tuple(a + (b - a) * travel for a, b in zip(mouth_start, mouth_final))
+    mouth = add(rim, (0, MOUTH_Y(angle), MOUTH_Z(angle)))
     q = qmul(rot_x(angle), SIDE)
     return (tcp_for_mouth(mouth, q), q)
 

@@ -57,8 +57,8 @@ cases:
         expect_counters: { pour_starts: 1 }
       - advance_ms: 100
         expect_counters: { pour_ticks: 2, tilt_back_starts: 0 }
-      # The bottle is held over the cup for 1.5 s, then tilted back, returned, and the arm goes home.
-      - advance_ms: 1500
+      # The bottle is held over the cup for 2 s, then tilted back, returned, and the arm goes home.
+      - advance_ms: 2000
         expect_counters: { tilt_back_starts: 1 }
       - advance_ms: 100
         expect_counters: { return_bottle_starts: 1 }

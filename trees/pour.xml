@@ -16,8 +16,10 @@
     the branch. The next cycle chooses again.
   - The approach branch fires on next_to at horizon `{horizon}` (τ = 0: detected; τ > 0:
     anticipated); pouring always waits for a *detected* hold (horizon 0).
-  - Once the bottle was tilted over the cup the drink counts as poured (`poured` is set right
-    after the tilt, even one that ends off its goal: ForceSuccess), so it is never tilted
+  - The skills and their parameters are the subtrees of pour-skills.xml (GrabBottle,
+    PourIntoCup, ReturnBottle), which `hoi-bt skill eval` runs too.
+  - Once the bottle was tilted over the cup the drink counts as poured (PourIntoCup sets
+    `poured` right after the tilt, even one that ends off its goal: ForceSuccess), so it is never tilted
     over a cup a second time; if a later motion of the pour branch fails (a safety stop),
     `return_after_pour` puts the bottle back and sends the arm home.
   - Served (poured, bottle back, arm home: `poured` and not `grabbed`): the cycle fails and
@@ -31,6 +33,7 @@
   entry never written).
 -->
 <root BTCPP_format="4" main_tree_to_execute="Pour">
+  <include path="pour-skills.xml"/>
   <BehaviorTree ID="Pour">
     <Sequence name="bartender">
       <Fallback name="horizon_given">
@@ -55,25 +58,15 @@
                 <Sequence name="pour_branch">
                   <ScriptCondition name="bottle_grabbed" code="grabbed == true"/>
                   <HoiCondition name="hold_detected" object="cup" interaction="hold" horizon="0" threshold="{threshold}" dwell="0.3" instance="{cup}" pose="{cup_pose}"/>
-                  <DmpSkill name="move_to_cup" skill="move_to_cup" goal="{cup_pose}" offset="0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02"/>
-                  <ForceSuccess name="tilt_done">
-                    <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0469;0.0947;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
-                  </ForceSuccess>
-                  <Script name="mark_poured" code="poured := true"/>
-                  <Sleep name="let_it_flow" msec="1500"/>
-                  <DmpSkill name="tilt_back" skill="tilt_back" goal="{cup_pose}" offset="0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
-                  <DmpSkill name="return_bottle" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="4" tolerance="0.02" angle_tolerance="0.2"/>
-                  <Gripper name="release_bottle" action="open"/>
-                  <DmpSkill name="go_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
+                  <SubTree ID="PourIntoCup" name="pour_into_cup" cup_pose="{cup_pose}" tilted="{poured}"/>
+                  <SubTree ID="ReturnBottle" name="return_and_home" bottle_pose="{bottle_home_pose}"/>
                   <Script name="mark_served" code="grabbed := false"/>
                 </Sequence>
                 <Sequence name="approach_branch">
                   <ScriptCondition name="bottle_not_grabbed" code="grabbed == false"/>
                   <HoiCondition name="approach_expected" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" dwell="0.3"/>
                   <SetBlackboard name="remember_bottle_home" output_key="bottle_home_pose" value="{bottle#1_pose}"/>
-                  <Gripper name="open_gripper" action="open"/>
-                  <DmpSkill name="grab_bottle" skill="grab_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.004"/>
-                  <Gripper name="grasp" action="grasp" width="0.066" force="30"/>
+                  <SubTree ID="GrabBottle" name="grab" bottle_pose="{bottle_home_pose}"/>
                   <Script name="mark_grabbed" code="grabbed := true"/>
                 </Sequence>
                 <Sequence name="move_away_branch">

@@ -1,6 +1,7 @@
 # trees/pour.xml in the YAML form (`hoi-bt convert trees/pour.xml trees/pour.yaml`); its
 # comments there say what the tree does. A test asserts both files are the same TreeDef.
 main_tree: Pour
+include: [pour-skills.xml]
 trees:
   Pour:
     Sequence:
@@ -43,17 +44,8 @@ trees:
                                           children:
                                             - ScriptCondition: { name: bottle_grabbed, code: grabbed == true }
                                             - HoiCondition: { name: hold_detected, object: cup, interaction: hold, horizon: 0, threshold: "{threshold}", dwell: 0.3, instance: "{cup}", pose: "{cup_pose}" }
-                                            - DmpSkill: { name: move_to_cup, skill: move_to_cup, goal: "{cup_pose}", offset: 0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553, duration: 3.5, tolerance: 0.02 }
-                                            - ForceSuccess:
-                                                name: tilt_done
-                                                children:
-                                                  - DmpSkill: { name: pour, skill: pour, goal: "{cup_pose}", offset: 0;0.0469;0.0947;0.353553;-0.612372;-0.612372;-0.353553, duration: 2, tolerance: 0.02, angle_tolerance: 0.3, rotational_stiffness: 30 }
-                                            - Script: { name: mark_poured, code: "poured := true" }
-                                            - Sleep: { name: let_it_flow, msec: 1500 }
-                                            - DmpSkill: { name: tilt_back, skill: tilt_back, goal: "{cup_pose}", offset: 0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553, duration: 2, tolerance: 0.02, angle_tolerance: 0.2, rotational_stiffness: 30 }
-                                            - DmpSkill: { name: return_bottle, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 4, tolerance: 0.02, angle_tolerance: 0.2 }
-                                            - Gripper: { name: release_bottle, action: open }
-                                            - DmpSkill: { name: go_home, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
+                                            - SubTree: { name: pour_into_cup, ID: PourIntoCup, cup_pose: "{cup_pose}", tilted: "{poured}" }
+                                            - SubTree: { name: return_and_home, ID: ReturnBottle, bottle_pose: "{bottle_home_pose}" }
                                             - Script: { name: mark_served, code: "grabbed := false" }
                                       - Sequence:
                                           name: approach_branch
@@ -61,9 +53,7 @@ trees:
                                             - ScriptCondition: { name: bottle_not_grabbed, code: grabbed == false }
                                             - HoiCondition: { name: approach_expected, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", dwell: 0.3 }
                                             - SetBlackboard: { name: remember_bottle_home, output_key: bottle_home_pose, value: "{bottle#1_pose}" }
-                                            - Gripper: { name: open_gripper, action: open }
-                                            - DmpSkill: { name: grab_bottle, skill: grab_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 3, tolerance: 0.004 }
-                                            - Gripper: { name: grasp, action: grasp, width: 0.066, force: 30 }
+                                            - SubTree: { name: grab, ID: GrabBottle, bottle_pose: "{bottle_home_pose}" }
                                             - Script: { name: mark_grabbed, code: "grabbed := true" }
                                       - Sequence:
                                           name: move_away_branch

@@ -1,6 +1,6 @@
 //! `hoi-bt skill eval` on 3 seeded arrangements (small liquid, for CI time): every grasp holds
 //! and every pour meets the robotics-notes §5 rule (≥ 10 % of the 100 balls leave the bottle,
-//! ≥ 90 % of those land in the cup, no bottle–cup collision).
+//! ≥ 90 % of those land in the cup, no bottle–cup collision: no contact between them at all).
 #![allow(clippy::unwrap_used)]
 
 use std::path::PathBuf;
@@ -15,6 +15,7 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
         noise: 0.005,
         particles: 100,
         skills: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../skills"),
+        trees: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../trees"),
         jobs: 2,
         pour_only: false,
         progress: None,
@@ -29,9 +30,11 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
         assert_eq!(r.total, 100);
         assert!(r.in_cup <= r.poured || r.poured == 0);
         assert!(r.pour_success, "{r:#?}");
-        // The arm's links never touch the cup. (The bottle can, after the pour: an open problem,
-        // see docs/skills.md.)
+        // Neither the arm's links nor the bottle ever touch the cup (the pour path keeps the
+        // bottle 1.9 cm clear of it, docs/skills.md).
         assert_eq!(r.cup_impulse_arm, 0.0, "{r:#?}");
+        assert!(!r.cup_hit && !r.bottle_touched_cup, "{r:#?}");
+        assert_eq!(r.cup_impulse_bottle, 0.0, "{r:#?}");
     }
     assert_eq!(summary.pour_successes, 3);
     // Seeded: the same arguments give the same outcome.

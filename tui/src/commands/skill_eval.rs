@@ -4,16 +4,18 @@
 //! y −0.5–0.5 m), the notes' liquid bottle (§5) with `--particles` balls and the notes' cup —
 //! with the bottle's bottom centre drawn uniformly in x ∈ [0.40, 0.60] m, y ∈ [0.10, 0.30] m and
 //! the cup's in x ∈ [0.40, 0.60] m, y ∈ [−0.30, −0.10] m (base coordinates; two 20 × 20 cm
-//! areas), from the arrangement's seed. A tree of the shipped skills (grab bottle, grasp, move
-//! to cup, pour, hold 1.5 s, tilt back, place the bottle where it was seen, open, go home) runs
+//! areas), from the arrangement's seed. A tree of the shipped skills runs: the subtrees of
+//! `trees/pour-skills.xml`, which `trees/pour.xml` includes too (grab bottle, grasp, move to
+//! cup, pour, hold 1.5 s, tilt back, place the bottle where it was seen, open, go home). It runs
 //! with the nodes' run loop stand-in: object poses published as `{<class>#<n>_pose}` with
 //! seeded Gaussian noise (`--noise`, default σ = 5 mm), the tree ticked every 20 ms, the world
 //! stepped at 1 kHz in between.
 //!
 //! Grasp success: the gripper holds the bottle after the grasp. Pour success (robotics-notes
 //! §5): at least 10 % of the fill left the bottle, at least 90 % of what left is in the cup, and
-//! no bottle–cup collision (a point of the bottle's surface inside the cup's outer cylinder at
-//! any tick, as `sim/src/pour.rs` checks).
+//! no bottle–cup collision: neither a point of the bottle's surface inside the cup's outer
+//! cylinder at any tick (as `sim/src/pour.rs` checks) nor any contact between the two that the
+//! physics reports (a contact impulse on the cup from the bottle).
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -44,23 +46,27 @@ pub const LOOK_FRAMES: usize = 25;
 /// A measurement this far (m) from an object's mean position restarts its mean (it moved).
 pub const TRACK_JUMP_M: f64 = 0.03;
 
-/// The evaluated tree (`bottle#1`, `cup#2`: the instances the pose source names them).
-pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Pour">
-  <BehaviorTree ID="Pour">
+/// The file of the skill subtrees (in `--trees`), which `trees/pour.xml` includes too.
+pub const SKILLS_TREE_FILE: &str = "pour-skills.xml";
+
+/// The evaluated tree: the skill subtrees of [`SKILLS_TREE_FILE`] in a row (`bottle#1`, `cup#2`:
+/// the instances the pose source names them).
+pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Eval">
+  <include path="pour-skills.xml"/>
+  <BehaviorTree ID="Eval">
     <Sequence>
-      <Gripper action="open"/>
-      <DmpSkill skill="grab_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.004"/>
-      <Gripper name="grasp" action="grasp" width="0.066" force="30"/>
-      <DmpSkill skill="move_to_cup" goal="{cup#2_pose}" offset="0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02"/>
-      <DmpSkill name="pour" skill="pour" goal="{cup#2_pose}" offset="0;0.0469;0.0947;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
-      <Sleep name="pour_hold" msec="1500"/>
-      <DmpSkill name="tilt_back" skill="tilt_back" goal="{cup#2_pose}" offset="0;0.11;0.1155;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
-      <DmpSkill skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="4" tolerance="0.02"/>
-      <Gripper action="open"/>
-      <DmpSkill skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
+      <SubTree ID="GrabBottle" bottle_pose="{bottle_home_pose}"/>
+      <SubTree ID="PourIntoCup" cup_pose="{cup#2_pose}" tilted="{poured}"/>
+      <SubTree ID="ReturnBottle" bottle_pose="{bottle_home_pose}"/>
     </Sequence>
   </BehaviorTree>
 </root>"#;
+
+/// Names of the nodes of [`SKILLS_TREE_FILE`] the evaluation watches.
+const GRASP_NODE: &str = "grasp";
+const POUR_NODE: &str = "pour";
+const HOLD_NODE: &str = "let_it_flow";
+const TILT_BACK_NODE: &str = "tilt_back";
 
 /// `hoi-bt skill eval`.
 #[derive(Debug, Clone, clap::Args)]
@@ -80,6 +86,10 @@ pub struct EvalArgs {
     /// Directory of the skills.
     #[arg(long, default_value = "skills")]
     pub skills: PathBuf,
+    /// Directory of the trees: the skill subtrees (`pour-skills.xml`, with the skills'
+    /// parameters) are included from there.
+    #[arg(long, default_value = "trees")]
+    pub trees: PathBuf,
     /// Arrangements run in parallel (each is deterministic on its own).
     #[arg(long, default_value_t = 1)]
     pub jobs: usize,
@@ -114,8 +124,12 @@ pub struct ArrangementResult {
     pub poured: usize,
     /// Balls in the cup at the end.
     pub in_cup: usize,
-    /// The bottle entered the cup's outer envelope at some tick (a bottle–cup collision).
+    /// The bottle entered the cup's outer envelope at some tick (the sampled-surface check of
+    /// [`hoi_sim::pour::bottle_enters_cup`]).
     pub cup_hit: bool,
+    /// The physics reported a contact between the bottle and the cup at some step (the cup
+    /// received a contact impulse from the bottle; the sampled check misses shallow contacts).
+    pub bottle_touched_cup: bool,
     /// How far the cup moved in the end (m; liquid landing on it pushes it too).
     pub cup_moved_m: f64,
     /// When the cup first was 5 mm from where it stood (s), if it moved.
@@ -129,6 +143,9 @@ pub struct ArrangementResult {
     /// base axes (m): x across the pour, y along it (negative is past the cup axis), z above
     /// the rim.
     pub mouth_from_rim_m: Option<[f64; 3]>,
+    /// The bottle's tilt (its axis from vertical) at the end of the hold (rad); the skills
+    /// command 120°, less means the bottle turned in the hand or the hand lags.
+    pub bottle_tilt_rad: Option<f64>,
     /// The bottle's centre in the TCP frame right after the grasp (m) and the angle between
     /// its axis and the designed one (rad): how the bottle sits in the hand.
     pub bottle_in_hand: Option<[f64; 4]>,
@@ -264,7 +281,8 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
     registry
         .add_plugin(hoi_nodes::plugin)
         .map_err(|e| e.to_string())?;
-    let set = format::load_text("pour.xml", None, POUR_TREE).map_err(|d| d.to_plain())?;
+    let set = format::load_text("skill-eval.xml", Some(&args.trees), POUR_TREE)
+        .map_err(|d| d.to_plain())?;
     let clock = SimClock::new();
     let mut tree = Tree::builder(Arc::new(registry))
         .resources(resources)
@@ -303,27 +321,27 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
     let grasp_uid = tree
         .nodes()
         .iter()
-        .find(|n| n.name == "grasp")
+        .find(|n| n.name == GRASP_NODE)
         .map(|n| n.uid)
         .ok_or("no grasp node")?;
     let pour_uid = tree
         .nodes()
         .iter()
-        .find(|n| n.name == "pour")
+        .find(|n| n.name == POUR_NODE)
         .map(|n| n.uid)
         .ok_or("no node named `pour`")?;
     let tilt_back_uid = tree
         .nodes()
         .iter()
-        .find(|n| n.name == "tilt_back")
+        .find(|n| n.name == TILT_BACK_NODE)
         .map(|n| n.uid)
         .ok_or("no node named `tilt_back`")?;
     let hold_uid = tree
         .nodes()
         .iter()
-        .find(|n| n.name == "pour_hold")
+        .find(|n| n.name == HOLD_NODE)
         .map(|n| n.uid)
-        .ok_or("no node named `pour_hold`")?;
+        .ok_or("no node named `let_it_flow`")?;
     let mut trace = match &args.trace_dir {
         Some(dir) => {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -333,7 +351,7 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
             );
             writeln!(
                 f,
-                "t,leaf,x,y,z,xd,yd,zd,angle_err,tilt,cup_dx,cup_dy,imp_arm,imp_bottle,imp_liquid,imp_fixed,in_bottle,in_cup,q1,q2,q3,q4,q5,q6,q7,tau1,tau2,tau3,tau4,tau5,tau6,tau7"
+                "t,leaf,x,y,z,xd,yd,zd,angle_err,tilt,cup_dx,cup_dy,imp_arm,imp_bottle,imp_liquid,imp_fixed,in_bottle,in_cup,bottle_tilt,q1,q2,q3,q4,q5,q6,q7,tau1,tau2,tau3,tau4,tau5,tau6,tau7"
             )
             .map_err(|e| e.to_string())?;
             Some(f)
@@ -342,6 +360,7 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
     };
     let mut pour_max_orientation_error_rad = 0.0f64;
     let mut mouth_from_rim_m = None;
+    let mut bottle_tilt_rad = None;
     let mut bottle_in_hand = None;
     let mut cup_pose_error_m = None;
     let mut last_seen_cup: Option<(Vector3<f64>, Vector3<f64>)>;
@@ -444,6 +463,7 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
                     let rim = c.position + Vector3::new(0.0, 0.0, spec_c.height / 2.0);
                     let d = mouth.coords - rim;
                     mouth_from_rim_m = Some([d.x, d.y, d.z]);
+                    bottle_tilt_rad = Some((b.orientation * Vector3::z()).angle(&Vector3::z()));
                 }
             }
             if let Some(f) = trace.as_mut() {
@@ -457,7 +477,7 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
                 let tilt = (tcp.orientation * Vector3::z()).angle(&(-Vector3::z()));
                 writeln!(
                     f,
-                    "{:.3},{leaf},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.4},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{},{},{}",
+                    "{:.3},{leaf},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.4},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{},{},{:.4},{}",
                     w.time_s(),
                     tcp.position.x,
                     tcp.position.y,
@@ -475,6 +495,8 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
                     tick_impulse[3],
                     w.particles_inside("bottle").map_err(e)?,
                     w.particles_inside("cup#1").map_err(e)?,
+                    w.object_pose("bottle")
+                        .map_or(f64::NAN, |b| (b.orientation * Vector3::z()).angle(&Vector3::z())),
                     {
                         let (q, _) = w.joint_state();
                         let tau = w.controller().last_torque();
@@ -530,10 +552,12 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
     let cup_end = w.object_pose("cup#1").ok_or("no cup")?.position;
     let poured = total.saturating_sub(left);
     let cup_moved_m = (cup_end - cup_start).norm();
+    let bottle_touched_cup = cup_impulse[1] > 0.0;
     let pour_success = total > 0
         && poured as f64 >= 0.1 * total as f64
         && in_cup as f64 >= 0.9 * poured as f64
-        && !cup_hit;
+        && !cup_hit
+        && !bottle_touched_cup;
     Ok(ArrangementResult {
         index,
         bottle_xy,
@@ -543,11 +567,13 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         poured,
         in_cup,
         cup_hit,
+        bottle_touched_cup,
         cup_moved_m,
         cup_moved_at_s,
         pour_max_orientation_error_rad,
         pour_goal_error_m,
         mouth_from_rim_m,
+        bottle_tilt_rad,
         bottle_in_hand,
         cup_pose_error_m,
         cup_impulse_arm: cup_impulse[0],
@@ -582,8 +608,14 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
                     match run_arrangement(args, index) {
                         Ok(r) => {
                             eprintln!(
-                                "arrangement {index}: grasped {} poured {}/{} in cup {} hit {} → {}",
-                                r.grasped, r.poured, r.total, r.in_cup, r.cup_hit, r.pour_success
+                                "arrangement {index}: grasped {} poured {}/{} in cup {} hit {} touched {} → {}",
+                                r.grasped,
+                                r.poured,
+                                r.total,
+                                r.in_cup,
+                                r.cup_hit,
+                                r.bottle_touched_cup,
+                                r.pour_success
                             );
                             if let Some(path) = &args.progress
                                 && let Ok(line) = serde_json::to_string(&r)
