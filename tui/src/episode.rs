@@ -225,6 +225,10 @@ pub struct PourResult {
     pub in_cup: usize,
     /// The bottle entered a cup's outer envelope at some tick.
     pub cup_hit: bool,
+    /// Balls in all cups when the node named `tilt_back` last succeeded (the bottle upright
+    /// again after pouring), if it did: what the pour delivered, before the human moved the
+    /// cup.
+    pub in_cup_after_pour: Option<usize>,
     /// At least 10 % of the fill left the bottle, at least 90 % of that is in the cups, no hit.
     pub success: bool,
 }
@@ -287,6 +291,8 @@ pub struct Episode {
     cup_hit: bool,
     held_by_humans: Vec<Option<usize>>,
     pour_running: bool,
+    tilt_back_done: bool,
+    in_cup_after_pour: Option<usize>,
     ever_fresh: bool,
     perception_lost: bool,
     /// The robot is held; `Some(t)`: the hold is applied at `t` (after the deceleration).
@@ -397,6 +403,8 @@ impl Episode {
             cup_hit: false,
             held_by_humans: vec![None; humans],
             pour_running: false,
+            tilt_back_done: false,
+            in_cup_after_pour: None,
             ever_fresh: false,
             perception_lost: false,
             hold: None,
@@ -489,6 +497,7 @@ impl Episode {
             in_cups,
             in_cup,
             cup_hit: self.cup_hit,
+            in_cup_after_pour: self.in_cup_after_pour,
             success: total > 0
                 && poured as f64 >= 0.1 * total as f64
                 && in_cup as f64 >= 0.9 * poured as f64
@@ -907,6 +916,21 @@ impl WorldStepper for Episode {
             }
         }
         self.pour_running = pour_running;
+        let tilt_back_done = tree
+            .nodes()
+            .iter()
+            .zip(tree.stats())
+            .any(|(n, s)| n.name == "tilt_back" && s.status == Status::Success);
+        if tilt_back_done && !self.tilt_back_done {
+            let w = lock(&self.sim);
+            self.in_cup_after_pour = Some(
+                self.cups
+                    .iter()
+                    .map(|c| w.particles_inside(c).unwrap_or(0))
+                    .sum(),
+            );
+        }
+        self.tilt_back_done = tilt_back_done;
         let ms = dt.as_millis().max(1);
         for _ in 0..ms {
             self.step_ms(tree, clock);

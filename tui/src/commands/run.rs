@@ -406,6 +406,11 @@ fn episode_lines(r: &EpisodeReport) -> Vec<String> {
             .collect::<Vec<_>>()
             .join(", ")
     ));
+    if let Some(n) = p.in_cup_after_pour {
+        out.push(format!(
+            "particles in the cup after the pour (bottle tilted back): {n}"
+        ));
+    }
     if r.malformed > 0 || r.disconnects > 0 || r.perception_losses > 0 {
         out.push(format!(
             "perception `{}`: {} messages, {} malformed, {} disconnects, lost {} times",

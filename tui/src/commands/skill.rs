@@ -49,6 +49,21 @@ pub struct FitArgs {
     /// Where to write the skill (JSON).
     #[arg(long, value_name = "SKILL.json")]
     pub out: PathBuf,
+    /// How a new goal changes the forcing term: `none` (movement_primitives' default: only
+    /// the attractor moves) or `smooth` (Pastor et al. 2009: the start's pull toward the goal
+    /// is cancelled and released as the phase decays, so a goal nearer than the demo's does
+    /// not make the path first move away from it).
+    #[arg(long, value_enum, default_value_t = FitScaling::None)]
+    pub scaling: FitScaling,
+}
+
+/// The goal scaling `skill fit` writes into the skill (`hoi_robot::dmp::GoalScaling`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FitScaling {
+    /// No scaling (the default formulation).
+    None,
+    /// Pastor et al.'s smooth goal scaling.
+    Smooth,
 }
 
 /// `hoi-bt skill rollout`.
@@ -125,7 +140,14 @@ fn run_fit(args: &FitArgs) -> miette::Result<ExitCode> {
         Some(line) => miette!("{}:{line}: {}", args.demo.display(), e.kind),
         None => miette!("{}: {}", args.demo.display(), e.kind),
     })?;
-    let dmp = CartesianDmp::fit(&demo, DmpParams::default())
+    let params = DmpParams {
+        scaling: match args.scaling {
+            FitScaling::None => hoi_robot::dmp::GoalScaling::None,
+            FitScaling::Smooth => hoi_robot::dmp::GoalScaling::Smooth,
+        },
+        ..DmpParams::default()
+    };
+    let dmp = CartesianDmp::fit(&demo, params)
         .map_err(|e| miette!("{}: cannot fit a DMP: {e}", args.demo.display()))?;
     let (position_rmse, orientation_rmse) = reproduction_errors(&dmp, &demo).map_err(|e| {
         miette!(
