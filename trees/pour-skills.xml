@@ -25,7 +25,7 @@
     <Sequence name="pour_into_cup">
       <DmpSkill name="move_to_cup" skill="move_to_cup" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02"/>
       <ForceSuccess name="tilt_done">
-        <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0469;0.1027;0.353553;-0.612372;-0.612372;-0.353553" duration="1.5" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
+        <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0469;0.1027;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
       </ForceSuccess>
       <Script name="mark_tilted" code="tilted := true"/>
       <Sleep name="let_it_flow" msec="2000"/>

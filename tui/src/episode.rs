@@ -225,7 +225,7 @@ pub struct PourResult {
     pub in_cup: usize,
     /// The bottle entered a cup's outer envelope at some tick.
     pub cup_hit: bool,
-    /// Balls in all cups when the node named `tilt_back` last succeeded (the bottle upright
+    /// Balls in all cups when the node named `tilt_back` first succeeded (the bottle upright
     /// again after pouring), if it did: what the pour delivered, before the human moved the
     /// cup.
     pub in_cup_after_pour: Option<usize>,
@@ -920,7 +920,7 @@ impl WorldStepper for Episode {
             .nodes()
             .iter()
             .zip(tree.stats())
-            .any(|(n, s)| n.name == "tilt_back" && s.status == Status::Success);
+            .any(|(n, s)| n.name == "tilt_back" && s.last_status == Status::Success);
         if tilt_back_done && !self.tilt_back_done {
             let w = lock(&self.sim);
             self.in_cup_after_pour = Some(
