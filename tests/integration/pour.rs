@@ -488,7 +488,21 @@ fn the_learned_model_feeds_the_tree_and_the_robot_stays_safe() {
                 "a prediction newer than its latency allows: {p} at {}",
                 Episode::time(e)
             );
-            assert!(["next_to", "hold"].contains(&p["interaction"].as_str().unwrap()));
+            // The simulator's eight labelled predicates (perception's `SIM_PREDICATES`).
+            const PREDICATES: [&str; 8] = [
+                "next_to",
+                "hold",
+                "towards",
+                "away",
+                "watch",
+                "carry",
+                "in_front_of",
+                "behind",
+            ];
+            assert!(
+                PREDICATES.contains(&p["interaction"].as_str().unwrap()),
+                "{p}"
+            );
             horizons.insert((p["horizon_s"].as_f64().unwrap() * 10.0) as i64);
         }
     }

@@ -229,12 +229,23 @@ fn pour_args<'a>(tree: &'a str, log: &'a str, speed: &'a str) -> Vec<&'a str> {
     ]
 }
 
+/// Copies `trees/pour.xml` and the files it includes (paths relative to it) into `dir`.
+fn copy_pour_tree(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("trees/pour.xml")).unwrap();
+    for include in text.split("<include path=\"").skip(1) {
+        let name = include.split('"').next().unwrap();
+        std::fs::copy(root().join("trees").join(name), dir.join(name)).unwrap();
+    }
+    let file = dir.join("pour.xml");
+    std::fs::write(&file, text).unwrap();
+    file
+}
+
 #[test]
 fn pour_in_a_pty_pauses_steps_breaks_reloads_while_the_arm_moves_and_quits_cleanly() {
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("pour.xml");
-    let original = std::fs::read_to_string(root().join("trees/pour.xml")).unwrap();
-    std::fs::write(&file, &original).unwrap();
+    let file = copy_pour_tree(dir.path());
+    let original = std::fs::read_to_string(&file).unwrap();
     let log = dir.path().join("inspector.log");
     let (tree_arg, log_arg) = (file.display().to_string(), log.display().to_string());
     let mut pty = Pty::spawn(&pour_args(&tree_arg, &log_arg, "2"), 120, 40, &[]);
@@ -382,8 +393,7 @@ fn pour_in_a_pty_pauses_steps_breaks_reloads_while_the_arm_moves_and_quits_clean
 #[test]
 fn pour_at_80x24_shows_the_tree_beside_tabs_and_quits_cleanly() {
     let dir = tempfile::tempdir().unwrap();
-    let file = dir.path().join("pour.xml");
-    std::fs::copy(root().join("trees/pour.xml"), &file).unwrap();
+    let file = copy_pour_tree(dir.path());
     let log = dir.path().join("inspector.log");
     let (tree_arg, log_arg) = (file.display().to_string(), log.display().to_string());
     let mut pty = Pty::spawn(&pour_args(&tree_arg, &log_arg, "1"), 80, 24, &[]);

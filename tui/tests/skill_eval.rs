@@ -1,6 +1,7 @@
-//! `hoi-bt skill eval` on 3 seeded arrangements (small liquid, for CI time): every grasp holds,
-//! the bottle never touches the cup (no contact impulse at all, as the §5 rule's collision
-//! clause is counted) and every pour reaches its goal pose and pours.
+//! `hoi-bt skill eval` on 3 seeded arrangements with the notes' 400 balls (`--pour-only`, for CI
+//! time): every grasp holds, the bottle never touches the cup (no contact impulse at all, as the
+//! §5 rule's collision clause is counted), every pour reaches its goal pose and passes the §5
+//! rule.
 #![allow(clippy::unwrap_used)]
 
 use std::path::PathBuf;
@@ -13,11 +14,11 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
         arrangements: 3,
         seed: 7,
         noise: 0.005,
-        particles: 100,
+        particles: 400,
         skills: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../skills"),
         trees: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../trees"),
         jobs: 2,
-        pour_only: false,
+        pour_only: true,
         progress: None,
         trace_dir: None,
     };
@@ -27,7 +28,7 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
     for r in &summary.results {
         assert!((0.40..=0.60).contains(&r.bottle_xy[0]) && (0.10..=0.30).contains(&r.bottle_xy[1]));
         assert!((0.40..=0.60).contains(&r.cup_xy[0]) && (-0.30..=-0.10).contains(&r.cup_xy[1]));
-        assert_eq!(r.total, 100);
+        assert_eq!(r.total, 400);
         assert!(r.in_cup <= r.poured || r.poured == 0);
         // Neither the arm's links nor the bottle ever touch the cup (the pour path keeps the
         // bottle 1.9 cm clear of it, docs/skills.md).
@@ -35,17 +36,19 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
         assert!(!r.cup_hit && !r.bottle_touched_cup, "{r:#?}");
         assert_eq!(r.cup_impulse_bottle, 0.0, "{r:#?}");
         // The pour reaches its goal: the bottle at 120° (±2°), the mouth 3 cm upstream of the
-        // cup axis and 4.8 cm above the rim (±5 mm), and liquid leaves the bottle. (With these
-        // 100 balls, a quarter of the notes' fill, the shipped 2 s tilt pours 3–9 % of it, below
-        // the §5 rule's 10 %: not asserted; see docs/skills.md, Results.)
+        // cup axis and 4.8 cm above the rim (±5 mm), and the §5 rule holds: at least 10 % of
+        // the balls leave the bottle and at least 90 % of those land in the cup.
         let tilt = r.bottle_tilt_rad.unwrap().to_degrees();
         assert!((118.0..=122.0).contains(&tilt), "{r:#?}");
         let mouth = r.mouth_from_rim_m.unwrap();
         assert!(mouth[0].abs() <= 0.005, "{r:#?}");
         assert!((0.025..=0.035).contains(&mouth[1]), "{r:#?}");
         assert!((0.043..=0.053).contains(&mouth[2]), "{r:#?}");
-        assert!(r.poured > 0, "{r:#?}");
+        assert!(r.poured >= 40, "{r:#?}");
+        assert!(r.in_cup as f64 >= 0.9 * r.poured as f64, "{r:#?}");
+        assert!(r.pour_success, "{r:#?}");
     }
+    assert_eq!(summary.pour_successes, 3, "{summary:#?}");
     // Seeded: the same arguments give the same outcome.
     let again = evaluate(&args).unwrap();
     let key = |s: &hoi_bt::commands::skill_eval::EvalSummary| {
