@@ -120,15 +120,10 @@ pub fn clips_to_batch(
     })
 }
 
-/// The input and targets of `windows` (each from `episodes[window.episode]`).
-pub fn training_batch(
-    episodes: &[Episode],
-    windows: &[&WindowSample],
-    encoder: &SyntheticEncoder,
-    table: &ClassTable,
-    device: &Device,
-) -> Result<TrainingBatch, ClassTableError> {
-    let clips: Vec<Clip<'_>> = windows
+/// The clips of recorded `windows` (each from `episodes[window.episode]`): their frames'
+/// observations and their (human, object) pairs.
+pub fn window_clips<'a>(episodes: &'a [Episode], windows: &[&WindowSample]) -> Vec<Clip<'a>> {
+    windows
         .iter()
         .map(|w| {
             let e = &episodes[w.episode];
@@ -137,7 +132,18 @@ pub fn training_batch(
                 w.pairs.iter().map(|p| (p.human, p.object)).collect(),
             )
         })
-        .collect();
+        .collect()
+}
+
+/// The input and targets of `windows` (each from `episodes[window.episode]`).
+pub fn training_batch(
+    episodes: &[Episode],
+    windows: &[&WindowSample],
+    encoder: &SyntheticEncoder,
+    table: &ClassTable,
+    device: &Device,
+) -> Result<TrainingBatch, ClassTableError> {
+    let clips = window_clips(episodes, windows);
     let input = clips_to_batch(&clips, encoder, table, device)?;
     let p: usize = windows.iter().map(|w| w.pairs.len()).sum();
     let c = SIM_PREDICATES.len();

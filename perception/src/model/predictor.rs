@@ -3,7 +3,7 @@
 
 use candle_core::{Device, Tensor};
 
-use crate::model::batch::{Clip, clips_to_batch, predicate_columns};
+use crate::model::batch::{Clip, clips_to_batch, predicate_columns, window_clips};
 use crate::model::dataset::{Episode, WindowSample};
 use crate::model::evaluation::WindowPrediction;
 use crate::model::hoi4abot::Model;
@@ -83,16 +83,6 @@ impl Predictor {
         episodes: &[Episode],
         windows: &[&WindowSample],
     ) -> Result<Vec<WindowPrediction>, WeightsError> {
-        let clips: Vec<Clip<'_>> = windows
-            .iter()
-            .map(|w| {
-                let e = &episodes[w.episode];
-                (
-                    w.frames.iter().map(|&i| &e.frames[i].observation).collect(),
-                    w.pairs.iter().map(|p| (p.human, p.object)).collect(),
-                )
-            })
-            .collect();
-        self.predict_clips(&clips)
+        self.predict_clips(&window_clips(episodes, windows))
     }
 }

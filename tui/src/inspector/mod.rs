@@ -25,7 +25,7 @@ use bt_engine::{Event, EventSink, Speed, Status, Tree, TreeSnapshot};
 use ratatui::crossterm::event::{self, Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
 
 use crate::run_loop::{Control, End, LoopState, RunLoop};
-use state::{Feed, FeedSink, InspectorState, RunView, Tab, should_record};
+use state::{Feed, FeedSink, InspectorState, RunView, should_record};
 
 /// How often the inspector redraws.
 pub const FRAME: Duration = Duration::from_millis(50);
@@ -401,27 +401,12 @@ pub fn handle_key(
                 ui.message = Some(format!("next tick of {p} forced to {status}"));
             }
         }
-        KeyCode::Char('/') => ui.search_input = Some(String::new()),
-        KeyCode::Char('n') if !ui.find_next() => {
-            ui.message = Some("no match".to_string());
+        // Arrows collapse/expand here; in replay they seek.
+        KeyCode::Left => ui.set_collapsed(true),
+        KeyCode::Right => ui.set_collapsed(false),
+        other => {
+            ui.view_key(other);
         }
-        KeyCode::Up | KeyCode::Char('k') => ui.move_selection(-1),
-        KeyCode::Down | KeyCode::Char('j') => ui.move_selection(1),
-        KeyCode::Left | KeyCode::Char('h') => ui.set_collapsed(true),
-        KeyCode::Right | KeyCode::Char('l') | KeyCode::Enter => ui.set_collapsed(false),
-        KeyCode::Char('a') => {
-            ui.follow = !ui.follow;
-            if ui.follow {
-                ui.follow_running();
-            }
-        }
-        KeyCode::Tab => ui.tab = ui.tab.next(),
-        KeyCode::Char(d @ '1'..='9') => {
-            if let Some(t) = d.to_digit(10).and_then(Tab::by_number) {
-                ui.tab = t;
-            }
-        }
-        _ => {}
     }
     KeyResult::Continue
 }

@@ -757,25 +757,9 @@ pub fn handle_key(player: &mut Player, ui: &mut InspectorState, code: KeyCode) -
             let i = super::speed_index(player.speed());
             player.set_speed(super::SPEEDS[i.saturating_sub(1)]);
         }
-        KeyCode::Char('/') => ui.search_input = Some(String::new()),
-        KeyCode::Char('n') if !ui.find_next() => ui.message = Some("no match".to_string()),
-        KeyCode::Up | KeyCode::Char('k') => ui.move_selection(-1),
-        KeyCode::Down | KeyCode::Char('j') => ui.move_selection(1),
-        KeyCode::Char('h') => ui.set_collapsed(true),
-        KeyCode::Char('l') | KeyCode::Enter => ui.set_collapsed(false),
-        KeyCode::Char('a') => {
-            ui.follow = !ui.follow;
-            if ui.follow {
-                ui.follow_running();
-            }
+        other => {
+            ui.view_key(other);
         }
-        KeyCode::Tab => ui.tab = ui.tab.next(),
-        KeyCode::Char(d @ '1'..='9') => {
-            if let Some(t) = d.to_digit(10).and_then(super::state::Tab::by_number) {
-                ui.tab = t;
-            }
-        }
-        _ => {}
     }
     false
 }

@@ -415,6 +415,38 @@ impl InspectorState {
         true
     }
 
+    /// Applies a key of the tree and tab views shared by the live inspector and replay (search,
+    /// selection, collapse, follow, tabs); `false` when the key is not one of them.
+    pub fn view_key(&mut self, code: ratatui::crossterm::event::KeyCode) -> bool {
+        use ratatui::crossterm::event::KeyCode;
+        match code {
+            KeyCode::Char('/') => self.search_input = Some(String::new()),
+            KeyCode::Char('n') => {
+                if !self.find_next() {
+                    self.message = Some("no match".to_string());
+                }
+            }
+            KeyCode::Up | KeyCode::Char('k') => self.move_selection(-1),
+            KeyCode::Down | KeyCode::Char('j') => self.move_selection(1),
+            KeyCode::Char('h') => self.set_collapsed(true),
+            KeyCode::Char('l') | KeyCode::Enter => self.set_collapsed(false),
+            KeyCode::Char('a') => {
+                self.follow = !self.follow;
+                if self.follow {
+                    self.follow_running();
+                }
+            }
+            KeyCode::Tab => self.tab = self.tab.next(),
+            KeyCode::Char(d @ '1'..='9') => {
+                if let Some(t) = d.to_digit(10).and_then(Tab::by_number) {
+                    self.tab = t;
+                }
+            }
+            _ => return false,
+        }
+        true
+    }
+
     /// An empty state for `file`.
     pub fn new(file: impl Into<String>, color: bool) -> Self {
         InspectorState {
