@@ -181,34 +181,27 @@ fn btview_sees_every_node_and_the_blackboard() {
         "btview",
         &["snapshot", "--ascii", "--uid", "-p", &port],
     );
-    // Every node appears with its uid (1..=16 for demo.xml) and a status.
-    for uid in 1..=16 {
-        assert!(
-            snapshot.contains(&format!("[{uid}]"))
-                || snapshot.contains(&format!("#{uid} "))
-                || snapshot.contains(&format!("{uid}:")),
-            "uid {uid} missing:\n{snapshot}"
-        );
-    }
-    for name in [
-        "guarded_task",
-        "human_present",
-        "serve_or_wait",
-        "serve",
-        "grab",
-        "pour",
-        "wait",
-        "Inverter",
-        "AlwaysFailure",
-    ] {
-        assert!(snapshot.contains(name), "{name} missing:\n{snapshot}");
-    }
+    // Every node appears once, with its uid (`#N`), its name (or type) and a status.
+    let nodes = bt_engine::format::load_file(&repo().join("trees/demo.xml"))
+        .map(|set| {
+            Tree::builder(Arc::new(Registry::with_builtins()))
+                .build(set)
+                .expect("the tree builds")
+                .nodes()
+                .to_vec()
+        })
+        .expect("trees/demo.xml loads");
     let statuses = ["RUNNING", "SUCCESS", "FAILURE", "IDLE", "SKIPPED"];
-    let with_status = snapshot
-        .lines()
-        .filter(|l| statuses.iter().any(|s| l.to_uppercase().contains(s)))
-        .count();
-    assert!(with_status >= 10, "statuses missing:\n{snapshot}");
+    for node in &nodes {
+        let uid = format!("#{} ", node.uid + 1);
+        let line = snapshot
+            .lines()
+            .find(|l| l.contains(&uid) || l.trim_end().ends_with(uid.trim_end()))
+            .unwrap_or_else(|| panic!("{} ({uid}) missing:\n{snapshot}", node.path));
+        assert!(line.contains(&node.name), "{}: {line}", node.name);
+        assert!(statuses.iter().any(|s| line.contains(s)), "no status: {line}");
+    }
+    assert!(snapshot.contains(&format!("{} nodes", nodes.len())), "{snapshot}");
 
     let info = run(&bin, "btview", &["info", "-p", &port]);
     assert!(info.to_lowercase().contains("node"), "{info}");

@@ -122,7 +122,7 @@ def main():
     elif action == "refused":
         _, err = c.ask("I", hook(uid, 1, "FAILURE"))
         report["error"] = err
-        check(err is not None and "not allowed" in err, "a forced FAILURE is refused", report)
+        check(err is not None and "--groot-hooks" in err, "a forced FAILURE is refused", report)
     else:
         raise SystemExit(f"unknown action {action}")
     print(json.dumps(report))
