@@ -78,7 +78,7 @@ fn parse_args() -> Result<Args, String> {
         }
     }
     args.file = file.ok_or_else(|| "no tree file given".to_string())?;
-    if !(args.hz > 0.0) {
+    if args.hz.is_nan() || args.hz <= 0.0 {
         return Err("--hz must be positive".to_string());
     }
     args.address = match (address, host) {

@@ -557,8 +557,7 @@ fn blackboard_dump(shared: &Shared, names: &str) -> Result<Vec<u8>, String> {
     Ok(wire::msgpack(&out.map(Json::Object).unwrap_or(Json::Null)))
 }
 
-fn hooks_refused(shared: &Shared, st: &mut State, what: &str) -> String {
-    let _ = shared;
+fn hooks_refused(st: &mut State, what: &str) -> String {
     st.note(
         LogLevel::Warn,
         format!("refused {what}: hooks that change node results are not allowed"),
@@ -579,16 +578,16 @@ fn insert_hooks(shared: &Shared, body: &[u8]) -> Result<(), String> {
         specs.push(HookSpec::from_json(item)?);
     }
     let mut st = shared.lock();
-    if !shared.options.allow_result_hooks {
-        if let Some(s) = specs.iter().find(|s| s.changes_results()) {
-            let what = format!(
-                "a replace hook ({}) on uid {} ({})",
-                wire::status_name(s.desired_status),
-                s.uid,
-                st.path_of(s.uid)
-            );
-            return Err(hooks_refused(shared, &mut st, &what));
-        }
+    if !shared.options.allow_result_hooks
+        && let Some(s) = specs.iter().find(|s| s.changes_results())
+    {
+        let what = format!(
+            "a replace hook ({}) on uid {} ({})",
+            wire::status_name(s.desired_status),
+            s.uid,
+            st.path_of(s.uid)
+        );
+        return Err(hooks_refused(&mut st, &what));
     }
     for spec in specs {
         let key = (spec.position, spec.uid);
@@ -652,7 +651,7 @@ fn unlock(shared: &Shared, body: &[u8]) -> Result<(), String> {
             st.path_of(u.uid),
             wire::status_name(u.desired_status)
         );
-        return Err(hooks_refused(shared, &mut st, &what));
+        return Err(hooks_refused(&mut st, &what));
     }
     let path = st.path_of(u.uid).to_string();
     if let Some(h) = st.hooks.get_mut(&(u.position, u.uid)) {
@@ -747,10 +746,10 @@ fn run_hook(shared: &Shared, position: Position, info: &NodeInfo) -> Option<Stat
             }
             st = shared.changed.wait(st).unwrap_or_else(|e| e.into_inner());
         }
-        if let Some(h) = st.hooks.get_mut(&(position, uid)) {
-            if h.serial == serial {
-                h.ready = false;
-            }
+        if let Some(h) = st.hooks.get_mut(&(position, uid))
+            && h.serial == serial
+        {
+            h.ready = false;
         }
     }
     let hook = current(&st).filter(|h| h.spec.enabled)?;
@@ -788,10 +787,10 @@ impl EventSink for StatusSink {
                 node, status, prev, ..
             } => {
                 let mut st = self.shared.lock();
-                if let Some(&at) = st.status_at.get(node.uid as usize) {
-                    if let Some(b) = st.status.get_mut(at) {
-                        *b = wire::status_after(*prev, *status);
-                    }
+                if let Some(&at) = st.status_at.get(node.uid as usize)
+                    && let Some(b) = st.status.get_mut(at)
+                {
+                    *b = wire::status_after(*prev, *status);
                 }
                 if st.recording {
                     let micros = st.recording_start.elapsed().as_micros() as u64;
@@ -930,13 +929,13 @@ impl Groot2Handle {
     pub fn publish(&mut self, tree: &mut Tree) -> Vec<String> {
         let shared = self.shared.clone();
         let seen = shared.lock().tree_events_seen;
-        if shared.tree_events.load(Ordering::Acquire) != seen {
-            if let Err(e) = self.tree_replaced(tree) {
-                tree.log(
-                    LogLevel::Error,
-                    &format!("groot2: cannot serve the reloaded tree: {e}"),
-                );
-            }
+        if shared.tree_events.load(Ordering::Acquire) != seen
+            && let Err(e) = self.tree_replaced(tree)
+        {
+            tree.log(
+                LogLevel::Error,
+                &format!("groot2: cannot serve the reloaded tree: {e}"),
+            );
         }
         if shared.hooks_dirty.swap(false, Ordering::AcqRel) {
             self.sync_engine_hooks(tree);

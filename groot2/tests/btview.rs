@@ -199,9 +199,15 @@ fn btview_sees_every_node_and_the_blackboard() {
             .find(|l| l.contains(&uid) || l.trim_end().ends_with(uid.trim_end()))
             .unwrap_or_else(|| panic!("{} ({uid}) missing:\n{snapshot}", node.path));
         assert!(line.contains(&node.name), "{}: {line}", node.name);
-        assert!(statuses.iter().any(|s| line.contains(s)), "no status: {line}");
+        assert!(
+            statuses.iter().any(|s| line.contains(s)),
+            "no status: {line}"
+        );
     }
-    assert!(snapshot.contains(&format!("{} nodes", nodes.len())), "{snapshot}");
+    assert!(
+        snapshot.contains(&format!("{} nodes", nodes.len())),
+        "{snapshot}"
+    );
 
     let info = run(&bin, "btview", &["info", "-p", &port]);
     assert!(info.to_lowercase().contains("node"), "{info}");

@@ -2,6 +2,8 @@
 //! a breakpoint (insert → `N` on SUB → the tick waits → `U` → it resumes), forced results
 //! (refused without result hooks, applied with them) and the heartbeat.
 
+#![allow(clippy::unwrap_used)] // test helpers: a failed setup should panic with its error
+
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
