@@ -377,3 +377,83 @@ fn addresses_default_to_loopback() {
     assert!(parse_address("localhost:x").is_err());
     assert!(parse_address("65535").is_err());
 }
+
+#[test]
+fn a_hot_reload_rotates_the_uuid_and_drops_the_hooks() {
+    let set = format::load_text("loopback.xml", None, XML).unwrap();
+    let mut tree = Tree::builder(Arc::new(Registry::with_builtins()))
+        .entry("counter", Value::Int(0))
+        .build(set)
+        .unwrap();
+    let mut server = Groot2Server::start("127.0.0.1:0", ServerOptions::default()).unwrap();
+    server.attach(&mut tree).unwrap();
+    let port = server.port();
+    let first = server.uuid();
+    let rt = rt();
+    let mut req = rt.block_on(client(port));
+    let ok = rt.block_on(ask(
+        &mut req,
+        vec![header(b'I', 1), hook_json(POUR, 0, "SKIPPED")],
+    ));
+    assert_eq!(ok.len(), 1);
+    // The edit renames `pour`; the reload applies at the next tick.
+    let edited = XML.replace(r#"name="pour""#, r#"name="serve""#);
+    tree.replace(format::load_text("loopback.xml", None, &edited).unwrap())
+        .unwrap();
+    tree.tick(TickMode::Once).unwrap();
+    let lines = server.publish(&mut tree);
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.contains("reloaded: 1 hook(s) removed")),
+        "{lines:?}"
+    );
+    assert_ne!(server.uuid(), first);
+    let t = rt.block_on(ask(&mut req, vec![header(b'T', 2)]));
+    assert_eq!(t[0][6..], server.uuid());
+    let xml = String::from_utf8(t[1].clone()).unwrap();
+    assert!(
+        xml.contains(r#"<AlwaysSuccess name="serve" _uid="7"/>"#),
+        "{xml}"
+    );
+    let dump = rt.block_on(ask(&mut req, vec![header(b'D', 3)]));
+    assert_eq!(dump[1], b"[]");
+}
+
+#[test]
+fn root_is_reserved_as_btcpp_rules() {
+    // A main tree called ROOT, and a SubTree instance called ROOT.
+    let xml = XML
+        .replace(
+            r#"main_tree_to_execute="MainTree""#,
+            r#"main_tree_to_execute="ROOT""#,
+        )
+        .replace(
+            r#"<BehaviorTree ID="MainTree">"#,
+            r#"<BehaviorTree ID="ROOT">"#,
+        );
+    let mut tree = Tree::builder(Arc::new(Registry::with_builtins()))
+        .entry("counter", Value::Int(0))
+        .build(format::load_text("root.xml", None, &xml).unwrap())
+        .unwrap();
+    let mut server = Groot2Server::start("127.0.0.1:0", ServerOptions::default()).unwrap();
+    server.attach(&mut tree).unwrap();
+    let rt = rt();
+    let mut req = rt.block_on(client(server.port()));
+    let e = rt.block_on(ask(&mut req, vec![header(b'B', 1), b"ROOT;grasp".to_vec()]));
+    assert_eq!(e[1], errors::OVERWRITE_ROOT.as_bytes());
+    let ok = rt.block_on(ask(&mut req, vec![header(b'B', 2), b"ROOT".to_vec()]));
+    let json: serde_json::Value = rmp_serde::from_slice(&ok[1]).unwrap();
+    assert_eq!(json["ROOT"]["counter"], 0, "{json}");
+
+    let named = XML.replace(r#"name="grasp""#, r#"name="ROOT""#);
+    let mut tree = Tree::builder(Arc::new(Registry::with_builtins()))
+        .entry("counter", Value::Int(0))
+        .build(format::load_text("root.xml", None, &named).unwrap())
+        .unwrap();
+    let mut server = Groot2Server::start("127.0.0.1:0", ServerOptions::default()).unwrap();
+    server.attach(&mut tree).unwrap();
+    let mut req = rt.block_on(client(server.port()));
+    let e = rt.block_on(ask(&mut req, vec![header(b'B', 3), b"ROOT".to_vec()]));
+    assert_eq!(e[1], errors::RESERVED_ROOT.as_bytes());
+}
