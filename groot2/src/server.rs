@@ -12,7 +12,7 @@
 
 use std::collections::{BTreeMap, HashMap, VecDeque};
 use std::net::{TcpListener, ToSocketAddrs};
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
@@ -71,16 +71,11 @@ struct State {
     model: Option<TreeModel>,
     /// Engine paths by engine uid (for log lines).
     paths: Vec<String>,
-    /// 3-byte STATUS records in BehaviorTree.CPP's order (SubTree instance by instance).
-    status: Vec<u8>,
-    /// The index of each node's status byte in `status`, by engine uid.
-    status_at: Vec<usize>,
     /// `ExportBlackboardToJSON` of each instance, by blackboard name.
     blackboards: BTreeMap<String, Json>,
     blackboard_serial: u64,
     hooks: BTreeMap<(Position, u16), Hook>,
     next_serial: u64,
-    recording: bool,
     recording_start: Instant,
     transitions: VecDeque<Transition>,
     last_request: Instant,
@@ -110,8 +105,31 @@ impl State {
     }
 }
 
+/// The STATUS buffer, written by the tick thread without a lock.
+struct StatusBuffer {
+    /// 3-byte records in BehaviorTree.CPP's order (SubTree instance by instance).
+    records: Vec<AtomicU8>,
+    /// The index of each node's status byte in `records`, by engine uid.
+    at: Vec<usize>,
+}
+
+impl StatusBuffer {
+    fn bytes(&self) -> Vec<u8> {
+        self.records
+            .iter()
+            .map(|b| b.load(Ordering::Relaxed))
+            .collect()
+    }
+}
+
 struct Shared {
     state: Mutex<State>,
+    /// The current STATUS buffer (replaced when a tree is attached or reloaded).
+    status: Mutex<Arc<StatusBuffer>>,
+    /// Bumped whenever `status` is replaced, so the sink refreshes its copy.
+    status_generation: AtomicU64,
+    /// Whether transitions are recorded (`r start`).
+    recording: AtomicBool,
     /// Woken when a hook changes (breakpoints wait on it) and when a blackboard snapshot lands.
     changed: Condvar,
     options: ServerOptions,
@@ -225,13 +243,10 @@ impl Groot2Server {
                 uuid: *uuid::Uuid::new_v4().as_bytes(),
                 model: None,
                 paths: Vec::new(),
-                status: Vec::new(),
-                status_at: Vec::new(),
                 blackboards: BTreeMap::new(),
                 blackboard_serial: 0,
                 hooks: BTreeMap::new(),
                 next_serial: 0,
-                recording: false,
                 recording_start: now,
                 transitions: VecDeque::new(),
                 last_request: now,
@@ -242,6 +257,12 @@ impl Groot2Server {
                 shutdown: false,
             }),
             changed: Condvar::new(),
+            status: Mutex::new(Arc::new(StatusBuffer {
+                records: Vec::new(),
+                at: Vec::new(),
+            })),
+            status_generation: AtomicU64::new(0),
+            recording: AtomicBool::new(false),
             options,
             hooks_dirty: AtomicBool::new(false),
             blackboard_wanted: AtomicBool::new(false),
@@ -393,7 +414,12 @@ fn handle_request(shared: &Shared, frames: &[Vec<u8>]) -> Vec<Vec<u8>> {
             Ok(())
         }
         request::STATUS => {
-            reply.push(shared.lock().status.clone());
+            let buffer = shared
+                .status
+                .lock()
+                .map(|b| b.clone())
+                .unwrap_or_else(|e| e.into_inner().clone());
+            reply.push(buffer.bytes());
             Ok(())
         }
         request::BLACKBOARD => {
@@ -460,14 +486,14 @@ fn handle_request(shared: &Shared, frames: &[Vec<u8>]) -> Vec<Vec<u8>> {
                 b"start" => {
                     st.recording_start = Instant::now();
                     st.transitions.clear();
-                    st.recording = true;
+                    shared.recording.store(true, Ordering::Release);
                     let micros = SystemTime::now()
                         .duration_since(UNIX_EPOCH)
                         .map(|d| d.as_micros())
                         .unwrap_or(0);
                     reply.push(micros.to_string().into_bytes());
                 }
-                b"stop" => st.recording = false,
+                b"stop" => shared.recording.store(false, Ordering::Release),
                 _ => {}
             }
             Ok(())
@@ -778,6 +804,8 @@ fn run_hook(shared: &Shared, position: Position, info: &NodeInfo) -> Option<Stat
 /// Feeds the STATUS buffer and the recording from the tree's events.
 struct StatusSink {
     shared: Arc<Shared>,
+    buffer: Arc<StatusBuffer>,
+    generation: u64,
 }
 
 impl EventSink for StatusSink {
@@ -786,13 +814,20 @@ impl EventSink for StatusSink {
             Event::Status {
                 node, status, prev, ..
             } => {
-                let mut st = self.shared.lock();
-                if let Some(&at) = st.status_at.get(node.uid as usize)
-                    && let Some(b) = st.status.get_mut(at)
-                {
-                    *b = wire::status_after(*prev, *status);
+                let generation = self.shared.status_generation.load(Ordering::Acquire);
+                if generation != self.generation {
+                    if let Ok(b) = self.shared.status.lock() {
+                        self.buffer = b.clone();
+                    }
+                    self.generation = generation;
                 }
-                if st.recording {
+                if let Some(&at) = self.buffer.at.get(node.uid as usize)
+                    && let Some(b) = self.buffer.records.get(at)
+                {
+                    b.store(wire::status_after(*prev, *status), Ordering::Relaxed);
+                }
+                if self.shared.recording.load(Ordering::Acquire) {
+                    let mut st = self.shared.lock();
                     let micros = st.recording_start.elapsed().as_micros() as u64;
                     if let Some(uid) = protocol_uid(node.uid) {
                         st.transitions.push_back(Transition {
@@ -860,8 +895,16 @@ impl Groot2Handle {
     /// reload of the same tree is picked up by [`Groot2Handle::publish`]).
     pub fn attach(&mut self, tree: &mut Tree) -> Result<(), Groot2Error> {
         self.rebuild(tree, false)?;
+        let buffer = self
+            .shared
+            .status
+            .lock()
+            .map(|b| b.clone())
+            .unwrap_or_else(|e| e.into_inner().clone());
         tree.add_sink(Box::new(StatusSink {
             shared: self.shared.clone(),
+            generation: self.shared.status_generation.load(Ordering::Acquire),
+            buffer,
         }));
         let seen = self.shared.tree_events.load(Ordering::Acquire);
         self.shared.lock().tree_events_seen = seen;
@@ -898,11 +941,18 @@ impl Groot2Handle {
             }
         }
         let blackboards = export_blackboards(tree, &model);
+        let buffer = Arc::new(StatusBuffer {
+            records: status.into_iter().map(AtomicU8::new).collect(),
+            at: status_at,
+        });
+        match self.shared.status.lock() {
+            Ok(mut b) => *b = buffer,
+            Err(e) => *e.into_inner() = buffer,
+        }
+        self.shared.status_generation.fetch_add(1, Ordering::AcqRel);
         let mut st = self.shared.lock();
         st.uuid = *uuid::Uuid::new_v4().as_bytes();
         st.paths = tree.nodes().iter().map(|n| n.path.clone()).collect();
-        st.status = status;
-        st.status_at = status_at;
         st.blackboards = blackboards;
         st.blackboard_serial += 1;
         st.model = Some(model);
