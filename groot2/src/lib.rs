@@ -1,5 +1,4 @@
 //! # hoi-groot2 — the Groot2 monitor protocol, served from a bt-engine tree
-//!
 //! [`Groot2Server::start`] binds a ZeroMQ REP socket on PORT and a PUB socket on PORT+1
 //! (127.0.0.1 unless another host is written) and answers as BehaviorTree.CPP 4.10's
 //! `Groot2Publisher` does, byte for byte: the tree XML (`T`), statuses (`S`), blackboards
