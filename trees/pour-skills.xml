@@ -8,9 +8,13 @@
 
   Ports (remapped by the <SubTree> that uses them):
     GrabBottle   bottle_pose (in): the bottle's pose; opens the gripper, grabs and grasps it.
-    PourIntoCup  cup_pose (in): the cup's pose; tilted (out): set true right after the tilt,
-                 even one that ended off its goal (ForceSuccess), so that a caller can tell the
-                 drink was poured; then the liquid flows for 1.5 s and the bottle tilts back.
+    PourIntoCup  cup_pose (in): the cup's pose; tilted (out): set true only once the tilt
+                 reached its goal pose within tolerance and held it there for the 2 s the
+                 liquid flows (`pour`'s hold): evidence that the drink was poured; then the
+                 bottle tilts back. failure (out): how the last motion ended (`reached`, or
+                 why it failed: `goal unreachable`, `timed out`, `left the goal`, …), for a
+                 caller that reports why a pour failed. A tilt that fails fails the subtree
+                 with tilted unset.
     ReturnBottle bottle_pose (in): where to put the bottle; places it, lets go, goes home.
 -->
 <root BTCPP_format="4">
@@ -23,12 +27,9 @@
   </BehaviorTree>
   <BehaviorTree ID="PourIntoCup">
     <Sequence name="pour_into_cup">
-      <DmpSkill name="move_to_cup" skill="move_to_cup" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02"/>
-      <ForceSuccess name="tilt_done">
-        <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0469;0.1027;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30"/>
-      </ForceSuccess>
+      <DmpSkill name="move_to_cup" skill="move_to_cup" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02" outcome="{failure}"/>
+      <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0469;0.1027;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30" hold="2" outcome="{failure}"/>
       <Script name="mark_tilted" code="tilted := true"/>
-      <Sleep name="let_it_flow" msec="2000"/>
       <DmpSkill name="tilt_back" skill="tilt_back" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
     </Sequence>
   </BehaviorTree>

@@ -3,7 +3,7 @@
   The HOI4ABOT bartender (paper appendix "Task Planning: Behavior Tree"), with DESIGN.md §1's
   semantics pinned:
 
-  Repeat(∞) → Sequence[CollectMessages, CheckNotPoured, MainSelector],
+  Repeat(∞) → Sequence[CollectMessages, CheckNotServed, MainSelector],
   MainSelector = Fallback[PourBranch, ApproachBranch, MoveAwayBranch, Idle].
 
   - CollectMessages is the run loop's: predictions and object poses are collected before
@@ -14,23 +14,33 @@
   - MainSelector is a plain (non-reactive) Fallback of plain Sequences: a branch, once
     started, runs its motions to the end; a safety stop fails the running skill and with it
     the branch. The next cycle chooses again.
+  - Whether the bottle is grabbed is the gripper's state (`Holding`), not a flag: a tree
+    restarted or reloaded with the bottle in the hand never opens the gripper on it.
   - The approach branch fires on next_to at horizon `{horizon}` (τ = 0: detected; τ > 0:
     anticipated); pouring always waits for a *detected* hold (horizon 0).
+  - Serving: every human who holds a cup that has not been served is served once, in the
+    order their holds were detected (`pick="earliest"`); the cups served are the instance
+    list `{served}`, the cups given up on `{failed}` (each with its reason), and every
+    condition ignores both (`exclude`, `also_exclude`), so a served cup is never poured
+    into again and nobody has to leave before the next held, unserved cup is served.
+  - Served is evidence: a cup counts as served only once the tilt reached its goal pose
+    within tolerance and held it (PourIntoCup's `tilted`). A failed or unreachable tilt
+    fails the pour branch and the bottle is put back; the second failed attempt for the same
+    cup gives it up (`{failed}`, with the skill's reason in `{pour_failure}`).
+  - The end (without `serve_forever`): once something was served or given up on, the bottle
+    is back and no other unserved cup is held, the tree returns SUCCESS if every cup it
+    tried was served and FAILURE if one was given up on (`hoi-bt run` exits 1). With
+    `serve_forever` it never ends: it waits for the next held, unserved cup.
   - The skills and their parameters are the subtrees of pour-skills.xml (GrabBottle,
     PourIntoCup, ReturnBottle), which `hoi-bt skill eval` runs too.
-  - Once the bottle was tilted over the cup the drink counts as poured (PourIntoCup sets
-    `poured` right after the tilt, even one that ends off its goal: ForceSuccess), so it is never tilted
-    over a cup a second time; if a later motion of the pour branch fails (a safety stop),
-    `return_after_pour` puts the bottle back and sends the arm home.
-  - Served (poured, bottle back, arm home: `poured` and not `grabbed`): the cycle fails and
-    the tree returns SUCCESS; with
-    `serve_forever` it instead waits until no human is next to a cup, resets the flags and
-    waits for the next human.
 
   Blackboard inputs (hoi-bt run trees/pour.xml, bb horizon=0, bb threshold=0.7):
     horizon (s, default 3), threshold (default 0.5), serve_forever (default false).
   The defaults are written only when the entry was not given (WasEntryUpdated fails on an
   entry never written).
+  Outputs a run summary reads: served (InstanceList: the cups poured into, in order),
+  failed (InstanceList: the cups given up on, each `cup#n:reason`), cup / cup_pose (the cup
+  of the current or last pour), poured (the current cup's tilt was done), attempts.
 -->
 <root BTCPP_format="4" main_tree_to_execute="Pour">
   <include path="pour-skills.xml"/>
@@ -48,58 +58,76 @@
         <WasEntryUpdated entry="serve_forever"/>
         <Script name="default_serve_forever" code="serve_forever := false"/>
       </Fallback>
-      <Script name="init_flags" code="poured := false; grabbed := false"/>
+      <Script name="init_flags" code="poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''"/>
       <Fallback name="serve">
         <KeepRunningUntilFailure name="repeat_forever">
-          <Fallback name="cycle">
-            <Sequence name="serve_one">
-              <ScriptCondition name="check_not_poured" code="poured == false"/>
-              <Fallback name="main_selector">
-                <Sequence name="pour_branch">
-                  <ScriptCondition name="bottle_grabbed" code="grabbed == true"/>
-                  <HoiCondition name="hold_detected" object="cup" interaction="hold" horizon="0" threshold="{threshold}" dwell="0.3" instance="{cup}" pose="{cup_pose}"/>
-                  <SubTree ID="PourIntoCup" name="pour_into_cup" cup_pose="{cup_pose}" tilted="{poured}"/>
-                  <SubTree ID="ReturnBottle" name="return_and_home" bottle_pose="{bottle_home_pose}"/>
-                  <Script name="mark_served" code="grabbed := false"/>
-                </Sequence>
-                <Sequence name="approach_branch">
-                  <ScriptCondition name="bottle_not_grabbed" code="grabbed == false"/>
-                  <HoiCondition name="approach_expected" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" dwell="0.3"/>
-                  <SetBlackboard name="remember_bottle_home" output_key="bottle_home_pose" value="{bottle#1_pose}"/>
-                  <SubTree ID="GrabBottle" name="grab" bottle_pose="{bottle_home_pose}"/>
-                  <Script name="mark_grabbed" code="grabbed := true"/>
-                </Sequence>
-                <Sequence name="move_away_branch">
-                  <ScriptCondition name="still_grabbed" code="grabbed == true"/>
-                  <HoiCondition name="approach_withdrawn" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" compare="below" dwell="1.0"/>
-                  <DmpSkill name="put_back" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.02" angle_tolerance="0.2"/>
-                  <Gripper name="let_go" action="open"/>
-                  <DmpSkill name="back_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
-                  <Script name="mark_released" code="grabbed := false"/>
-                </Sequence>
-                <AlwaysSuccess name="idle"/>
-              </Fallback>
-            </Sequence>
-            <Sequence name="return_after_pour">
-              <ScriptCondition name="poured_but_holding" code="poured == true &amp;&amp; grabbed == true"/>
-              <DmpSkill name="return_bottle_after_pour" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="4" tolerance="0.02" angle_tolerance="0.2"/>
-              <Gripper name="release_after_pour" action="open"/>
-              <DmpSkill name="home_after_pour" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
-              <Script name="mark_returned" code="grabbed := false"/>
-            </Sequence>
-            <Sequence name="next_human">
-              <ScriptCondition name="serving_forever" code="serve_forever == true"/>
-              <Fallback name="wait_until_left">
-                <Sequence name="human_left">
-                  <HoiCondition name="nobody_at_a_cup" object="cup" interaction="next_to" horizon="0" threshold="{threshold}" compare="below" dwell="1.0"/>
-                  <Script name="reset_flags" code="poured := false; grabbed := false"/>
-                </Sequence>
-                <AlwaysSuccess name="wait"/>
-              </Fallback>
-            </Sequence>
-          </Fallback>
+          <Sequence name="serve_one">
+            <Inverter name="check_not_served">
+              <Sequence name="all_served">
+                <ScriptCondition name="not_serving_forever" code="serve_forever == false"/>
+                <ScriptCondition name="a_cup_was_handled" code="served_count + failed_count &gt; 0"/>
+                <Inverter name="bottle_put_away">
+                  <Holding name="bottle_in_hand" object="bottle"/>
+                </Inverter>
+                <Inverter name="no_one_else_waits">
+                  <HoiCondition name="another_hold" object="cup" interaction="hold" horizon="0" threshold="{threshold}" exclude="{served}" also_exclude="{failed}"/>
+                </Inverter>
+              </Sequence>
+            </Inverter>
+            <Fallback name="main_selector">
+              <Sequence name="pour_branch">
+                <Holding name="bottle_grabbed" object="bottle"/>
+                <HoiCondition name="hold_detected" object="cup" interaction="hold" horizon="0" threshold="{threshold}" dwell="0.3" exclude="{served}" also_exclude="{failed}" pick="earliest" instance="{cup}" pose="{cup_pose}"/>
+                <Script name="count_attempt" code="attempts := cup == attempt_cup ? attempts + 1 : 1; attempt_cup := cup; poured := false"/>
+                <Fallback name="pour_or_put_back">
+                  <Sequence name="pour_and_return">
+                    <SubTree ID="PourIntoCup" name="pour_into_cup" cup_pose="{cup_pose}" tilted="{poured}" failure="{pour_failure}"/>
+                    <AppendInstance name="mark_served" list="{served}" instance="{cup}" count="{served_count}"/>
+                    <SubTree ID="ReturnBottle" name="return_and_home" bottle_pose="{bottle_home_pose}"/>
+                  </Sequence>
+                  <Sequence name="pour_failed">
+                    <Fallback name="record_the_attempt">
+                      <Sequence name="tilted_before_the_failure">
+                        <ScriptCondition name="was_poured" code="poured == true"/>
+                        <AppendInstance name="mark_served_anyway" list="{served}" instance="{cup}" count="{served_count}"/>
+                      </Sequence>
+                      <Sequence name="give_up_on_the_cup">
+                        <ScriptCondition name="second_attempt" code="attempts &gt;= 2"/>
+                        <AppendInstance name="mark_failed" list="{failed}" instance="{cup}" reason="{pour_failure}" count="{failed_count}"/>
+                      </Sequence>
+                      <AlwaysSuccess name="try_again"/>
+                    </Fallback>
+                    <Fallback name="put_the_bottle_back">
+                      <Sequence name="while_held">
+                        <Holding name="bottle_still_held" object="bottle"/>
+                        <SubTree ID="ReturnBottle" name="return_after_failure" bottle_pose="{bottle_home_pose}"/>
+                      </Sequence>
+                      <DmpSkill name="home_after_failure" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
+                    </Fallback>
+                    <AlwaysFailure name="the_pour_failed"/>
+                  </Sequence>
+                </Fallback>
+              </Sequence>
+              <Sequence name="approach_branch">
+                <Inverter name="bottle_not_grabbed">
+                  <Holding name="bottle_held" object="bottle"/>
+                </Inverter>
+                <HoiCondition name="approach_expected" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" dwell="0.3" exclude="{served}" also_exclude="{failed}"/>
+                <SetBlackboard name="remember_bottle_home" output_key="bottle_home_pose" value="{bottle#1_pose}"/>
+                <SubTree ID="GrabBottle" name="grab" bottle_pose="{bottle_home_pose}"/>
+              </Sequence>
+              <Sequence name="move_away_branch">
+                <Holding name="still_grabbed" object="bottle"/>
+                <HoiCondition name="approach_withdrawn" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" compare="below" dwell="1.0" exclude="{served}" also_exclude="{failed}"/>
+                <DmpSkill name="put_back" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.02" angle_tolerance="0.2"/>
+                <Gripper name="let_go" action="open"/>
+                <DmpSkill name="back_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
+              </Sequence>
+              <AlwaysSuccess name="idle"/>
+            </Fallback>
+          </Sequence>
         </KeepRunningUntilFailure>
-        <ScriptCondition name="served" code="poured == true &amp;&amp; grabbed == false"/>
+        <ScriptCondition name="every_cup_served" code="failed_count == 0 &amp;&amp; served_count &gt; 0"/>
       </Fallback>
     </Sequence>
   </BehaviorTree>

@@ -22,68 +22,94 @@ trees:
             children:
               - WasEntryUpdated: { entry: serve_forever }
               - Script: { name: default_serve_forever, code: "serve_forever := false" }
-        - Script: { name: init_flags, code: "poured := false; grabbed := false" }
+        - Script: { name: init_flags, code: "poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''" }
         - Fallback:
             name: serve
             children:
               - KeepRunningUntilFailure:
                   name: repeat_forever
                   children:
-                    - Fallback:
-                        name: cycle
+                    - Sequence:
+                        name: serve_one
                         children:
-                          - Sequence:
-                              name: serve_one
+                          - Inverter:
+                              name: check_not_served
                               children:
-                                - ScriptCondition: { name: check_not_poured, code: poured == false }
-                                - Fallback:
-                                    name: main_selector
+                                - Sequence:
+                                    name: all_served
                                     children:
-                                      - Sequence:
-                                          name: pour_branch
+                                      - ScriptCondition: { name: not_serving_forever, code: serve_forever == false }
+                                      - ScriptCondition: { name: a_cup_was_handled, code: "served_count + failed_count > 0" }
+                                      - Inverter:
+                                          name: bottle_put_away
                                           children:
-                                            - ScriptCondition: { name: bottle_grabbed, code: grabbed == true }
-                                            - HoiCondition: { name: hold_detected, object: cup, interaction: hold, horizon: 0, threshold: "{threshold}", dwell: 0.3, instance: "{cup}", pose: "{cup_pose}" }
-                                            - SubTree: { name: pour_into_cup, ID: PourIntoCup, cup_pose: "{cup_pose}", tilted: "{poured}" }
-                                            - SubTree: { name: return_and_home, ID: ReturnBottle, bottle_pose: "{bottle_home_pose}" }
-                                            - Script: { name: mark_served, code: "grabbed := false" }
-                                      - Sequence:
-                                          name: approach_branch
+                                            - Holding: { name: bottle_in_hand, object: bottle }
+                                      - Inverter:
+                                          name: no_one_else_waits
                                           children:
-                                            - ScriptCondition: { name: bottle_not_grabbed, code: grabbed == false }
-                                            - HoiCondition: { name: approach_expected, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", dwell: 0.3 }
-                                            - SetBlackboard: { name: remember_bottle_home, output_key: bottle_home_pose, value: "{bottle#1_pose}" }
-                                            - SubTree: { name: grab, ID: GrabBottle, bottle_pose: "{bottle_home_pose}" }
-                                            - Script: { name: mark_grabbed, code: "grabbed := true" }
-                                      - Sequence:
-                                          name: move_away_branch
-                                          children:
-                                            - ScriptCondition: { name: still_grabbed, code: grabbed == true }
-                                            - HoiCondition: { name: approach_withdrawn, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", compare: below, dwell: 1.0 }
-                                            - DmpSkill: { name: put_back, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 3, tolerance: 0.02, angle_tolerance: 0.2 }
-                                            - Gripper: { name: let_go, action: open }
-                                            - DmpSkill: { name: back_home, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
-                                            - Script: { name: mark_released, code: "grabbed := false" }
-                                      - AlwaysSuccess: { name: idle }
-                          - Sequence:
-                              name: return_after_pour
+                                            - HoiCondition: { name: another_hold, object: cup, interaction: hold, horizon: 0, threshold: "{threshold}", exclude: "{served}", also_exclude: "{failed}" }
+                          - Fallback:
+                              name: main_selector
                               children:
-                                - ScriptCondition: { name: poured_but_holding, code: poured == true && grabbed == true }
-                                - DmpSkill: { name: return_bottle_after_pour, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 4, tolerance: 0.02, angle_tolerance: 0.2 }
-                                - Gripper: { name: release_after_pour, action: open }
-                                - DmpSkill: { name: home_after_pour, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
-                                - Script: { name: mark_returned, code: "grabbed := false" }
-                          - Sequence:
-                              name: next_human
-                              children:
-                                - ScriptCondition: { name: serving_forever, code: serve_forever == true }
-                                - Fallback:
-                                    name: wait_until_left
+                                - Sequence:
+                                    name: pour_branch
                                     children:
-                                      - Sequence:
-                                          name: human_left
+                                      - Holding: { name: bottle_grabbed, object: bottle }
+                                      - HoiCondition: { name: hold_detected, object: cup, interaction: hold, horizon: 0, threshold: "{threshold}", dwell: 0.3, exclude: "{served}", also_exclude: "{failed}", pick: earliest, instance: "{cup}", pose: "{cup_pose}" }
+                                      - Script: { name: count_attempt, code: "attempts := cup == attempt_cup ? attempts + 1 : 1; attempt_cup := cup; poured := false" }
+                                      - Fallback:
+                                          name: pour_or_put_back
                                           children:
-                                            - HoiCondition: { name: nobody_at_a_cup, object: cup, interaction: next_to, horizon: 0, threshold: "{threshold}", compare: below, dwell: 1.0 }
-                                            - Script: { name: reset_flags, code: "poured := false; grabbed := false" }
-                                      - AlwaysSuccess: { name: wait }
-              - ScriptCondition: { name: served, code: poured == true && grabbed == false }
+                                            - Sequence:
+                                                name: pour_and_return
+                                                children:
+                                                  - SubTree: { name: pour_into_cup, ID: PourIntoCup, cup_pose: "{cup_pose}", tilted: "{poured}", failure: "{pour_failure}" }
+                                                  - AppendInstance: { name: mark_served, list: "{served}", instance: "{cup}", count: "{served_count}" }
+                                                  - SubTree: { name: return_and_home, ID: ReturnBottle, bottle_pose: "{bottle_home_pose}" }
+                                            - Sequence:
+                                                name: pour_failed
+                                                children:
+                                                  - Fallback:
+                                                      name: record_the_attempt
+                                                      children:
+                                                        - Sequence:
+                                                            name: tilted_before_the_failure
+                                                            children:
+                                                              - ScriptCondition: { name: was_poured, code: poured == true }
+                                                              - AppendInstance: { name: mark_served_anyway, list: "{served}", instance: "{cup}", count: "{served_count}" }
+                                                        - Sequence:
+                                                            name: give_up_on_the_cup
+                                                            children:
+                                                              - ScriptCondition: { name: second_attempt, code: "attempts >= 2" }
+                                                              - AppendInstance: { name: mark_failed, list: "{failed}", instance: "{cup}", reason: "{pour_failure}", count: "{failed_count}" }
+                                                        - AlwaysSuccess: { name: try_again }
+                                                  - Fallback:
+                                                      name: put_the_bottle_back
+                                                      children:
+                                                        - Sequence:
+                                                            name: while_held
+                                                            children:
+                                                              - Holding: { name: bottle_still_held, object: bottle }
+                                                              - SubTree: { name: return_after_failure, ID: ReturnBottle, bottle_pose: "{bottle_home_pose}" }
+                                                        - DmpSkill: { name: home_after_failure, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
+                                                  - AlwaysFailure: { name: the_pour_failed }
+                                - Sequence:
+                                    name: approach_branch
+                                    children:
+                                      - Inverter:
+                                          name: bottle_not_grabbed
+                                          children:
+                                            - Holding: { name: bottle_held, object: bottle }
+                                      - HoiCondition: { name: approach_expected, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", dwell: 0.3, exclude: "{served}", also_exclude: "{failed}" }
+                                      - SetBlackboard: { name: remember_bottle_home, output_key: bottle_home_pose, value: "{bottle#1_pose}" }
+                                      - SubTree: { name: grab, ID: GrabBottle, bottle_pose: "{bottle_home_pose}" }
+                                - Sequence:
+                                    name: move_away_branch
+                                    children:
+                                      - Holding: { name: still_grabbed, object: bottle }
+                                      - HoiCondition: { name: approach_withdrawn, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", compare: below, dwell: 1.0, exclude: "{served}", also_exclude: "{failed}" }
+                                      - DmpSkill: { name: put_back, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 3, tolerance: 0.02, angle_tolerance: 0.2 }
+                                      - Gripper: { name: let_go, action: open }
+                                      - DmpSkill: { name: back_home, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
+                                - AlwaysSuccess: { name: idle }
+              - ScriptCondition: { name: every_cup_served, code: "failed_count == 0 && served_count > 0" }

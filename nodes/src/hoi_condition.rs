@@ -12,6 +12,13 @@
 //! SUCCESS once it has been on for `dwell` seconds. Unknown evidence, or a gap of more than
 //! `max_age` since the node's previous tick, resets it. On SUCCESS it writes the matched
 //! instance, its confidence and its pose to the connected output ports.
+//!
+//! Instances listed in the [`InstanceList`]s `exclude` and `also_exclude` are ignored (the
+//! cups already served or given up on): with `compare="below"` a fresh source reporting only
+//! excluded pairs is evidence of absence. `pick="earliest"` (with `compare="above"`) chooses,
+//! among the pairs above the threshold, the one whose confidence has been above it the
+//! longest ([`PerceptionState::onset`]) — the first hold detected is served first — instead of
+//! the most confident one.
 
 use std::time::Duration;
 
@@ -25,6 +32,7 @@ use hoi_perception::ids::is_valid_class;
 use hoi_perception::prediction::HORIZON_TOLERANCE_S;
 use hoi_perception::{Health, HoiPrediction, Interaction, ObjectInstance, TrackId};
 
+use crate::instance_list::InstanceList;
 use crate::perception_state::PerceptionState;
 use crate::pose::PoseValue;
 
@@ -122,6 +130,29 @@ impl Compare {
     }
 }
 
+/// Which of several matching pairs a condition reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Pick {
+    /// The most confident pair (ties: lowest human id, then instance).
+    Confident,
+    /// The pair above the threshold for the longest time (onset order); with none above
+    /// it, the most confident one.
+    Earliest,
+}
+
+impl Pick {
+    /// Parses `confident` or `earliest`.
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s.trim() {
+            "confident" => Ok(Pick::Confident),
+            "earliest" => Ok(Pick::Earliest),
+            _ => Err(format!(
+                "`{s}` is not a pick (expected `confident` or `earliest`)"
+            )),
+        }
+    }
+}
+
 /// The node's settings, read from its ports at every tick (they may come from the blackboard).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HoiQuery {
@@ -143,6 +174,10 @@ pub struct HoiQuery {
     pub max_age_s: f64,
     /// Seconds the comparison must hold before SUCCESS.
     pub dwell_s: f64,
+    /// Instances to ignore (`exclude` and `also_exclude` together).
+    pub exclude: Vec<ObjectInstance>,
+    /// Which matching pair to report.
+    pub pick: Pick,
 }
 
 fn probability(name: &str, v: f64) -> Result<f64, String> {
@@ -196,6 +231,14 @@ impl HoiQuery {
         Self::check_hysteresis(compare, enter, exit).map_err(err)?;
         let max_age_s = non_negative("max_age", ctx.input::<f64>("max_age")?).map_err(err)?;
         let dwell_s = non_negative("dwell", ctx.input::<f64>("dwell")?).map_err(err)?;
+        let mut exclude = Vec::new();
+        for port in ["exclude", "also_exclude"] {
+            if let Some(list) = ctx.try_input::<InstanceList>(port)? {
+                exclude.extend(list.entries().iter().map(|e| e.instance.clone()));
+            }
+        }
+        let pick = Pick::parse(&ctx.input::<String>("pick")?).map_err(err)?;
+        Self::check_pick(compare, pick).map_err(err)?;
         Ok(HoiQuery {
             human,
             object,
@@ -206,29 +249,61 @@ impl HoiQuery {
             exit,
             max_age_s,
             dwell_s,
+            exclude,
+            pick,
         })
     }
 
-    /// The best matching fresh prediction at `now`.
-    pub fn best<'a>(&self, state: &'a PerceptionState, now: Duration) -> Option<&'a HoiPrediction> {
-        state
-            .predictions
-            .iter()
-            .filter(|p| {
-                p.interaction == self.interaction
-                    && (p.horizon_s - self.horizon_s).abs() < HORIZON_TOLERANCE_S
-                    && self.human.matches(p.human)
-                    && self.object.matches(p)
-                    && p.confidence.is_finite()
-                    && p.age_s(now) <= self.max_age_s
-            })
-            .min_by(|a, b| {
-                b.confidence
-                    .total_cmp(&a.confidence)
-                    .then(a.human.cmp(&b.human))
-                    .then(a.object_class.cmp(&b.object_class))
-                    .then(a.object.cmp(&b.object))
-            })
+    /// `pick="earliest"` orders pairs by how long they have been above the threshold, which
+    /// only `compare="above"` defines.
+    fn check_pick(compare: Compare, pick: Pick) -> Result<(), String> {
+        if compare == Compare::Below && pick == Pick::Earliest {
+            Err("pick=\"earliest\" needs compare=\"above\"".to_owned())
+        } else {
+            Ok(())
+        }
+    }
+
+    /// The matching fresh prediction at `now` that the condition reports (see [`Pick`]);
+    /// `on`: whether the condition is on (with `earliest`, onsets are measured above `exit`
+    /// while on and above `enter` while off).
+    pub fn best<'a>(
+        &self,
+        state: &'a PerceptionState,
+        now: Duration,
+        on: bool,
+    ) -> Option<&'a HoiPrediction> {
+        let matching = state.predictions.iter().filter(|p| {
+            p.interaction == self.interaction
+                && (p.horizon_s - self.horizon_s).abs() < HORIZON_TOLERANCE_S
+                && self.human.matches(p.human)
+                && self.object.matches(p)
+                && p.confidence.is_finite()
+                && p.age_s(now) <= self.max_age_s
+                && !self
+                    .exclude
+                    .iter()
+                    .any(|i| i.track == p.object && i.class == p.object_class)
+        });
+        let by_confidence = |a: &&HoiPrediction, b: &&HoiPrediction| {
+            b.confidence
+                .total_cmp(&a.confidence)
+                .then(a.human.cmp(&b.human))
+                .then(a.object_class.cmp(&b.object_class))
+                .then(a.object.cmp(&b.object))
+        };
+        match self.pick {
+            Pick::Confident => matching.min_by(by_confidence),
+            Pick::Earliest => {
+                let level = if on { self.exit } else { self.enter };
+                let earliest = matching
+                    .clone()
+                    .filter_map(|p| state.onset(p, level).map(|t| (t, p)))
+                    .min_by(|(ta, a), (tb, b)| ta.cmp(tb).then(by_confidence(a, b)))
+                    .map(|(_, p)| p);
+                earliest.or_else(|| matching.min_by(by_confidence))
+            }
+        }
     }
 }
 
@@ -238,6 +313,8 @@ pub struct HoiCondition {
     on: bool,
     on_since: Option<Duration>,
     last_tick: Option<Duration>,
+    /// With `pick="earliest"`: the instance the dwell is being measured for.
+    dwell_instance: Option<ObjectInstance>,
 }
 
 impl HoiCondition {
@@ -272,7 +349,7 @@ impl Condition for HoiCondition {
             self.reset();
         }
         self.last_tick = Some(now);
-        let best = q.best(state, now).cloned();
+        let best = q.best(state, now, self.on).cloned();
         let source_fresh = state.health == Health::Fresh
             && now.saturating_sub(state.time).as_secs_f64() <= q.max_age_s;
         let evidence = match (&best, q.compare) {
@@ -293,6 +370,14 @@ impl Condition for HoiCondition {
         if !self.on {
             self.on_since = None;
             return Ok(Status::Failure);
+        }
+        // With `earliest` the dwell belongs to one pair: another one restarts it.
+        if q.pick == Pick::Earliest {
+            let instance = best.as_ref().map(HoiPrediction::instance);
+            if instance != self.dwell_instance {
+                self.on_since = None;
+                self.dwell_instance = instance;
+            }
         }
         let since = *self.on_since.get_or_insert(now);
         if now.saturating_sub(since).as_secs_f64() + 1e-9 < q.dwell_s {
@@ -360,6 +445,23 @@ fn check(def: &NodeDef) -> Vec<Diagnostic> {
         Some(None) => None,
         None => Some(Compare::Above),
     };
+    if let Some((v, span)) = lit("pick") {
+        match Pick::parse(&v) {
+            Err(e) => bad(span, e),
+            Ok(p) => {
+                if let Some(Err(e)) = compare.map(|c| HoiQuery::check_pick(c, p)) {
+                    bad(span, e);
+                }
+            }
+        }
+    }
+    for name in ["exclude", "also_exclude"] {
+        if let Some((v, span)) = lit(name) {
+            if let Err(e) = <InstanceList as PortValue>::parse(&v) {
+                bad(span, e);
+            }
+        }
+    }
     let threshold = number("threshold").map(|(x, _)| x).or(Some(0.5));
     if let (Some(c), Some(t)) = (compare, threshold) {
         let enter = number("enter");
@@ -453,6 +555,25 @@ pub fn manifest() -> NodeManifest {
                 .default("0")
                 .unit("s")
                 .description("how long in s the comparison must hold without interruption before SUCCESS"),
+        )
+        .port(
+            PortSpec::input::<InstanceList>("exclude")
+                .description(
+                    "object instances to ignore, an instance list such as {served} \
+                     (`cup#1;cup#3`; unset or a missing entry: none)",
+                ),
+        )
+        .port(
+            PortSpec::input::<InstanceList>("also_exclude")
+                .description("more instances to ignore, e.g. {failed} (unset or a missing entry: none)"),
+        )
+        .port(
+            PortSpec::input::<String>("pick")
+                .default("confident")
+                .description(
+                    "which matching pair to report: `confident` (the most confident) or \
+                     `earliest` (above the threshold the longest: onset order; compare=\"above\" only)",
+                ),
         )
         .port(
             PortSpec::output::<String>("instance")

@@ -2,7 +2,9 @@
 //!
 //! The nodes that bind `hoi-perception` and `hoi-robot` to `bt-engine`:
 //! [`HoiCondition`](hoi_condition::HoiCondition), which reads perception through the
-//! [`PerceptionState`] resource; the skill nodes [`DmpSkill`], [`ImpedanceMove`] and
+//! [`PerceptionState`] resource; [`Holding`](holding::Holding), which reads the gripper's
+//! state; [`AppendInstance`](instance_list::AppendInstance) and the
+//! [`InstanceList`] port type, the sets of instances (cups served) trees keep; the skill nodes [`DmpSkill`], [`ImpedanceMove`] and
 //! [`Gripper`](gripper::Gripper), which command the robot through the [`RobotResource`]
 //! (a shared handle the run loop also steps); [`write_object_poses`], which publishes
 //! `{<class>#<n>_pose}` entries; and the one [`Pose`](pose::PoseValue) port type. Each node
@@ -11,6 +13,8 @@
 
 pub mod gripper;
 pub mod hoi_condition;
+pub mod holding;
+pub mod instance_list;
 pub mod motion;
 pub mod object_poses;
 pub mod perception_state;
@@ -20,6 +24,7 @@ pub mod tree_test_steps;
 
 use bt_engine::registry::{Registry, RegistryError};
 
+pub use instance_list::InstanceList;
 pub use motion::{DmpSkill, ImpedanceMove};
 pub use object_poses::write_object_poses;
 pub use perception_state::PerceptionState;
@@ -32,5 +37,7 @@ pub fn plugin(registry: &mut Registry) -> Result<(), RegistryError> {
     registry.register(motion::dmp_skill_manifest())?;
     registry.register(motion::impedance_move_manifest())?;
     registry.register(gripper::manifest())?;
+    registry.register(holding::manifest())?;
+    registry.register(instance_list::append_instance_manifest())?;
     Ok(())
 }

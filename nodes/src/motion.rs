@@ -6,7 +6,15 @@
 //! velocity fed forward, through the command handle they own. SUCCESS once the planned duration
 //! has passed and the TCP is within `tolerance` (m) and `angle_tolerance` (rad) of the goal;
 //! FAILURE on an unreachable goal, a refused command (safety), a command lost to a safety stop,
-//! or `timeout`. After SUCCESS the arm keeps holding the goal until another command replaces it.
+//! or `timeout`. With `hold` > 0, SUCCESS needs the TCP to stay within those tolerances for
+//! `hold` seconds once reached (the node streams the goal meanwhile); leaving them is FAILURE.
+//! After SUCCESS the arm keeps holding the goal until another command replaces it.
+//!
+//! The `outcome` output says how the motion ended: `reached` (reached within tolerance and
+//! held), or why it failed — `goal unreachable`, `command refused`, `timed out`,
+//! `left the goal`, `command stopped` (replaced or stopped by a safety stop) or
+//! `setpoint refused`. A caller counts a motion as done only on that evidence (a tilt
+//! that never reached its pose did not pour).
 //!
 //! A direct setpoint more than 2 cm from the controller's desired pose is refused by the robot
 //! (a jump); when the first setpoint is refused for that reason (the previous command's desired
@@ -26,18 +34,26 @@ use std::time::Duration;
 
 use bt_engine::event::LogLevel;
 use bt_engine::{Ctx, NodeError, NodeManifest, NodeResult, PortSpec, StatefulAction, Status};
-use hoi_robot::dmp::{CartesianDmp, CartesianRollout};
+use hoi_robot::dmp::{CartesianDmp, CartesianRollout, Obstacle, ObstacleAvoidance};
 use hoi_robot::{
     CartesianStiffness, CommandHandle, CommandOwner, CommandRefused, CommandStatus,
     ImpedanceTarget, Pose, Reachability,
 };
 use nalgebra::{UnitQuaternion, Vector3, Vector6};
 
+use crate::hoi_condition::ObjectSelector;
+use crate::instance_list::InstanceList;
+use crate::perception_state::PerceptionState;
 use crate::pose::PoseValue;
 use crate::robot_resource::{RobotResource, SharedRobot, SkillLibrary, load_skill};
 
 /// Time over which a halted motion decelerates to rest (s).
 pub const HALT_DECELERATION_S: f64 = 0.45;
+
+/// The `outcome` of a motion that reached its goal within tolerance (and held it).
+pub const OUTCOME_REACHED: &str = "reached";
+/// The `outcome` of a motion whose goal the robot cannot reach.
+pub const OUTCOME_UNREACHABLE: &str = "goal unreachable";
 
 /// A trajectory sampled at the time since its start.
 enum Trajectory {
@@ -106,11 +122,17 @@ struct Run {
     tolerance: f64,
     angle_tolerance: f64,
     stiffness: CartesianStiffness,
+    /// Seconds the goal must be held once reached.
+    hold: f64,
+    /// When the TCP was first within tolerance after the planned duration (s since start).
+    reached_at: Option<f64>,
 }
 
 /// What the motion nodes share: reading the common ports, starting, streaming, halting.
 struct MotionCore {
     run: Option<Run>,
+    /// How the last motion ended, until written to the `outcome` port.
+    outcome: Option<&'static str>,
 }
 
 /// Ports common to both motion nodes.
@@ -121,6 +143,7 @@ struct CommonInputs {
     tolerance: f64,
     angle_tolerance: f64,
     stiffness: CartesianStiffness,
+    hold: f64,
 }
 
 fn positive(name: &str, v: f64) -> Result<f64, NodeError> {
@@ -166,6 +189,12 @@ fn read_common(ctx: &Ctx<'_>) -> Result<CommonInputs, NodeError> {
         None => None,
     };
     let tolerance = positive("tolerance", ctx.input::<f64>("tolerance")?)?;
+    let hold = ctx.input::<f64>("hold")?;
+    if !(hold.is_finite() && hold >= 0.0) {
+        return Err(NodeError::new(format!(
+            "port `hold`: {hold} s must be finite and ≥ 0"
+        )));
+    }
     let angle_tolerance = positive("angle_tolerance", ctx.input::<f64>("angle_tolerance")?)?;
     let translational = ctx.input::<f64>("stiffness")?;
     let rotational = ctx.input::<f64>("rotational_stiffness")?;
@@ -188,6 +217,7 @@ fn read_common(ctx: &Ctx<'_>) -> Result<CommonInputs, NodeError> {
             translational,
             rotational,
         },
+        hold,
     })
 }
 
@@ -207,7 +237,20 @@ fn filtered(mut t: ImpedanceTarget) -> ImpedanceTarget {
 
 impl MotionCore {
     fn new() -> Self {
-        Self { run: None }
+        Self {
+            run: None,
+            outcome: None,
+        }
+    }
+
+    /// Writes the last motion's outcome to the `outcome` port, if connected.
+    fn report(&mut self, ctx: &mut Ctx<'_>) -> Result<(), NodeError> {
+        if let Some(outcome) = self.outcome.take()
+            && ctx.port_key("outcome").is_some()
+        {
+            ctx.set_output("outcome", bt_engine::Value::str(outcome))?;
+        }
+        Ok(())
     }
 
     /// Starts a motion toward `inputs.goal`; `make` builds the trajectory from the current
@@ -219,13 +262,15 @@ impl MotionCore {
         make: impl FnOnce(&Pose, &Pose) -> Result<(Trajectory, f64), NodeError>,
     ) -> NodeResult {
         self.run = None;
+        self.outcome = None;
         let shared = robot(ctx)?;
         let owner = owner(ctx);
         let refused = {
             let mut robot = lock(&shared)?;
             let reach = robot.reachability(&inputs.goal);
             if let Reachability::Unreachable(reason) = reach {
-                Some(format!("goal unreachable: {reason}"))
+                self.outcome = Some(OUTCOME_UNREACHABLE);
+                Some(format!("{OUTCOME_UNREACHABLE}: {reason}"))
             } else {
                 let start = robot.state().tcp;
                 let (mut trajectory, duration) = make(&start, &inputs.goal)?;
@@ -252,14 +297,19 @@ impl MotionCore {
                             started: ctx.now(),
                             goal: inputs.goal,
                             duration,
-                            timeout: inputs.timeout.unwrap_or(duration + 3.0),
+                            timeout: inputs.timeout.unwrap_or(duration + 3.0 + inputs.hold),
                             tolerance: inputs.tolerance,
                             angle_tolerance: inputs.angle_tolerance,
                             stiffness: inputs.stiffness,
+                            hold: inputs.hold,
+                            reached_at: None,
                         });
                         None
                     }
-                    Err(reason) => Some(format!("command refused: {reason}")),
+                    Err(reason) => {
+                        self.outcome = Some("command refused");
+                        Some(format!("command refused: {reason}"))
+                    }
                 }
             }
         };
@@ -281,49 +331,76 @@ impl MotionCore {
         let failure = {
             let mut robot = lock(&shared)?;
             if robot.command_status(run.handle) != CommandStatus::Active {
-                Some("the arm command was stopped or replaced".to_owned())
+                Some((
+                    "command stopped",
+                    "the arm command was stopped or replaced".to_owned(),
+                ))
             } else if t > run.timeout {
                 let tcp = robot.state().tcp;
                 robot.stop(run.handle);
-                Some(format!(
-                    "timed out after {:.3} s, {:.4} m and {:.4} rad from the goal",
-                    run.timeout,
-                    (tcp.position - run.goal.position).norm(),
-                    tcp.angle_to(&run.goal)
+                Some((
+                    "timed out",
+                    format!(
+                        "timed out after {:.3} s, {:.4} m and {:.4} rad from the goal",
+                        run.timeout,
+                        (tcp.position - run.goal.position).norm(),
+                        tcp.angle_to(&run.goal)
+                    ),
                 ))
             } else {
                 let state = robot.state();
                 let err = (state.tcp.position - run.goal.position).norm();
                 let angle = state.tcp.angle_to(&run.goal);
-                if t >= run.duration && err <= run.tolerance && angle <= run.angle_tolerance {
+                let within = err <= run.tolerance && angle <= run.angle_tolerance;
+                if t >= run.duration && within {
+                    let since = *run.reached_at.get_or_insert(t);
                     let hold = target(run.goal, Vector6::zeros(), run.stiffness);
                     // Holding the goal exactly; a refused hold keeps the last setpoint.
                     let _ = robot.update_arm(run.handle, hold);
+                    if t - since + 1e-9 < run.hold {
+                        return Ok(Status::Running);
+                    }
                     drop(robot);
                     self.run = None;
+                    self.outcome = Some(OUTCOME_REACHED);
                     return Ok(Status::Success);
                 }
-                let (pose, twist) = run.trajectory.sample(t)?;
-                let next = target(pose, twist, run.stiffness);
-                let sent = match robot.update_arm(run.handle, next) {
-                    Err(CommandRefused::SetpointJump { .. }) => {
-                        robot.update_arm(run.handle, filtered(next))
-                    }
-                    other => other,
-                };
-                match sent {
-                    Ok(true) => None,
-                    Ok(false) => Some("the arm command was replaced".to_owned()),
-                    Err(reason) => {
-                        robot.stop(run.handle);
-                        Some(format!("setpoint refused: {reason}"))
+                if run.reached_at.is_some() {
+                    robot.stop(run.handle);
+                    Some((
+                        "left the goal",
+                        format!(
+                            "left the goal while holding it: {err:.4} m and {angle:.4} rad from it \
+                             (tolerance {} m, {} rad)",
+                            run.tolerance, run.angle_tolerance
+                        ),
+                    ))
+                } else {
+                    let (pose, twist) = run.trajectory.sample(t)?;
+                    let next = target(pose, twist, run.stiffness);
+                    let sent = match robot.update_arm(run.handle, next) {
+                        Err(CommandRefused::SetpointJump { .. }) => {
+                            robot.update_arm(run.handle, filtered(next))
+                        }
+                        other => other,
+                    };
+                    match sent {
+                        Ok(true) => None,
+                        Ok(false) => {
+                            Some(("command stopped", "the arm command was replaced".to_owned()))
+                        }
+                        Err(reason) => {
+                            robot.stop(run.handle);
+                            Some(("setpoint refused", format!("setpoint refused: {reason}")))
+                        }
                     }
                 }
             }
         };
         match failure {
-            Some(message) => {
+            Some((outcome, message)) => {
                 self.run = None;
+                self.outcome = Some(outcome);
                 ctx.log(LogLevel::Warn, &message);
                 Ok(Status::Failure)
             }
@@ -383,21 +460,79 @@ impl DmpSkill {
     }
 }
 
+/// The obstacles a `DmpSkill` keeps clear of: the tracked objects its `avoid` selects, but
+/// those in `avoid_except`, each a vertical capsule from its pose up `avoid_height` with
+/// radius `avoid_radius`; `None` when `avoid` is unset.
+fn read_avoidance(ctx: &Ctx<'_>) -> Result<Option<ObstacleAvoidance>, NodeError> {
+    let Some(selector) = ctx.try_input::<String>("avoid")? else {
+        return Ok(None);
+    };
+    if selector.trim().is_empty() {
+        return Ok(None);
+    }
+    let selector = ObjectSelector::parse(&selector).map_err(NodeError::new)?;
+    let except = ctx
+        .try_input::<InstanceList>("avoid_except")?
+        .unwrap_or_default();
+    let radius = ctx.input::<f64>("avoid_radius")?;
+    let height = ctx.input::<f64>("avoid_height")?;
+    let clearance = ctx.input::<f64>("clearance")?;
+    for (name, v) in [
+        ("avoid_radius", radius),
+        ("avoid_height", height),
+        ("clearance", clearance),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(NodeError::new(format!(
+                "port `{name}`: {v} m must be finite and ≥ 0"
+            )));
+        }
+    }
+    let Some(state) = ctx.resource::<PerceptionState>() else {
+        return Ok(None);
+    };
+    let obstacles = state
+        .objects
+        .iter()
+        .filter(|o| {
+            let selected = match &selector {
+                ObjectSelector::Any => true,
+                ObjectSelector::Class(c) => &o.instance.class == c,
+                ObjectSelector::Instance(i) => &o.instance == i,
+            };
+            selected && !except.contains(&o.instance)
+        })
+        .map(|o| {
+            let p = o.pose.position;
+            Obstacle::vertical(p.x, p.y, p.z, p.z + height, radius)
+        })
+        .collect();
+    Ok(Some(ObstacleAvoidance::new(obstacles, clearance)))
+}
+
 impl StatefulAction for DmpSkill {
     fn on_start(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
         let dmp = self.skill(ctx)?;
         let inputs = read_common(ctx)?;
+        let avoidance = read_avoidance(ctx)?;
         let duration = inputs.duration.unwrap_or_else(|| dmp.duration());
-        self.core.start(ctx, inputs, |start, goal| {
-            let rollout = dmp
+        let status = self.core.start(ctx, inputs, |start, goal| {
+            let mut rollout = dmp
                 .execute(&start.to_isometry(), &goal.to_isometry(), duration)
                 .map_err(|e| NodeError::new(e.to_string()))?;
+            if let Some(a) = avoidance {
+                rollout = rollout.with_avoidance(a);
+            }
             Ok((Trajectory::Dmp(Box::new(rollout)), duration))
-        })
+        });
+        self.core.report(ctx)?;
+        status
     }
 
     fn on_running(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
-        self.core.running(ctx)
+        let status = self.core.running(ctx);
+        self.core.report(ctx)?;
+        status
     }
 
     fn on_halted(&mut self, ctx: &mut Ctx<'_>) {
@@ -414,7 +549,7 @@ impl StatefulAction for ImpedanceMove {
     fn on_start(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
         let inputs = read_common(ctx)?;
         let duration = inputs.duration.unwrap_or(2.0);
-        self.core.start(ctx, inputs, |start, goal| {
+        let status = self.core.start(ctx, inputs, |start, goal| {
             Ok((
                 Trajectory::MinJerk {
                     start: *start,
@@ -423,11 +558,15 @@ impl StatefulAction for ImpedanceMove {
                 },
                 duration,
             ))
-        })
+        });
+        self.core.report(ctx)?;
+        status
     }
 
     fn on_running(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
-        self.core.running(ctx)
+        let status = self.core.running(ctx);
+        self.core.report(ctx)?;
+        status
     }
 
     fn on_halted(&mut self, ctx: &mut Ctx<'_>) {
@@ -454,7 +593,7 @@ fn common_ports(manifest: NodeManifest) -> NodeManifest {
                 ),
         )
         .port(PortSpec::input::<f64>("timeout").unit("s").description(
-            "FAILURE when not at the goal this many s after the start (default: duration + 3 s)",
+            "FAILURE when not done this many s after the start (default: duration + 3 s + hold)",
         ))
         .port(
             PortSpec::input::<f64>("tolerance")
@@ -470,6 +609,20 @@ fn common_ports(manifest: NodeManifest) -> NodeManifest {
                     "SUCCESS needs the TCP orientation within this angle in rad of the goal's",
                 ),
         )
+        .port(
+            PortSpec::input::<f64>("hold")
+                .default("0")
+                .unit("s")
+                .description(
+                    "once reached, the TCP must stay within the tolerances this many s before \
+                     SUCCESS (the goal is held meanwhile); leaving them is FAILURE",
+                ),
+        )
+        .port(PortSpec::output::<String>("outcome").description(
+            "how the motion ended: `reached`, or why it failed (`goal unreachable`, \
+                     `command refused`, `timed out`, `left the goal`, `command stopped`, \
+                     `setpoint refused`)",
+        ))
         .port(
             PortSpec::input::<f64>("stiffness")
                 .default("400")
@@ -517,6 +670,38 @@ pub fn dmp_skill_manifest() -> NodeManifest {
         PortSpec::input::<f64>("duration")
             .unit("s")
             .description("duration of the motion in s (default: the demonstration's)"),
+    )
+    .port(PortSpec::input::<String>("avoid").description(
+        "tracked objects to keep clear of (a class such as `cup`, an instance, or `*`), from \
+         perception's object poses when the motion starts (unset: none; the path is the \
+         skill's own)",
+    ))
+    .port(PortSpec::input::<InstanceList>("avoid_except").description(
+        "instances `avoid` leaves out, e.g. the target {cup} (`cup#2`; unset: none)",
+    ))
+    .port(
+        PortSpec::input::<f64>("avoid_radius")
+            .default("0.08")
+            .unit("m")
+            .description(
+                "radius in m around each avoided object's vertical axis that the TCP stays out \
+                 of (the object's radius plus the carried object's)",
+            ),
+    )
+    .port(
+        PortSpec::input::<f64>("avoid_height")
+            .default("0.15")
+            .unit("m")
+            .description(
+                "height in m above each avoided object's pose that the keep-out capsule's axis \
+                 reaches (the object's height plus what hangs below the TCP)",
+            ),
+    )
+    .port(
+        PortSpec::input::<f64>("clearance")
+            .default("0.02")
+            .unit("m")
+            .description("distance in m the TCP keeps from every keep-out capsule"),
     );
     common_ports(manifest)
 }

@@ -1,10 +1,16 @@
 //! [`PerceptionState`]: the resource through which HOI nodes see perception.
+//!
+//! Besides the latest frame it keeps, per (human, object, predicate, horizon), how long the
+//! confidence has been high ([`PerceptionState::onset`]): the *order* in which holds began,
+//! which `HoiCondition pick="earliest"` serves by, even for holds that began while no
+//! condition was being ticked (a branch was running).
 
+use std::collections::HashMap;
 use std::time::Duration;
 
 use hoi_perception::wire::prediction_from_json;
 use hoi_perception::{
-    Health, HoiPrediction, ObjectInstance, Perception, PerceptionFrame, TrackedObject,
+    Health, HoiPrediction, ObjectInstance, Perception, PerceptionFrame, TrackId, TrackedObject,
 };
 
 /// The latest predictions and object poses, as of the last perception step. The run loop
@@ -20,6 +26,78 @@ pub struct PerceptionState {
     pub predictions: Vec<HoiPrediction>,
     /// The latest pose per object.
     pub objects: Vec<TrackedObject>,
+    /// Confidence history per pair, for [`PerceptionState::onset`].
+    onsets: HashMap<PairKey, OnsetRecord>,
+}
+
+/// (human, object class, object track, predicate, horizon in ms).
+type PairKey = (TrackId, String, TrackId, hoi_perception::Interaction, i64);
+
+fn pair_key(p: &HoiPrediction) -> PairKey {
+    (
+        p.human,
+        p.object_class.clone(),
+        p.object,
+        p.interaction.clone(),
+        (p.horizon_s * 1000.0).round() as i64,
+    )
+}
+
+/// The most entries an [`OnsetRecord`] keeps (a confidence rising over this many
+/// observations in a row loses its oldest, lowest levels: onsets below them read later).
+const MAX_ONSET_LEVELS: usize = 64;
+
+/// One pair's confidence history, reduced to what onset queries need: a stack of
+/// observations with strictly increasing confidence (bottom to top), each with the time of
+/// the observation that followed it. The latest observation at or below a level θ is
+/// always on the stack (only a later, lower observation removes one), so the onset of the
+/// current run above θ is the time of the observation after the topmost entry ≤ θ.
+#[derive(Debug, Clone, PartialEq)]
+struct OnsetRecord {
+    /// The first observation's time, or (after the stack was capped) the earliest onset
+    /// still known.
+    first: Duration,
+    /// `(time, confidence, time of the next observation)`, oldest first.
+    levels: Vec<(Duration, f64, Option<Duration>)>,
+}
+
+impl OnsetRecord {
+    fn new(time: Duration, confidence: f64) -> Self {
+        Self {
+            first: time,
+            levels: vec![(time, confidence, None)],
+        }
+    }
+
+    fn observe(&mut self, time: Duration, confidence: f64) {
+        if let Some(last) = self.levels.last_mut() {
+            if time <= last.0 {
+                return; // the same observation again
+            }
+            last.2 = Some(time);
+        }
+        while self.levels.last().is_some_and(|l| l.1 >= confidence) {
+            self.levels.pop();
+        }
+        self.levels.push((time, confidence, None));
+        if self.levels.len() > MAX_ONSET_LEVELS {
+            let dropped = self.levels.remove(0);
+            self.first = dropped.2.unwrap_or(dropped.0);
+        }
+    }
+
+    /// Since when the confidence has stayed above `level`; `None` if the latest
+    /// observation is not above it.
+    fn onset(&self, level: f64) -> Option<Duration> {
+        let top = self.levels.last()?;
+        if top.1 <= level {
+            return None;
+        }
+        match self.levels.iter().rev().find(|l| l.1 <= level) {
+            Some(l) => l.2,
+            None => Some(self.first),
+        }
+    }
 }
 
 impl Default for PerceptionState {
@@ -30,6 +108,7 @@ impl Default for PerceptionState {
             health: Health::Lost,
             predictions: Vec::new(),
             objects: Vec::new(),
+            onsets: HashMap::new(),
         }
     }
 }
@@ -46,6 +125,35 @@ impl PerceptionState {
         self.health = health;
         self.predictions = frame.predictions;
         self.objects = frame.objects;
+        self.record_onsets();
+    }
+
+    /// Adds the current predictions to the onset records; a pair the source no longer
+    /// reports loses its record (its next report starts a new run).
+    fn record_onsets(&mut self) {
+        let mut seen = std::collections::HashSet::new();
+        for p in &self.predictions {
+            if !p.confidence.is_finite() {
+                continue;
+            }
+            let key = pair_key(p);
+            match self.onsets.get_mut(&key) {
+                Some(r) => r.observe(p.time, p.confidence),
+                None => {
+                    self.onsets
+                        .insert(key.clone(), OnsetRecord::new(p.time, p.confidence));
+                }
+            }
+            seen.insert(key);
+        }
+        self.onsets.retain(|k, _| seen.contains(k));
+    }
+
+    /// Since when `prediction`'s pair (human, object, predicate, horizon) has been reported
+    /// with a confidence above `level` without interruption (the observation time of the
+    /// first such report); `None` if its latest report is not above `level`.
+    pub fn onset(&self, prediction: &HoiPrediction, level: f64) -> Option<Duration> {
+        self.onsets.get(&pair_key(prediction))?.onset(level)
     }
 
     /// Steps `source` at `now` and takes its frame and health.
@@ -60,6 +168,7 @@ impl PerceptionState {
         self.time = now;
         self.health = Health::Fresh;
         self.predictions = predictions;
+        self.record_onsets();
     }
 
     /// Replaces the predictions with a JSON array of predictions in the stream's form
@@ -111,5 +220,64 @@ mod tests {
             .unwrap_err();
         assert!(e.starts_with("predictions[0]: field `object`"), "{e}");
         assert_eq!(s.predictions.len(), 1, "unchanged on error");
+    }
+
+    fn hold(human: u32, cup: u32, confidence: f64, t_ms: u64) -> HoiPrediction {
+        HoiPrediction {
+            time: Duration::from_millis(t_ms),
+            human: TrackId(human),
+            object: TrackId(cup),
+            object_class: "cup".into(),
+            interaction: hoi_perception::Interaction::from_name("hold"),
+            horizon_s: 0.0,
+            confidence,
+        }
+    }
+
+    #[test]
+    fn onsets_are_the_start_of_the_current_run_above_a_level() {
+        let mut s = PerceptionState::new();
+        let series = [0.1, 0.6, 0.8, 0.55, 0.9, 0.3, 0.7, 0.95];
+        for (k, c) in series.iter().enumerate() {
+            let t = 100 * k as u64;
+            s.set_predictions(Duration::from_millis(t), vec![hold(1, 1, *c, t)]);
+        }
+        let p = hold(1, 1, 0.0, 0);
+        let ms = |l: f64| s.onset(&p, l).map(|d| d.as_millis());
+        // Above 0.5: since 0.7 at 600 ms (0.3 at 500 ms broke the run).
+        assert_eq!(ms(0.5), Some(600));
+        assert_eq!(
+            ms(0.2),
+            Some(100),
+            "0.1 at 0 ms is the last at or below 0.2"
+        );
+        assert_eq!(
+            ms(0.05),
+            Some(0),
+            "never at or below: since the first report"
+        );
+        assert_eq!(ms(0.75), Some(700));
+        assert_eq!(ms(0.96), None, "the latest report is not above");
+        // The same observation again changes nothing; a pair no longer reported is forgotten.
+        s.set_predictions(Duration::from_millis(800), vec![hold(1, 1, 0.95, 700)]);
+        assert_eq!(ms(0.5), Some(600));
+        s.set_predictions(Duration::from_millis(900), vec![hold(2, 2, 0.9, 900)]);
+        assert_eq!(ms(0.5), None);
+        s.set_predictions(Duration::from_millis(1000), vec![hold(1, 1, 0.9, 1000)]);
+        assert_eq!(ms(0.5), Some(1000));
+    }
+
+    #[test]
+    fn a_long_rise_keeps_a_bounded_record() {
+        let mut s = PerceptionState::new();
+        for k in 0..1000u64 {
+            let c = k as f64 / 1000.0;
+            s.set_predictions(Duration::from_millis(k), vec![hold(1, 1, c, k)]);
+        }
+        let r = s.onsets.values().next().unwrap();
+        assert_eq!(r.levels.len(), MAX_ONSET_LEVELS);
+        let p = hold(1, 1, 0.0, 0);
+        assert_eq!(s.onset(&p, 0.99).map(|d| d.as_millis()), Some(991));
+        assert!(s.onset(&p, 0.5).is_some());
     }
 }

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::demo::{Demonstration, unit_quaternion_wxyz};
 use super::forcing::Basis;
+use super::obstacle::ObstacleAvoidance;
 use super::orientation::{OrientationState, OrientationSystem, fit_orientation_weights};
 use super::position::{PositionState, PositionSystem, fit_position_weights};
 use super::{DmpError, DmpParams, Integrator};
@@ -152,6 +153,7 @@ impl CartesianDmp {
                 start: start.translation.vector,
                 goal: goal.translation.vector,
                 tau: duration,
+                avoidance: None,
             },
             orientation: OrientationSystem {
                 alpha_y: p.alpha_y,
@@ -303,6 +305,13 @@ impl CartesianRollout {
         let sample = self.step(time - self.time)?;
         self.time = time;
         Ok(CartesianSample { time, ..sample })
+    }
+
+    /// Adds the obstacle coupling term to the position DMP (see
+    /// [`ObstacleAvoidance`]); an empty obstacle list changes nothing.
+    pub fn with_avoidance(mut self, avoidance: ObstacleAvoidance) -> Self {
+        self.position.avoidance = avoidance.is_active().then_some(avoidance);
+        self
     }
 
     /// Time since the start (s).

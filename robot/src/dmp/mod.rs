@@ -27,10 +27,15 @@
 //! step ahead; orientation semi-implicit Euler) are available as
 //! [`Integrator::MovementPrimitives`] to compare against it sample by sample; Pastor et
 //! al.'s smooth goal scaling as [`GoalScaling::Smooth`].
+//!
+//! A rollout can keep clear of obstacles ([`CartesianRollout::with_avoidance`]): a coupling
+//! term on the position system's acceleration ([`ObstacleAvoidance`], Park et al. 2008,
+//! Hoffmann et al. 2009) that is exactly zero away from every obstacle.
 
 mod cartesian;
 mod demo;
 mod forcing;
+mod obstacle;
 mod orientation;
 mod position;
 
@@ -42,6 +47,7 @@ pub use demo::{
     DEMO_CSV_HEADER, DemoError, DemoErrorKind, Demonstration, UNIT_NORM_TOLERANCE,
     unit_quaternion_wxyz,
 };
+pub use obstacle::{Obstacle, ObstacleAvoidance};
 pub use orientation::{quaternion_exp, quaternion_log, rotation_angle_between};
 
 use serde::{Deserialize, Serialize};

@@ -3,6 +3,7 @@
 use nalgebra::Vector3;
 
 use super::forcing::{Basis, gradient3, unit_gradient};
+use super::obstacle::ObstacleAvoidance;
 use super::{DmpError, DmpParams, GoalScaling, Integrator};
 
 /// Forcing-term weights (`[dimension][basis function]`) fitted to demonstrated positions
@@ -61,6 +62,8 @@ pub(crate) struct PositionSystem {
     pub(crate) goal: Vector3<f64>,
     /// Duration τ (s).
     pub(crate) tau: f64,
+    /// The obstacle coupling term, if any.
+    pub(crate) avoidance: Option<ObstacleAvoidance>,
 }
 
 impl PositionSystem {
@@ -78,9 +81,13 @@ impl PositionSystem {
             GoalScaling::None => Vector3::zeros(),
             GoalScaling::Smooth => self.beta_y * (self.goal - self.start) * z,
         };
-        (self.alpha_y * (self.beta_y * (self.goal - y) - self.tau * v - smoothing)
+        let dmp = (self.alpha_y * (self.beta_y * (self.goal - y) - self.tau * v - smoothing)
             + basis.forcing(z, &self.weights))
-            / (self.tau * self.tau)
+            / (self.tau * self.tau);
+        match &self.avoidance {
+            Some(a) => dmp + a.acceleration(y, v),
+            None => dmp,
+        }
     }
 
     /// Advances `state` from time `t` by `h` seconds.
@@ -134,6 +141,7 @@ mod tests {
             start: Vector3::new(0.1, 0.2, 0.3),
             goal: Vector3::new(0.4, -0.2, 0.35),
             tau: 1.0,
+            avoidance: None,
         };
         let lambda = params.alpha_y / 2.0;
         let exact = |t: f64| {

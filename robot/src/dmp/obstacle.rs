@@ -1,0 +1,262 @@
+//! Obstacle avoidance for position DMPs: a coupling term added to the transformation
+//! system's acceleration, in the spirit of Park et al. (Humanoids 2008, "Movement
+//! reproduction and obstacle avoidance with dynamic movement primitives and potential
+//! fields") with the steering idea of Hoffmann et al. (ICRA 2009): near an obstacle the
+//! trajectory is pushed away along the obstacle's outward normal by
+//!
+//! - a static barrier `k (1/d − 1/d₀) / d²` for `d < d₀`, which grows without bound as the
+//!   clearance margin is used up (`d` is the distance to the obstacle's surface minus the
+//!   clearance to keep), so a rollout never gets closer than the clearance; and
+//! - a dynamic term `λ cos^β(θ) ‖v‖ / d²` for motion heading toward the obstacle (θ between
+//!   the velocity and the direction to the obstacle), which steers early instead of
+//!   braking late.
+//!
+//! Both vanish beyond the influence distance `d₀`: a rollout whose path stays farther than
+//! `d₀ + clearance` from every obstacle is identical, sample for sample, to one without
+//! obstacles (the movement_primitives reference still holds).
+//!
+//! Obstacles are vertical capsules — a segment from `bottom` to `top` on one vertical axis
+//! with a radius — which cover cups, bottles and, with a large radius and a low top, the
+//! edge of a table; a sphere is a capsule of zero height.
+
+use nalgebra::Vector3;
+
+/// One obstacle: the points within `radius` of the vertical segment from `(x, y, bottom)` to
+/// `(x, y, top)` (m, the robot's base frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Obstacle {
+    /// The axis's x and y (m).
+    pub x: f64,
+    /// The axis's y (m).
+    pub y: f64,
+    /// The segment's lower end (m).
+    pub bottom: f64,
+    /// The segment's upper end (m), ≥ `bottom`.
+    pub top: f64,
+    /// The radius around the segment (m), ≥ 0.
+    pub radius: f64,
+}
+
+impl Obstacle {
+    /// A sphere of `radius` around `center`.
+    pub fn sphere(center: Vector3<f64>, radius: f64) -> Self {
+        Self {
+            x: center.x,
+            y: center.y,
+            bottom: center.z,
+            top: center.z,
+            radius,
+        }
+    }
+
+    /// A vertical capsule of `radius` around the axis at `(x, y)` from `bottom` to `top`.
+    pub fn vertical(x: f64, y: f64, bottom: f64, top: f64, radius: f64) -> Self {
+        Self {
+            x,
+            y,
+            bottom: bottom.min(top),
+            top: top.max(bottom),
+            radius,
+        }
+    }
+
+    /// The distance from `p` to the obstacle's surface (negative inside) and the outward
+    /// unit normal at the nearest point.
+    pub fn distance(&self, p: &Vector3<f64>) -> (f64, Vector3<f64>) {
+        let axis = Vector3::new(self.x, self.y, p.z.clamp(self.bottom, self.top));
+        let d = p - axis;
+        let n = d.norm();
+        let normal = if n > 1e-12 {
+            d / n
+        } else {
+            // On the axis: push horizontally along x (any direction is as good).
+            Vector3::x()
+        };
+        (n - self.radius, normal)
+    }
+}
+
+/// The coupling term's gains and the clearance it keeps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObstacleAvoidance {
+    /// The obstacles.
+    pub obstacles: Vec<Obstacle>,
+    /// Distance to keep from every obstacle's surface (m).
+    pub clearance: f64,
+    /// Influence distance `d₀` beyond the clearance (m): farther, the term is zero.
+    pub influence: f64,
+    /// Static barrier gain `k` (m⁴/s²).
+    pub barrier_gain: f64,
+    /// Dynamic steering gain `λ` (m/s).
+    pub steering_gain: f64,
+    /// Exponent β of the heading factor `cos^β θ`.
+    pub steering_exponent: f64,
+}
+
+/// The smallest margin the barrier is evaluated at (m): below it the push is capped, so
+/// the term stays finite.
+const MIN_MARGIN_M: f64 = 1e-3;
+
+impl ObstacleAvoidance {
+    /// Avoids `obstacles`, keeping `clearance` (m), with the default gains (influence 6 cm,
+    /// barrier 2·10⁻⁴ m⁴/s², steering 0.5 m/s, β = 2).
+    pub fn new(obstacles: Vec<Obstacle>, clearance: f64) -> Self {
+        Self {
+            obstacles,
+            clearance,
+            influence: 0.06,
+            barrier_gain: 2e-4,
+            steering_gain: 0.5,
+            steering_exponent: 2.0,
+        }
+    }
+
+    /// Whether the term can be non-zero anywhere.
+    pub fn is_active(&self) -> bool {
+        !self.obstacles.is_empty()
+    }
+
+    /// The coupling acceleration (m/s²) at position `y` with velocity `v`.
+    pub fn acceleration(&self, y: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+        let mut a = Vector3::zeros();
+        for o in &self.obstacles {
+            let (surface, normal) = o.distance(y);
+            let d = surface - self.clearance;
+            if d >= self.influence {
+                continue;
+            }
+            let d = d.max(MIN_MARGIN_M);
+            let barrier = self.barrier_gain * (1.0 / d - 1.0 / self.influence) / (d * d);
+            let speed = v.norm();
+            let toward = if speed > 1e-9 {
+                (-v.dot(&normal) / speed).max(0.0)
+            } else {
+                0.0
+            };
+            let steering =
+                self.steering_gain * toward.powf(self.steering_exponent) * speed / (d * d);
+            a += normal * (barrier + steering);
+        }
+        a
+    }
+
+    /// The smallest distance from `p` to any obstacle's surface (m; +∞ without obstacles).
+    pub fn clearance_at(&self, p: &Vector3<f64>) -> f64 {
+        self.obstacles
+            .iter()
+            .map(|o| o.distance(p).0)
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+
+    use super::*;
+    use crate::dmp::{CartesianDmp, CartesianSample, Demonstration, DmpParams};
+
+    /// A 2 s minimum-jerk reach from (0.3, −0.2, 0.3) to (0.3, 0.2, 0.3), orientation fixed.
+    fn reach() -> CartesianDmp {
+        let times: Vec<f64> = (0..=2000).map(|k| k as f64 * 0.001).collect();
+        let (a, b) = (Vector3::new(0.3, -0.2, 0.3), Vector3::new(0.3, 0.2, 0.3));
+        let positions = times
+            .iter()
+            .map(|t| {
+                let s = t / 2.0;
+                a + (b - a) * (10.0 * s.powi(3) - 15.0 * s.powi(4) + 6.0 * s.powi(5))
+            })
+            .collect();
+        let orientations = vec![UnitQuaternion::identity(); times.len()];
+        let demo = Demonstration::new(times, positions, orientations).unwrap();
+        CartesianDmp::fit(&demo, DmpParams::default()).unwrap()
+    }
+
+    fn rollout(dmp: &CartesianDmp, avoid: Option<ObstacleAvoidance>) -> Vec<CartesianSample> {
+        let pose = |v: Vector3<f64>| {
+            Isometry3::from_parts(Translation3::from(v), UnitQuaternion::identity())
+        };
+        let mut r = dmp
+            .execute(
+                &pose(Vector3::new(0.3, -0.2, 0.3)),
+                &pose(Vector3::new(0.3, 0.2, 0.3)),
+                2.0,
+            )
+            .unwrap();
+        if let Some(a) = avoid {
+            r = r.with_avoidance(a);
+        }
+        let mut out = vec![r.sample()];
+        for k in 1..=3000 {
+            out.push(r.advance_to(k as f64 * 0.001).unwrap());
+        }
+        out
+    }
+
+    #[test]
+    fn a_rollout_keeps_the_clearance_from_an_obstacle_on_its_path_and_still_arrives() {
+        let dmp = reach();
+        // A cup-sized capsule standing 1 cm off the straight path, half-way.
+        let cup = Obstacle::vertical(0.31, 0.0, 0.2, 0.32, 0.05);
+        let avoid = ObstacleAvoidance::new(vec![cup], 0.02);
+        let plain = rollout(&dmp, None);
+        let coupled = rollout(&dmp, Some(avoid.clone()));
+        let min_plain = plain
+            .iter()
+            .map(|s| avoid.clearance_at(&s.position))
+            .fold(f64::INFINITY, f64::min);
+        let min_coupled = coupled
+            .iter()
+            .map(|s| avoid.clearance_at(&s.position))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            min_plain < 0.0,
+            "the plain path goes through it: {min_plain} m"
+        );
+        assert!(min_coupled >= 0.02, "clearance {min_coupled} m");
+        let end = coupled.last().unwrap().position;
+        assert!(
+            (end - Vector3::new(0.3, 0.2, 0.3)).norm() < 0.005,
+            "ends at {end:?}"
+        );
+        assert!(
+            coupled
+                .iter()
+                .all(|s| s.position.iter().all(|v| v.is_finite()))
+        );
+    }
+
+    #[test]
+    fn a_sphere_is_passed_at_the_clearance() {
+        let dmp = reach();
+        let ball = Obstacle::sphere(Vector3::new(0.3, 0.0, 0.295), 0.03);
+        let avoid = ObstacleAvoidance::new(vec![ball], 0.02);
+        let min = rollout(&dmp, Some(avoid.clone()))
+            .iter()
+            .map(|s| avoid.clearance_at(&s.position))
+            .fold(f64::INFINITY, f64::min);
+        assert!(min >= 0.02, "clearance {min} m");
+    }
+
+    #[test]
+    fn obstacles_out_of_reach_change_nothing() {
+        let dmp = reach();
+        let plain = rollout(&dmp, None);
+        // 10 cm from the path: beyond clearance + influence (2 + 6 cm).
+        let far = ObstacleAvoidance::new(vec![Obstacle::vertical(0.45, 0.0, 0.0, 0.4, 0.05)], 0.02);
+        assert_eq!(plain, rollout(&dmp, Some(far)));
+        assert_eq!(
+            plain,
+            rollout(&dmp, Some(ObstacleAvoidance::new(vec![], 0.02)))
+        );
+    }
+
+    #[test]
+    fn distances_are_to_the_capsule_surface() {
+        let o = Obstacle::vertical(0.0, 0.0, 0.0, 1.0, 0.1);
+        let (d, n) = o.distance(&Vector3::new(0.3, 0.0, 0.5));
+        assert!((d - 0.2).abs() < 1e-12 && (n - Vector3::x()).norm() < 1e-12);
+        let (d, n) = o.distance(&Vector3::new(0.0, 0.0, 1.5));
+        assert!((d - 0.4).abs() < 1e-12 && (n - Vector3::z()).norm() < 1e-12);
+    }
+}
