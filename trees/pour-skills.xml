@@ -16,26 +16,30 @@
                  caller that reports why a pour failed. A tilt that fails fails the subtree
                  with tilted unset.
     ReturnBottle bottle_pose (in): where to put the bottle; places it, lets go, goes home.
+
+  Keeping clear (all three, optional): avoid (in) the tracked objects to keep 2 cm clear of
+  with the bottle (a class such as `cup`), except the instance cup (in), the target. Unset
+  (as `hoi-bt skill eval` runs them), the paths are the skills' own.
 -->
 <root BTCPP_format="4">
   <BehaviorTree ID="GrabBottle">
     <Sequence name="grab">
       <Gripper name="open_gripper" action="open"/>
-      <DmpSkill name="grab_bottle" skill="grab_bottle" goal="{bottle_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.004"/>
+      <DmpSkill name="grab_bottle" skill="grab_bottle" goal="{bottle_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.004" avoid="{avoid}" avoid_except="{cup}"/>
       <Gripper name="grasp" action="grasp" width="0.066" force="30"/>
     </Sequence>
   </BehaviorTree>
   <BehaviorTree ID="PourIntoCup">
     <Sequence name="pour_into_cup">
-      <DmpSkill name="move_to_cup" skill="move_to_cup" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02" outcome="{failure}"/>
-      <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0469;0.1027;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30" hold="2" outcome="{failure}"/>
+      <DmpSkill name="move_to_cup" skill="move_to_cup" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02" avoid="{avoid}" avoid_except="{cup}" outcome="{failure}"/>
+      <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0469;0.1027;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30" hold="2" avoid="{avoid}" avoid_except="{cup}" outcome="{failure}"/>
       <Script name="mark_tilted" code="tilted := true"/>
-      <DmpSkill name="tilt_back" skill="tilt_back" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30"/>
+      <DmpSkill name="tilt_back" skill="tilt_back" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30" avoid="{avoid}" avoid_except="{cup}"/>
     </Sequence>
   </BehaviorTree>
   <BehaviorTree ID="ReturnBottle">
     <Sequence name="return">
-      <DmpSkill name="return_bottle" skill="place_bottle" goal="{bottle_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="4" tolerance="0.02" angle_tolerance="0.2"/>
+      <DmpSkill name="return_bottle" skill="place_bottle" goal="{bottle_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="4" tolerance="0.02" angle_tolerance="0.2" avoid="{avoid}" avoid_except="{cup}"/>
       <Gripper name="release_bottle" action="open"/>
       <DmpSkill name="go_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
     </Sequence>

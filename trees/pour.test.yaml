@@ -73,6 +73,11 @@ cases:
       - advance_ms: 100
         expect_counters: { go_home_starts: 1 }
         expect_blackboard: { holding: 0 }
+      - advance_ms: 100
+        predictions:
+          - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.9 }
+        expect_status: RUNNING
+        expect_counters: { go_home_ticks: 2 }
       # Served (poured, bottle back, arm home): the tree ends with SUCCESS, one pour only.
       - advance_ms: 100
         predictions:
@@ -204,7 +209,7 @@ cases:
         predictions:
           - { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.8 }
           - { human: 2, object: "cup#3", interaction: next_to, horizon_s: 3, confidence: 0.8 }
-        expect_counters: { grab_bottle_starts: 0 }
+        expect_status: RUNNING
       - *both_near
       - *both_near
       - advance_ms: 100
@@ -219,6 +224,7 @@ cases:
           - { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.8 }
           - { human: 2, object: "cup#3", interaction: next_to, horizon_s: 3, confidence: 0.8 }
           - { human: 2, object: "cup#3", interaction: hold, horizon_s: 0, confidence: 0.8 }
+        expect_counters: { pour_starts: 0 }
       - &both_hold
         advance_ms: 100
         predictions:
@@ -226,6 +232,7 @@ cases:
           - { human: 2, object: "cup#3", interaction: next_to, horizon_s: 3, confidence: 0.8 }
           - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.95 }
           - { human: 2, object: "cup#3", interaction: hold, horizon_s: 0, confidence: 0.8 }
+        expect_status: RUNNING
       - *both_hold
       - advance_ms: 100
         predictions:
@@ -384,6 +391,7 @@ cases:
           - { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.8 }
           - { human: 2, object: "cup#3", interaction: next_to, horizon_s: 3, confidence: 0.8 }
           - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.8 }
+        expect_counters: { pour_starts: 0 }
       - *both_hold
       - *both_hold
       - advance_ms: 100
@@ -411,6 +419,7 @@ cases:
           - { human: 2, object: "cup#3", interaction: next_to, horizon_s: 3, confidence: 0.8 }
           - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.95 }
           - { human: 2, object: "cup#3", interaction: hold, horizon_s: 0, confidence: 0.8 }
+        expect_status: RUNNING
       - *both_hold
       - *both_hold
       - *both_hold
@@ -424,6 +433,16 @@ cases:
         expect_status: RUNNING
         expect_counters: { pour_starts: 3 }
         expect_blackboard: { cup: "cup#3", served: "cup#3", failed: "cup#2:goal unreachable" }
-      - *both_hold_served
-      - *both_hold_served
-      - *both_hold_served
+      # Both cups handled: the robot waits; neither is tried again.
+      - &all_handled
+        advance_ms: 100
+        predictions:
+          - { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.8 }
+          - { human: 2, object: "cup#3", interaction: next_to, horizon_s: 3, confidence: 0.8 }
+          - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.95 }
+          - { human: 2, object: "cup#3", interaction: hold, horizon_s: 0, confidence: 0.8 }
+        expect_status: RUNNING
+        expect_counters: { pour_starts: 3, grab_bottle_starts: 3 }
+      - *all_handled
+      - *all_handled
+      - *all_handled

@@ -32,7 +32,8 @@
     tried was served and FAILURE if one was given up on (`hoi-bt run` exits 1). With
     `serve_forever` it never ends: it waits for the next held, unserved cup.
   - The skills and their parameters are the subtrees of pour-skills.xml (GrabBottle,
-    PourIntoCup, ReturnBottle), which `hoi-bt skill eval` runs too.
+    PourIntoCup, ReturnBottle), which `hoi-bt skill eval` runs too. Here every bottle-moving
+    motion keeps 2 cm clear of every tracked cup but the target (`avoid="cup"`, `cup`).
 
   Blackboard inputs (hoi-bt run trees/pour.xml, bb horizon=0, bb threshold=0.7):
     horizon (s, default 3), threshold (default 0.5), serve_forever (default false).
@@ -81,9 +82,9 @@
                 <Script name="count_attempt" code="attempts := cup == attempt_cup ? attempts + 1 : 1; attempt_cup := cup; poured := false"/>
                 <Fallback name="pour_or_put_back">
                   <Sequence name="pour_and_return">
-                    <SubTree ID="PourIntoCup" name="pour_into_cup" cup_pose="{cup_pose}" tilted="{poured}" failure="{pour_failure}"/>
+                    <SubTree ID="PourIntoCup" name="pour_into_cup" cup_pose="{cup_pose}" cup="{cup}" avoid="cup" tilted="{poured}" failure="{pour_failure}"/>
                     <AppendInstance name="mark_served" list="{served}" instance="{cup}" count="{served_count}"/>
-                    <SubTree ID="ReturnBottle" name="return_and_home" bottle_pose="{bottle_home_pose}"/>
+                    <SubTree ID="ReturnBottle" name="return_and_home" bottle_pose="{bottle_home_pose}" cup="{cup}" avoid="cup"/>
                   </Sequence>
                   <Sequence name="pour_failed">
                     <Fallback name="record_the_attempt">
@@ -100,7 +101,7 @@
                     <Fallback name="put_the_bottle_back">
                       <Sequence name="while_held">
                         <Holding name="bottle_still_held" object="bottle"/>
-                        <SubTree ID="ReturnBottle" name="return_after_failure" bottle_pose="{bottle_home_pose}"/>
+                        <SubTree ID="ReturnBottle" name="return_after_failure" bottle_pose="{bottle_home_pose}" cup="{cup}" avoid="cup"/>
                       </Sequence>
                       <DmpSkill name="home_after_failure" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
                     </Fallback>
@@ -114,7 +115,7 @@
                 </Inverter>
                 <HoiCondition name="approach_expected" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" dwell="0.3" exclude="{served}" also_exclude="{failed}"/>
                 <SetBlackboard name="remember_bottle_home" output_key="bottle_home_pose" value="{bottle#1_pose}"/>
-                <SubTree ID="GrabBottle" name="grab" bottle_pose="{bottle_home_pose}"/>
+                <SubTree ID="GrabBottle" name="grab" bottle_pose="{bottle_home_pose}" avoid="cup"/>
               </Sequence>
               <Sequence name="move_away_branch">
                 <Holding name="still_grabbed" object="bottle"/>

@@ -63,9 +63,9 @@ trees:
                                             - Sequence:
                                                 name: pour_and_return
                                                 children:
-                                                  - SubTree: { name: pour_into_cup, ID: PourIntoCup, cup_pose: "{cup_pose}", tilted: "{poured}", failure: "{pour_failure}" }
+                                                  - SubTree: { name: pour_into_cup, ID: PourIntoCup, cup_pose: "{cup_pose}", cup: "{cup}", avoid: cup, tilted: "{poured}", failure: "{pour_failure}" }
                                                   - AppendInstance: { name: mark_served, list: "{served}", instance: "{cup}", count: "{served_count}" }
-                                                  - SubTree: { name: return_and_home, ID: ReturnBottle, bottle_pose: "{bottle_home_pose}" }
+                                                  - SubTree: { name: return_and_home, ID: ReturnBottle, bottle_pose: "{bottle_home_pose}", cup: "{cup}", avoid: cup }
                                             - Sequence:
                                                 name: pour_failed
                                                 children:
@@ -90,7 +90,7 @@ trees:
                                                             name: while_held
                                                             children:
                                                               - Holding: { name: bottle_still_held, object: bottle }
-                                                              - SubTree: { name: return_after_failure, ID: ReturnBottle, bottle_pose: "{bottle_home_pose}" }
+                                                              - SubTree: { name: return_after_failure, ID: ReturnBottle, bottle_pose: "{bottle_home_pose}", cup: "{cup}", avoid: cup }
                                                         - DmpSkill: { name: home_after_failure, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
                                                   - AlwaysFailure: { name: the_pour_failed }
                                 - Sequence:
@@ -102,7 +102,7 @@ trees:
                                             - Holding: { name: bottle_held, object: bottle }
                                       - HoiCondition: { name: approach_expected, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", dwell: 0.3, exclude: "{served}", also_exclude: "{failed}" }
                                       - SetBlackboard: { name: remember_bottle_home, output_key: bottle_home_pose, value: "{bottle#1_pose}" }
-                                      - SubTree: { name: grab, ID: GrabBottle, bottle_pose: "{bottle_home_pose}" }
+                                      - SubTree: { name: grab, ID: GrabBottle, bottle_pose: "{bottle_home_pose}", avoid: cup }
                                 - Sequence:
                                     name: move_away_branch
                                     children:

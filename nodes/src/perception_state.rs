@@ -243,7 +243,8 @@ mod tests {
             s.set_predictions(Duration::from_millis(t), vec![hold(1, 1, *c, t)]);
         }
         let p = hold(1, 1, 0.0, 0);
-        let ms = |l: f64| s.onset(&p, l).map(|d| d.as_millis());
+        let ms_of = |s: &PerceptionState, l: f64| s.onset(&p, l).map(|d| d.as_millis());
+        let ms = |l: f64| ms_of(&s, l);
         // Above 0.5: since 0.7 at 600 ms (0.3 at 500 ms broke the run).
         assert_eq!(ms(0.5), Some(600));
         assert_eq!(
@@ -260,11 +261,11 @@ mod tests {
         assert_eq!(ms(0.96), None, "the latest report is not above");
         // The same observation again changes nothing; a pair no longer reported is forgotten.
         s.set_predictions(Duration::from_millis(800), vec![hold(1, 1, 0.95, 700)]);
-        assert_eq!(ms(0.5), Some(600));
+        assert_eq!(ms_of(&s, 0.5), Some(600));
         s.set_predictions(Duration::from_millis(900), vec![hold(2, 2, 0.9, 900)]);
-        assert_eq!(ms(0.5), None);
+        assert_eq!(ms_of(&s, 0.5), None);
         s.set_predictions(Duration::from_millis(1000), vec![hold(1, 1, 0.9, 1000)]);
-        assert_eq!(ms(0.5), Some(1000));
+        assert_eq!(ms_of(&s, 0.5), Some(1000));
     }
 
     #[test]

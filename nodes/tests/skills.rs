@@ -124,8 +124,10 @@ fn a_tree_grasps_the_bottle_moves_it_and_places_it() {
              <Gripper action="open"/>
              <DmpSkill skill="grab_bottle" goal="{{bottle#1_pose}}" offset="{GRASP_OFFSET}" duration="2.5"/>
              <Gripper action="grasp" width="0.066" grasped="{{held}}"/>
-             <DmpSkill skill="place_bottle" goal="{place}" offset="{GRASP_OFFSET}" duration="3"/>
+             <Holding object="bottle" grasped="{{in_hand}}"/>
+             <DmpSkill skill="place_bottle" goal="{place}" offset="{GRASP_OFFSET}" duration="3" hold="0.2" outcome="{{placed}}"/>
              <Gripper action="open"/>
+             <Inverter><Holding object="bottle"/></Inverter>
              <ImpedanceMove goal="0.45;0.05;0.5;0;1;0;0" duration="1"/>
            </Sequence>"#
     );
@@ -158,6 +160,10 @@ fn a_tree_grasps_the_bottle_moves_it_and_places_it() {
     );
     assert!(tilt < 0.1, "bottle tilted {tilt} rad");
     assert!(rig.state().grasped.is_none());
+    // `Holding` read the robot's grasp; the place reached its goal and held it 0.2 s.
+    let entry = |k: &str| rig.tree.blackboard().get(bt_engine::ScopeId::ROOT, k).map(|v| v.to_literal());
+    assert_eq!(entry("in_hand").as_deref(), Some("bottle"));
+    assert_eq!(entry("placed").as_deref(), Some("reached"));
 }
 
 /// A ReactiveFallback whose first branch runs `grab_bottle` while `{go}` holds; `second` runs
@@ -263,12 +269,14 @@ fn the_skill_after_a_halted_one_starts_from_the_current_pose() {
 #[test]
 fn a_safety_refusal_fails_the_skill() {
     // Outside the workspace box (x ≤ 0.9 m): refused, FAILURE, the arm never moves there.
-    let body = r#"<DmpSkill skill="grab_bottle" goal="1.5;0;0.3;0;1;0;0"/>"#;
+    let body = r#"<DmpSkill skill="grab_bottle" goal="1.5;0;0.3;0;1;0;0" outcome="{why}"/>"#;
     let mut rig = Rig::new(body, world((0.5, 0.2)));
     let start = rig.state().tcp.position;
     let mut poses = NoisyPoseSource::new(1, 0.0);
     assert_eq!(rig.tick(&mut poses), Status::Failure);
     assert!((rig.state().tcp.position - start).norm() < 0.005);
+    let why = rig.tree.blackboard().get(bt_engine::ScopeId::ROOT, "why").map(|v| v.to_literal());
+    assert_eq!(why.as_deref(), Some("goal unreachable"));
 }
 
 #[test]

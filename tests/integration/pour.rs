@@ -300,7 +300,44 @@ fn a_human_who_walks_away_gets_the_bottle_put_back() {
     assert!(ep.starts("pour").is_empty(), "nobody held the cup");
     assert!(ep.object_moved("bottle#1") < 0.03, "bottle back");
     assert!(ep.tcp_from_home() < 0.03, "arm home");
-    assert_eq!(ep.writes("grabbed").last().unwrap().as_f64(), Some(0.0));
+    // The gripper let go (the tree reads the robot's grasp, it keeps no `grabbed` flag).
+    assert!(ep.first("let_go", "SUCCESS").unwrap() > put_back);
+    assert_eq!(ep.writes("served_count").last(), Some(&Value::from(0)));
+}
+
+/// The human holds the cup where the arm cannot reach it (`tests/data/serving/unreachable-cup.yaml`):
+/// the tree never reports SUCCESS, the bottle goes back after each failed attempt, the cup
+/// is given up on after the second with the skill's reason, and the run exits 1.
+#[test]
+fn an_unreachable_cup_is_given_up_the_bottle_goes_back_and_the_run_fails() {
+    let scenario = path("tests/data/serving/unreachable-cup.yaml");
+    let ep = episode("trees/pour.xml", &["--scenario", &scenario, "--seed", "5"]);
+    let logs = ep.logs();
+    assert_eq!(ep.outcome.exit_code, 1, "{logs:?}");
+    assert_eq!(ep.last("tick_end")["status"], "FAILURE", "{logs:?}");
+    assert!(
+        ep.events
+            .iter()
+            .filter(|e| e["event"] == "tick_end")
+            .all(|e| e["status"] != "SUCCESS"),
+        "the tree never reports SUCCESS"
+    );
+    assert!(ep.first("pour", "SUCCESS").is_none(), "no tilt reached its goal");
+    assert_eq!(ep.starts("grab_bottle").len(), 2, "two attempts: {logs:?}");
+    assert_eq!(ep.status_times("return_bottle", "SUCCESS").len(), 2);
+    assert!(ep.object_moved("bottle#1") < 0.03, "bottle back");
+    assert!(ep.tcp_from_home() < 0.03, "arm home");
+    let failed = ep.writes("failed").last().unwrap().clone();
+    assert_eq!(
+        failed,
+        serde_json::json!([{ "instance": "cup#2", "reason": "goal unreachable" }]),
+        "{logs:?}"
+    );
+    assert!(
+        logs.iter().any(|m| m.starts_with("goal unreachable")),
+        "{logs:?}"
+    );
+    assert_eq!(ep.outcome.summary["end"], "returned FAILURE");
 }
 
 #[test]
@@ -330,7 +367,7 @@ fn serve_forever_serves_two_humans_one_after_the_other() {
     let cups: Vec<Value> = ep.writes("cup");
     assert_eq!(cups.first().unwrap(), &Value::from(holds[0].0.as_str()));
     assert_eq!(cups.last().unwrap(), &Value::from(holds[1].0.as_str()));
-    // Flags: poured, reset once the first human had left, poured again.
+    // The served set grows by one cup per pour; `poured` is per cup.
     let poured: Vec<bool> = ep
         .writes("poured")
         .iter()
@@ -338,8 +375,8 @@ fn serve_forever_serves_two_humans_one_after_the_other() {
         .collect();
     let mut flips = poured.clone();
     flips.dedup();
-    // (The second human leaves too, so the flags may be reset once more at the end.)
     assert!(flips.starts_with(&[false, true, false, true]), "{poured:?}");
+    assert_eq!(ep.writes("served_count").last(), Some(&Value::from(2)));
     assert_eq!(ep.starts("grab_bottle").len(), 2);
     assert_eq!(
         ep.outcome.episode.as_ref().unwrap().serving_times_s.len(),

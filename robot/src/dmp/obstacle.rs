@@ -91,6 +91,9 @@ pub struct ObstacleAvoidance {
     pub steering_gain: f64,
     /// Exponent β of the heading factor `cos^β θ`.
     pub steering_exponent: f64,
+    /// The largest coupling acceleration (m/s²): a rollout that starts inside an obstacle's
+    /// margin is pushed out, not thrown.
+    pub max_acceleration: f64,
 }
 
 /// The smallest margin the barrier is evaluated at (m): below it the push is capped, so
@@ -99,7 +102,7 @@ const MIN_MARGIN_M: f64 = 1e-3;
 
 impl ObstacleAvoidance {
     /// Avoids `obstacles`, keeping `clearance` (m), with the default gains (influence 6 cm,
-    /// barrier 2·10⁻⁴ m⁴/s², steering 0.5 m/s, β = 2).
+    /// barrier 2·10⁻⁴ m⁴/s², steering 0.5 m/s, β = 2, at most 30 m/s²).
     pub fn new(obstacles: Vec<Obstacle>, clearance: f64) -> Self {
         Self {
             obstacles,
@@ -108,6 +111,7 @@ impl ObstacleAvoidance {
             barrier_gain: 2e-4,
             steering_gain: 0.5,
             steering_exponent: 2.0,
+            max_acceleration: 30.0,
         }
     }
 
@@ -136,6 +140,10 @@ impl ObstacleAvoidance {
             let steering =
                 self.steering_gain * toward.powf(self.steering_exponent) * speed / (d * d);
             a += normal * (barrier + steering);
+        }
+        let n = a.norm();
+        if n > self.max_acceleration {
+            a *= self.max_acceleration / n;
         }
         a
     }
