@@ -33,7 +33,8 @@
     `serve_forever` it never ends: it waits for the next held, unserved cup.
   - The skills and their parameters are the subtrees of pour-skills.xml (GrabBottle,
     PourIntoCup, ReturnBottle), which `hoi-bt skill eval` runs too. Here every bottle-moving
-    motion keeps 2 cm clear of every tracked cup but the target (`avoid="cup"`, `cup`).
+    motion (and `put_back`) keeps 2 cm clear of every tracked cup but the target
+    (`avoid="cup"`, `cup`).
 
   Blackboard inputs (hoi-bt run trees/pour.xml, bb horizon=0, bb threshold=0.7):
     horizon (s, default 3), threshold (default 0.5), serve_forever (default false).
@@ -120,7 +121,7 @@
               <Sequence name="move_away_branch">
                 <Holding name="still_grabbed" object="bottle"/>
                 <HoiCondition name="approach_withdrawn" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" compare="below" dwell="1.0" exclude="{served}" also_exclude="{failed}"/>
-                <DmpSkill name="put_back" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.02" angle_tolerance="0.2"/>
+                <DmpSkill name="put_back" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.02" angle_tolerance="0.2" avoid="cup"/>
                 <Gripper name="let_go" action="open"/>
                 <DmpSkill name="back_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
               </Sequence>

@@ -108,7 +108,7 @@ trees:
                                     children:
                                       - Holding: { name: still_grabbed, object: bottle }
                                       - HoiCondition: { name: approach_withdrawn, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", compare: below, dwell: 1.0, exclude: "{served}", also_exclude: "{failed}" }
-                                      - DmpSkill: { name: put_back, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 3, tolerance: 0.02, angle_tolerance: 0.2 }
+                                      - DmpSkill: { name: put_back, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 3, tolerance: 0.02, angle_tolerance: 0.2, avoid: cup }
                                       - Gripper: { name: let_go, action: open }
                                       - DmpSkill: { name: back_home, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
                                 - AlwaysSuccess: { name: idle }
