@@ -161,7 +161,12 @@ fn a_tree_grasps_the_bottle_moves_it_and_places_it() {
     assert!(tilt < 0.1, "bottle tilted {tilt} rad");
     assert!(rig.state().grasped.is_none());
     // `Holding` read the robot's grasp; the place reached its goal and held it 0.2 s.
-    let entry = |k: &str| rig.tree.blackboard().get(bt_engine::ScopeId::ROOT, k).map(|v| v.to_literal());
+    let entry = |k: &str| {
+        rig.tree
+            .blackboard()
+            .get(bt_engine::ScopeId::ROOT, k)
+            .map(|v| v.to_literal())
+    };
     assert_eq!(entry("in_hand").as_deref(), Some("bottle"));
     assert_eq!(entry("placed").as_deref(), Some("reached"));
 }
@@ -275,7 +280,11 @@ fn a_safety_refusal_fails_the_skill() {
     let mut poses = NoisyPoseSource::new(1, 0.0);
     assert_eq!(rig.tick(&mut poses), Status::Failure);
     assert!((rig.state().tcp.position - start).norm() < 0.005);
-    let why = rig.tree.blackboard().get(bt_engine::ScopeId::ROOT, "why").map(|v| v.to_literal());
+    let why = rig
+        .tree
+        .blackboard()
+        .get(bt_engine::ScopeId::ROOT, "why")
+        .map(|v| v.to_literal());
     assert_eq!(why.as_deref(), Some("goal unreachable"));
 }
 

@@ -322,7 +322,10 @@ fn an_unreachable_cup_is_given_up_the_bottle_goes_back_and_the_run_fails() {
             .all(|e| e["status"] != "SUCCESS"),
         "the tree never reports SUCCESS"
     );
-    assert!(ep.first("pour", "SUCCESS").is_none(), "no tilt reached its goal");
+    assert!(
+        ep.first("pour", "SUCCESS").is_none(),
+        "no tilt reached its goal"
+    );
     assert_eq!(ep.starts("grab_bottle").len(), 2, "two attempts: {logs:?}");
     assert_eq!(ep.status_times("return_bottle", "SUCCESS").len(), 2);
     assert!(ep.object_moved("bottle#1") < 0.03, "bottle back");
