@@ -1,6 +1,7 @@
 # The default scenario: a human walks to the island, takes hold of the cup, waits until the robot
 # has poured and withdrawn the bottle, brings the cup to their chest and leaves with it.
 name: approach-grab
+family: take-one   # a fixed member of this scene family (docs/scenarios.md)
 duration_s: 45
 objects:
   - { name: bottle, kind: liquid_bottle, at: [0.45, 0.15], jitter: [0.02, 0.02], liquid: 400 }

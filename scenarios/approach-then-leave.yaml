@@ -1,5 +1,6 @@
 # A human walks to the island as if to take the cup, hesitates and walks away without it.
 name: approach-then-leave
+family: approach-leave   # a fixed member of this scene family (docs/scenarios.md)
 duration_s: 30
 objects:
   - { name: bottle, kind: liquid_bottle, at: [0.45, 0.15], jitter: [0.02, 0.02], liquid: 400 }

@@ -1,6 +1,7 @@
 # One human, two cups next to each other: the human stands next to both and takes hold of
 # cup#2 (the nearer one); the robot must pour into that one (trees/pour-two-cups.xml).
 name: two-cups
+family: cups   # a fixed member of this scene family (docs/scenarios.md)
 duration_s: 45
 objects:
   - { name: bottle, kind: liquid_bottle, at: [0.45, 0.15], jitter: [0.02, 0.02], liquid: 400 }

@@ -1,6 +1,7 @@
 # Two humans one after the other (for `--bb serve_forever=true`): the first walks to cup#1,
 # takes hold of it, waits to be served and leaves with it; the second comes later for cup#2.
 name: two-humans-in-turn
+family: two-in-turn   # a fixed member of this scene family (docs/scenarios.md)
 duration_s: 70
 objects:
   - { name: bottle, kind: liquid_bottle, at: [0.45, 0.15], jitter: [0.02, 0.02], liquid: 400 }

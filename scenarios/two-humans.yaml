@@ -1,5 +1,6 @@
 # Two humans, two cups: each walks to their own cup and waits to be served.
 name: two-humans
+family: two-at-once   # a fixed member of this scene family (docs/scenarios.md)
 duration_s: 60
 objects:
   - { name: bottle, kind: liquid_bottle, at: [0.42, 0.0], jitter: [0.02, 0.02], liquid: 400 }

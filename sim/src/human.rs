@@ -4,7 +4,7 @@
 //!
 //! The torso walks at the scripted speed, facing where it goes; the hand rests 0.25 m in front
 //! of the torso at 1.0 m height and moves at 0.5 m/s when reaching. A grabbed object becomes
-//! kinematic and follows the hand rigidly until released.
+//! kinematic and follows the hand rigidly until released (or put back where it was taken).
 
 use nalgebra::{Isometry3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
@@ -37,7 +37,8 @@ pub enum HumanAction {
         /// Walking speed (m/s).
         speed: f64,
     },
-    /// Walk to `distance` m in +x from an object's axis (the human side of the table).
+    /// Walk to `distance` m from an object's axis on one `side` of it (default `front`: +x,
+    /// the human side of the table), then face it.
     Approach {
         /// Object name.
         object: String,
@@ -45,6 +46,9 @@ pub enum HumanAction {
         distance: f64,
         /// Walking speed (m/s).
         speed: f64,
+        /// Which side of the object to stand on.
+        #[serde(default, skip_serializing_if = "ApproachSide::is_front")]
+        side: ApproachSide,
     },
     /// Stand still for `seconds`.
     Wait {
@@ -63,6 +67,9 @@ pub enum HumanAction {
     },
     /// Let go of the held object where it is.
     Release,
+    /// Bring the held object back to where it was taken (the hand to where it grabbed it, at
+    /// [`HAND_SPEED`]) and let go of it there; no effect without a held object.
+    PutBack,
     /// Bring the hand back to its rest position.
     Retract,
     /// Stand still until `particles` liquid balls are in `object`, or `timeout_s` passed.
@@ -74,6 +81,37 @@ pub enum HumanAction {
         /// Longest wait (s).
         timeout_s: f64,
     },
+}
+
+/// The side of an object a human stands on after [`HumanAction::Approach`], in the robot's
+/// base frame (the robot faces +x, across the table to the human side).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ApproachSide {
+    /// +x of the object: across the table from the robot.
+    #[default]
+    Front,
+    /// −y of the object: the robot's right.
+    Right,
+    /// +y of the object: the robot's left.
+    Left,
+}
+
+impl ApproachSide {
+    /// Whether this is the default side (so that scenario files leave it out).
+    pub fn is_front(&self) -> bool {
+        *self == Self::Front
+    }
+
+    /// The floor point `distance` m from an object's axis at `object` on this side.
+    pub fn stand_point(self, object: Vector2<f64>, distance: f64) -> Vector2<f64> {
+        let direction = match self {
+            Self::Front => Vector2::x(),
+            Self::Right => -Vector2::y(),
+            Self::Left => Vector2::y(),
+        };
+        object + direction * distance
+    }
 }
 
 /// What a human is doing, for the fluency metrics.
@@ -161,6 +199,9 @@ pub struct Human {
     pub step_started_s: f64,
     /// Index of the held object and its pose in the hand frame (hand position, heading).
     pub held: Option<(usize, Isometry3<f64>)>,
+    /// Where the hand was when it took hold of the held object ([`HumanAction::PutBack`]
+    /// brings it back there).
+    pub grabbed_at: Option<Vector3<f64>>,
     /// Activity history.
     pub log: ActivityLog,
 }
@@ -177,6 +218,7 @@ impl Human {
             step: 0,
             step_started_s: 0.0,
             held: None,
+            grabbed_at: None,
             log: ActivityLog::default(),
         };
         h.hand = h.hand_rest();
@@ -228,6 +270,23 @@ impl Human {
         let moved = self.position - before;
         self.hand += Vector3::new(moved.x, moved.y, 0.0);
         arrived
+    }
+
+    /// Takes hold of object `index`, whose pose in the hand frame is `in_hand`.
+    pub fn take_hold(&mut self, index: usize, in_hand: Isometry3<f64>) {
+        self.held = Some((index, in_hand));
+        self.grabbed_at = Some(self.hand);
+    }
+
+    /// Lets go of the held object; returns its index.
+    pub fn let_go(&mut self) -> Option<usize> {
+        self.grabbed_at = None;
+        self.held.take().map(|(index, _)| index)
+    }
+
+    /// Where [`HumanAction::PutBack`] moves the hand: where it took the held object.
+    pub fn put_back_target(&self) -> Option<Vector3<f64>> {
+        self.held.and(self.grabbed_at)
     }
 
     /// Moves the hand toward `target`; true once there.

@@ -249,10 +249,12 @@ fn step_human(h: &mut Human, objects: &mut [ForecastObject], now: f64, dt: f64) 
                 object,
                 distance,
                 speed,
+                side,
             } => match index(objects, object) {
                 Some(i) => {
                     let c = objects[i].pose.translation.vector;
-                    let done = h.walk_toward(&Vector2::new(c.x + distance, c.y), *speed, dt);
+                    let target = side.stand_point(Vector2::new(c.x, c.y), *distance);
+                    let done = h.walk_toward(&target, *speed, dt);
                     if done {
                         h.heading = (c.y - h.position.y).atan2(c.x - h.position.x);
                     }
@@ -272,15 +274,25 @@ fn step_human(h: &mut Human, objects: &mut [ForecastObject], now: f64, dt: f64) 
                 if let Some(i) = index(objects, object) {
                     let within = (grasp_point(&objects[i], h) - h.hand).norm() <= GRAB_REACH;
                     if within && h.held.is_none() {
-                        h.held = Some((i, h.hand_pose().inverse() * objects[i].pose));
+                        h.take_hold(i, h.hand_pose().inverse() * objects[i].pose);
                     }
                 }
                 (true, true)
             }
             HumanAction::Release => {
-                h.held = None;
+                h.let_go();
                 (true, true)
             }
+            HumanAction::PutBack => match h.put_back_target() {
+                Some(target) => {
+                    let there = h.move_hand_toward(&target, dt);
+                    if there {
+                        h.let_go();
+                    }
+                    (there, false)
+                }
+                None => (true, false),
+            },
             HumanAction::Retract => {
                 let rest = h.hand_rest();
                 (h.move_hand_toward(&rest, dt), false)

@@ -11,6 +11,7 @@ pub mod bench;
 pub mod camera;
 pub mod convert;
 pub mod error;
+pub mod families;
 pub mod gripper;
 pub mod human;
 pub mod labels;

@@ -979,6 +979,7 @@ impl SimWorld {
                 object,
                 distance,
                 speed,
+                side,
             } => {
                 let Ok(index) = self.object_index(object) else {
                     return (true, Activity::Idle);
@@ -987,7 +988,7 @@ impl SimWorld {
                     return (true, Activity::Idle);
                 };
                 let c = pose.translation.vector;
-                let target = nalgebra::Vector2::new(c.x + distance, c.y);
+                let target = side.stand_point(nalgebra::Vector2::new(c.x, c.y), *distance);
                 let done = self.humans[h].walk_toward(&target, *speed, dt);
                 if done {
                     // Arrived: face the object.
@@ -1022,20 +1023,30 @@ impl SimWorld {
                             {
                                 rb.set_body_type(RigidBodyType::KinematicPositionBased, true);
                             }
-                            self.humans[h].held = Some((index, in_hand));
+                            self.humans[h].take_hold(index, in_hand);
                         }
                     }
                 }
                 (true, Activity::Idle)
             }
             HumanAction::Release => {
-                if let Some((index, _)) = self.humans[h].held.take() {
+                if let Some(index) = self.humans[h].let_go() {
                     if let Some(rb) = self.physics.bodies.get_mut(self.objects[index].body) {
                         rb.set_body_type(RigidBodyType::Dynamic, true);
                     }
                 }
                 (true, Activity::Idle)
             }
+            HumanAction::PutBack => match self.humans[h].put_back_target() {
+                Some(target) => {
+                    let there = self.humans[h].move_hand_toward(&target, dt);
+                    if there {
+                        self.run_action(h, &HumanAction::Release, elapsed, dt);
+                    }
+                    (there, Activity::Reaching)
+                }
+                None => (true, Activity::Idle),
+            },
             HumanAction::Retract => {
                 let rest = self.humans[h].hand_rest();
                 (

@@ -12,6 +12,7 @@ pub mod fluency;
 pub mod nodes;
 pub mod replay;
 pub mod run;
+pub mod scenario;
 pub mod sim;
 pub mod skill;
 pub mod skill_eval;
@@ -60,6 +61,8 @@ pub enum Command {
     Skill(skill::Args),
     /// Run a scenario in the simulated world; record observations and ground-truth labels.
     Sim(sim::Args),
+    /// Scene families: list them, generate a scene from one, check scenario files.
+    Scenario(scenario::Args),
     /// Open the inspector over a recorded trace (`run --trace FILE`): play, pause, seek, step.
     Replay(replay::Args),
     /// Make the simulated HOI data set (`--generate`) or train the HOI4ABOT model on it.
@@ -83,6 +86,7 @@ impl Command {
             Command::Experiment(args) => experiment::run(args, app),
             Command::Skill(args) => skill::run(args),
             Command::Sim(args) => sim::run(args),
+            Command::Scenario(args) => scenario::run(args),
             Command::Replay(args) => replay::run(args),
             Command::Train(args) => train::run(args),
             Command::Teach(args) => teach::run(&args),

@@ -182,6 +182,7 @@ pub fn variation(seed: u64, split: Split) -> (Scenario, Variation) {
                 object: object.clone(),
                 distance: 0.5,
                 speed,
+                side: hoi_sim::human::ApproachSide::Front,
             }];
             if kind == "approach-grab" {
                 script.push(HumanAction::Reach {
@@ -215,6 +216,7 @@ pub fn variation(seed: u64, split: Split) -> (Scenario, Variation) {
     };
     let scenario = Scenario {
         name: format!("{kind}-{seed}"),
+        family: None,
         duration_s: seconds,
         table_top_z: 0.2,
         objects,
@@ -223,6 +225,7 @@ pub fn variation(seed: u64, split: Split) -> (Scenario, Variation) {
             start,
             script,
         }],
+        expect: None,
     };
     let description = Variation {
         file: format!("episode-{seed:06}.jsonl"),
