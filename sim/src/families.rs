@@ -5,10 +5,10 @@
 //!
 //! What every family draws from:
 //! - walking speeds uniform in [`SPEED_RANGE`] (0.2–0.6 m/s);
-//! - the bottle in [`BOTTLE_AREA`] and the cups in [`CUP_AREA`], the table areas over which
-//!   `hoi-bt skill eval` measured the grasp and the pour (docs/skills.md; the arm reaches
-//!   every grasp, carry and pour pose there), with gaps between objects for a hand and for the
-//!   bottle held over a cup;
+//! - the bottle in [`BOTTLE_AREA`] and the cups in [`CUP_AREA`], within the table areas over
+//!   which `hoi-bt skill eval` measured the grasp and the pour (docs/skills.md; the arm reaches
+//!   every grasp, carry and pour pose there: `sim/tests/families.rs`), with gaps between
+//!   objects for a hand and for the bottle held over a cup;
 //! - starts and exits around the table: in front (across the table from the robot) and to
 //!   either side, each path checked to keep the torso clear of the objects;
 //! - people stand at a cup in front of it (+x) or at its side (−y, the robot's right);
@@ -26,7 +26,7 @@ use crate::scenario::{
 /// Walking speeds (m/s).
 pub const SPEED_RANGE: [f64; 2] = [0.2, 0.6];
 /// Where the bottle stands: x range, y range (m, base frame).
-pub const BOTTLE_AREA: ([f64; 2], [f64; 2]) = ([0.40, 0.60], [0.10, 0.30]);
+pub const BOTTLE_AREA: ([f64; 2], [f64; 2]) = ([0.40, 0.56], [0.10, 0.28]);
 /// Where cups stand: x range, y range (m, base frame).
 pub const CUP_AREA: ([f64; 2], [f64; 2]) = ([0.40, 0.60], [-0.30, -0.10]);
 /// Longest generated scene (s), the `stream` family excepted.

@@ -1028,7 +1028,7 @@ mod tests {
         let text = "name: x\nobjects:\n  - { name: a, at: [1, 2] }\n  - name: \"é\"\n    at: [3, 4]\n";
         let p = Positions::of(text);
         let pos = |path: &str| p.offset(path).map(|o| TextPosition::of(text, o));
-        assert_eq!(pos("objects[0].at[1]").map(|p| (p.line, p.column)), Some((3, 23)));
+        assert_eq!(pos("objects[0].at[1]").map(|p| (p.line, p.column)), Some((3, 24)));
         assert_eq!(pos("objects[1].at").map(|p| (p.line, p.column)), Some((5, 9)));
         // A path below a value falls back to the value.
         assert_eq!(pos("objects[1].at[0].x").map(|p| (p.line, p.column)), Some((5, 10)));

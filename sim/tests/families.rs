@@ -156,20 +156,20 @@ fn the_placement_areas_are_within_reach_of_the_grasp_and_the_pour() {
     };
     let bottle_half = hoi_sim::CylinderSpec::liquid_bottle().height / 2.0;
     let cup_half = hoi_sim::CylinderSpec::cup().height / 2.0;
+    let mut unreachable = Vec::new();
     for at in grid(BOTTLE_AREA) {
-        assert!(
-            reachable(&kinematics, &target(at, bottle_half, GRAB)),
-            "grasp at {at:?}"
-        );
+        if !reachable(&kinematics, &target(at, bottle_half, GRAB)) {
+            unreachable.push(format!("grasp at {at:?}"));
+        }
     }
     for at in grid(CUP_AREA) {
         for (name, offset) in [("over the cup", OVER_CUP), ("pour", POUR)] {
             let pose = target(at, cup_half, offset);
-            assert!(reachable(&kinematics, &pose), "{name} at {at:?}");
-            assert!(
-                hoi_robot::WorkspaceBox::default().contains(&pose.position),
-                "{name} at {at:?}"
-            );
+            let inside = hoi_robot::WorkspaceBox::default().contains(&pose.position);
+            if !inside || !reachable(&kinematics, &pose) {
+                unreachable.push(format!("{name} at {at:?}"));
+            }
         }
     }
+    assert!(unreachable.is_empty(), "{unreachable:#?}");
 }
