@@ -181,7 +181,9 @@ pub enum FamilyError {
         known: String,
     },
     /// A duration was given to a family whose length follows from its scripts.
-    #[error("the `{0}` family takes no duration (its length follows from its scripts; only `stream` takes one)")]
+    #[error(
+        "the `{0}` family takes no duration (its length follows from its scripts; only `stream` takes one)"
+    )]
     NoDuration(String),
     /// The duration is not a number of seconds the family can fill.
     #[error("duration {0} s: expected a number of seconds in [60, {MAX_DURATION_S}]")]
@@ -649,7 +651,11 @@ fn two_at_once(d: &mut Draw, _: f64) -> Option<Scene> {
     let layout = layout(d, 2)?;
     // Side by side at two cups a few centimetres apart, two people would stand in each other:
     // the one at the cup nearer the robot's right stands at its side.
-    let right = if layout.cups[0].y < layout.cups[1].y { 0 } else { 1 };
+    let right = if layout.cups[0].y < layout.cups[1].y {
+        0
+    } else {
+        1
+    };
     let front = 1 - right;
     let stand_front = ApproachSide::Front.stand_point(layout.cups[front], STAND_OFF_M);
     let stand_right = ApproachSide::Right.stand_point(layout.cups[right], STAND_OFF_M);

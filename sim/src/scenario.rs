@@ -530,10 +530,7 @@ impl Scenario {
                     format!("objects[{i}].jitter[{k}]"),
                 ));
             }
-            let extent = [
-                o.at[0].abs() + o.jitter[0],
-                o.at[1].abs() + o.jitter[1],
-            ];
+            let extent = [o.at[0].abs() + o.jitter[0], o.at[1].abs() + o.jitter[1]];
             if !on_floor(extent) {
                 return Err(at(
                     ScenarioError::new(
@@ -542,7 +539,10 @@ impl Scenario {
                             "object `{}` may be placed off the floor (|x|, |y| ≤ {FLOOR_HALF_EXTENT_M} m)",
                             o.name
                         ),
-                        format!("a table position, x in {:?} m, y in {:?} m", TABLE_AREA.0, TABLE_AREA.1),
+                        format!(
+                            "a table position, x in {:?} m, y in {:?} m",
+                            TABLE_AREA.0, TABLE_AREA.1
+                        ),
                         "objects stand on the table; e.g. `at: [0.6, -0.15]`",
                     ),
                     format!("objects[{i}].at"),
@@ -596,7 +596,10 @@ impl Scenario {
                             format!(
                                 "axes at least {gap_needed:.3} m apart (the radii) after the jitter"
                             ),
-                            format!("move `{}` away from `{}` or reduce the jitter", o.name, p.name),
+                            format!(
+                                "move `{}` away from `{}` or reduce the jitter",
+                                o.name, p.name
+                            ),
                         ),
                         format!("objects[{i}].at"),
                     ));
@@ -890,9 +893,8 @@ impl Positions {
     fn of(text: &str) -> Self {
         let options = marked_yaml::LoaderOptions::default();
         // marked-yaml has internal assertions; a bug there must not take the caller down.
-        let parsed = std::panic::catch_unwind(|| {
-            marked_yaml::parse_yaml_with_options(0, text, options)
-        });
+        let parsed =
+            std::panic::catch_unwind(|| marked_yaml::parse_yaml_with_options(0, text, options));
         let mut positions = Self::default();
         let Ok(Ok(root)) = parsed else {
             return positions;
@@ -910,7 +912,8 @@ impl Positions {
 
     fn walk(&mut self, node: &marked_yaml::Node, path: String, to_byte: &dyn Fn(usize) -> usize) {
         if let Some(start) = node.span().start() {
-            self.offsets.insert(path.clone(), to_byte(start.character()));
+            self.offsets
+                .insert(path.clone(), to_byte(start.character()));
         }
         match node {
             marked_yaml::Node::Mapping(map) => {
@@ -1025,12 +1028,22 @@ mod tests {
 
     #[test]
     fn positions_follow_paths_through_flow_and_block_style() {
-        let text = "name: x\nobjects:\n  - { name: a, at: [1, 2] }\n  - name: \"é\"\n    at: [3, 4]\n";
+        let text =
+            "name: x\nobjects:\n  - { name: a, at: [1, 2] }\n  - name: \"é\"\n    at: [3, 4]\n";
         let p = Positions::of(text);
         let pos = |path: &str| p.offset(path).map(|o| TextPosition::of(text, o));
-        assert_eq!(pos("objects[0].at[1]").map(|p| (p.line, p.column)), Some((3, 24)));
-        assert_eq!(pos("objects[1].at").map(|p| (p.line, p.column)), Some((5, 9)));
+        assert_eq!(
+            pos("objects[0].at[1]").map(|p| (p.line, p.column)),
+            Some((3, 24))
+        );
+        assert_eq!(
+            pos("objects[1].at").map(|p| (p.line, p.column)),
+            Some((5, 9))
+        );
         // A path below a value falls back to the value.
-        assert_eq!(pos("objects[1].at[0].x").map(|p| (p.line, p.column)), Some((5, 10)));
+        assert_eq!(
+            pos("objects[1].at[0].x").map(|p| (p.line, p.column)),
+            Some((5, 10))
+        );
     }
 }

@@ -76,7 +76,10 @@ fn the_expectation_of_each_family_is_what_docs_scenarios_md_says() {
             let e = s.expectation();
             assert_eq!(
                 e.served.len() + e.unserved.len(),
-                s.objects.iter().filter(|o| o.kind == ObjectKind::Cup).count()
+                s.objects
+                    .iter()
+                    .filter(|o| o.kind == ObjectKind::Cup)
+                    .count()
             );
             e.pours
         };
@@ -86,7 +89,13 @@ fn the_expectation_of_each_family_is_what_docs_scenarios_md_says() {
         for name in ["two-in-turn", "two-at-once"] {
             assert_eq!(pours(name), 2, "{name} {seed}");
         }
-        for name in ["put-back", "approach-leave", "pass-by", "carry-away", "watch"] {
+        for name in [
+            "put-back",
+            "approach-leave",
+            "pass-by",
+            "carry-away",
+            "watch",
+        ] {
             assert_eq!(pours(name), 0, "{name} {seed}");
         }
         let cups = generate("cups", seed, None).unwrap();
@@ -140,7 +149,9 @@ fn the_placement_areas_are_within_reach_of_the_grasp_and_the_pour() {
     // The offsets of trees/pour-skills.xml: grab_bottle, move_to_cup and pour.
     const GRAB: [f64; 7] = [0.0, 0.0, 0.065, 0.353553, 0.612372, 0.612372, -0.353553];
     const OVER_CUP: [f64; 7] = [0.0, 0.11, 0.1305, 0.353553, 0.612372, 0.612372, -0.353553];
-    const POUR: [f64; 7] = [0.0, 0.0469, 0.1027, 0.353553, -0.612372, -0.612372, -0.353553];
+    const POUR: [f64; 7] = [
+        0.0, 0.0469, 0.1027, 0.353553, -0.612372, -0.612372, -0.353553,
+    ];
     let kinematics = PandaKinematics::new();
     let j = PLACEMENT_JITTER_M;
     let grid = |area: ([f64; 2], [f64; 2])| {

@@ -73,7 +73,10 @@ fn generate_writes_a_scene_that_loads_back_with_its_expectation() {
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("family: cups"), "{text}");
-    assert!(text.contains("expect:") && text.contains("pours: 1"), "{text}");
+    assert!(
+        text.contains("expect:") && text.contains("pours: 1"),
+        "{text}"
+    );
     // Seeded: the same seed gives the same file.
     let again = dir.join("again.yaml");
     hoi_bt(&[
@@ -111,12 +114,17 @@ fn generate_writes_a_scene_that_loads_back_with_its_expectation() {
             .contains("duration_s: 600")
     );
     let output = hoi_bt(&[
-        "scenario", "generate", "--family", "take-one", "--duration", "60", "--out", out_str,
+        "scenario",
+        "generate",
+        "--family",
+        "take-one",
+        "--duration",
+        "60",
+        "--out",
+        out_str,
     ]);
     assert_eq!(output.status.code(), Some(2));
-    let output = hoi_bt(&[
-        "scenario", "generate", "--family", "cup", "--out", out_str,
-    ]);
+    let output = hoi_bt(&["scenario", "generate", "--family", "cup", "--out", out_str]);
     assert_eq!(output.status.code(), Some(2));
     assert!(stderr(&output).contains("unknown scene family `cup`"));
 }
@@ -258,7 +266,10 @@ fn bad_scenarios_are_rejected_with_file_line_column_expectation_and_help() {
         let file = dir.join(format!("bad-{i}.yaml"));
         std::fs::write(&file, bad.yaml).unwrap();
         let path = file.to_str().unwrap();
-        for command in [&["scenario", "check"][..], &["sim", "--seconds", "0.1", "--scenario"][..]] {
+        for command in [
+            &["scenario", "check"][..],
+            &["sim", "--seconds", "0.1", "--scenario"][..],
+        ] {
             let mut args = command.to_vec();
             args.push(path);
             let output = hoi_bt(&args);

@@ -93,12 +93,8 @@ pub fn run(args: Args) -> miette::Result<ExitCode> {
 }
 
 fn generate_file(a: &GenerateArgs) -> miette::Result<ExitCode> {
-    let scenario = generate(&a.family, a.seed, a.duration).map_err(|e| {
-        miette!(
-            help = "`hoi-bt scenario list` prints the families",
-            "{e}"
-        )
-    })?;
+    let scenario = generate(&a.family, a.seed, a.duration)
+        .map_err(|e| miette!(help = "`hoi-bt scenario list` prints the families", "{e}"))?;
     let family = FAMILIES
         .iter()
         .find(|f| f.name == a.family)
@@ -168,8 +164,9 @@ pub fn header(source: &str, error: &ScenarioError) -> String {
 /// A scenario error as a miette report over the text it was found in (print it after
 /// [`header`]).
 pub fn report(source: &str, text: &str, error: &ScenarioError) -> miette::Report {
-    let mut diagnostic = miette::MietteDiagnostic::new(format!("invalid scenario: {}", error.message))
-        .with_help(format!("expected {}; {}", error.expected, error.help));
+    let mut diagnostic =
+        miette::MietteDiagnostic::new(format!("invalid scenario: {}", error.message))
+            .with_help(format!("expected {}; {}", error.expected, error.help));
     if let Some(p) = error.position {
         diagnostic = diagnostic.with_label(miette::LabeledSpan::at_offset(
             p.offset,
