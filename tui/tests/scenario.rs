@@ -266,10 +266,16 @@ fn bad_scenarios_are_rejected_with_file_line_column_expectation_and_help() {
         let file = dir.join(format!("bad-{i}.yaml"));
         std::fs::write(&file, bad.yaml).unwrap();
         let path = file.to_str().unwrap();
-        for command in [
-            &["scenario", "check"][..],
-            &["sim", "--seconds", "0.1", "--scenario"][..],
-        ] {
+        let record = dir.join("record.jsonl");
+        let sim = [
+            "sim",
+            "--seconds",
+            "0.1",
+            "--record",
+            record.to_str().unwrap(),
+            "--scenario",
+        ];
+        for command in [&["scenario", "check"][..], &sim[..]] {
             let mut args = command.to_vec();
             args.push(path);
             let output = hoi_bt(&args);
