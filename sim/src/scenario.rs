@@ -197,9 +197,28 @@ pub enum ScenarioErrorKind {
 }
 
 /// A scenario that cannot be used: what is wrong, where (when the text is known), what was
-/// expected there and a suggestion.
+/// expected there and a suggestion (the fields are those of [`ScenarioErrorDetail`], boxed to
+/// keep `Result`s small).
 #[derive(Debug, Clone, PartialEq, Error)]
-pub struct ScenarioError {
+pub struct ScenarioError(Box<ScenarioErrorDetail>);
+
+impl std::ops::Deref for ScenarioError {
+    type Target = ScenarioErrorDetail;
+
+    fn deref(&self) -> &ScenarioErrorDetail {
+        &self.0
+    }
+}
+
+impl std::ops::DerefMut for ScenarioError {
+    fn deref_mut(&mut self) -> &mut ScenarioErrorDetail {
+        &mut self.0
+    }
+}
+
+/// The fields of a [`ScenarioError`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioErrorDetail {
     /// The class of the problem.
     pub kind: ScenarioErrorKind,
     /// What is wrong (one line).
@@ -231,14 +250,14 @@ impl ScenarioError {
         expected: impl Into<String>,
         help: impl Into<String>,
     ) -> Self {
-        Self {
+        Self(Box::new(ScenarioErrorDetail {
             kind,
             message: message.into(),
             path: None,
             position: None,
             expected: expected.into(),
             help: help.into(),
-        }
+        }))
     }
 
     /// The error as a compiler would print it for the file `source`:
