@@ -10,6 +10,12 @@ and the process's CPU time per call (all threads).
 model's forward does; exact, since a blender block has no self-attention); without it the
 whole human window goes through the Human Blender (a straightforward implementation).
 Prints one JSON line.
+
+`--serve` is for `hoi-bt bench model --torch PYTHON`, which interleaves these calls with
+candle's: the script prints one JSON line `{"impl","threads"}`, then reads one JSON request per
+line from stdin, `{"pairs": P, "calls": N}`, and answers each with `{"pairs": P, "ms": [...]}`
+(N timed calls; a pair count's first request is preceded by 2 untimed warm-up calls), until
+stdin closes.
 """
 
 import argparse
@@ -47,6 +53,29 @@ def batch(cfg, pairs, humans, frames, gen):
     }
 
 
+def serve(model, cfg, args, gen):
+    print(json.dumps({"impl": "pytorch " + torch.__version__, "threads": torch.get_num_threads()}), flush=True)
+    inputs = {}
+    with torch.inference_mode():
+        for line in sys.stdin:
+            if not line.strip():
+                continue
+            request = json.loads(line)
+            pairs, calls = int(request["pairs"]), int(request.get("calls", 1))
+            if pairs not in inputs:
+                inputs[pairs] = batch(cfg, pairs, args.humans, args.frames, gen)
+                for _ in range(2):
+                    model(inputs[pairs], last_token_only=args.last_token_only)
+            ms = []
+            cpu_before = time.process_time()
+            for _ in range(calls):
+                start = time.perf_counter()
+                model(inputs[pairs], last_token_only=args.last_token_only).sum().item()
+                ms.append((time.perf_counter() - start) * 1e3)
+            cpu_ms = (time.process_time() - cpu_before) * 1e3
+            print(json.dumps({"pairs": pairs, "ms": ms, "cpu_ms": cpu_ms}), flush=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--config", default="paper", choices=sorted(CONFIGS))
@@ -58,6 +87,7 @@ def main():
     parser.add_argument("--reps", type=int, default=11)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--last-token-only", action="store_true")
+    parser.add_argument("--serve", action="store_true", help="answer timing requests on stdin (see above)")
     args = parser.parse_args()
     if args.threads:
         torch.set_num_threads(args.threads)
@@ -65,6 +95,9 @@ def main():
     gen = torch.Generator().manual_seed(args.seed)
     cfg = CONFIGS[args.config]
     model = HOI4ABOT(cfg, args.variant).eval()
+    if args.serve:
+        serve(model, cfg, args, gen)
+        return
     results = []
     with torch.inference_mode():
         for pairs in [int(p) for p in args.pairs.split(",")]:

@@ -11,6 +11,12 @@
 //! `next_to` and `hold` at τ = 0, 1, 3, 5 s, stamped with the newest frame's time. Health is
 //! fresh while predictions keep coming (the [`HealthThresholds`] by the time of the last
 //! prediction).
+//!
+//! Consecutive windows share most of their key frames, so the source keeps every frame's
+//! encoder tokens while the frame is in its history (the frame cache): each frame is encoded
+//! once, not once per window it is in. The encoder is a function of the observation, so the
+//! predictions are the same with the cache as without it
+//! ([`SimModelSource::without_frame_cache`]).
 
 use std::collections::VecDeque;
 use std::path::Path;
@@ -21,6 +27,7 @@ use crate::ids::TrackId;
 use crate::model::dataset::{HORIZONS_S, SIM_PREDICATES, WINDOW_FRAMES, pairs_in_view};
 use crate::model::predictor::Predictor;
 use crate::model::record::Observation;
+use crate::model::synthetic_encoder::{EncodedFrame, FrameEncoder};
 use crate::model::weights::{WeightsError, load};
 use crate::prediction::{HoiPrediction, PerceptionFrame, TrackedObject};
 use crate::{Perception, SourceStats};
@@ -42,6 +49,8 @@ pub struct SimModelSource {
     last_update: Option<Duration>,
     stats: SourceStats,
     compute: ComputeStats,
+    /// Encoded frames of the history by their time, oldest first; `None` without the cache.
+    frame_cache: Option<Vec<(f64, EncodedFrame)>>,
 }
 
 /// Wall-clock time the model's calls took (for reports; nothing on the simulated clock reads it).
@@ -53,6 +62,9 @@ pub struct ComputeStats {
     pub total: Duration,
     /// The longest call.
     pub max: Duration,
+    /// Frames put through the frame encoder by those calls (with the frame cache about one
+    /// per new frame, without it every key frame of every window).
+    pub frames_encoded: u64,
 }
 
 impl ComputeStats {
@@ -79,7 +91,15 @@ impl SimModelSource {
             last_update: None,
             stats: SourceStats::default(),
             compute: ComputeStats::default(),
+            frame_cache: Some(Vec::new()),
         }
+    }
+
+    /// The same source encoding every key frame of every window again (no frame cache): the
+    /// same predictions, more encoder work; for comparisons.
+    pub fn without_frame_cache(mut self) -> Self {
+        self.frame_cache = None;
+        self
     }
 
     /// A source over the weights file at `path` (written by `hoi-bt train`).
@@ -124,26 +144,8 @@ impl SimModelSource {
         self.compute
     }
 
-    /// The key frames of the window ending at the newest frame, oldest first.
-    fn key_frames(&self) -> Option<Vec<&Observation>> {
-        let newest = self.history.back()?;
-        let oldest = self.history.front()?;
-        Some(
-            (0..WINDOW_FRAMES)
-                .map(|k| {
-                    let t = newest.time_s - (WINDOW_FRAMES - 1 - k) as f64;
-                    self.history
-                        .iter()
-                        .min_by(|a, b| (a.time_s - t).abs().total_cmp(&(b.time_s - t).abs()))
-                        .filter(|f| (f.time_s - t).abs() <= KEY_FRAME_TOLERANCE_S)
-                        .unwrap_or(oldest)
-                })
-                .collect(),
-        )
-    }
-
     fn predict(&mut self) {
-        let Some(frames) = self.key_frames() else {
+        let Some(frames) = key_frames(&self.history) else {
             return;
         };
         let newest = frames[WINDOW_FRAMES - 1];
@@ -155,7 +157,35 @@ impl SimModelSource {
             .collect();
         let newest_time = newest.time_s;
         let started = Instant::now();
-        let result = self.predictor.predict_clips(&[(frames, pairs.clone())]);
+        let clips = [(frames, pairs.clone())];
+        let mut encoded = 0;
+        let result = match &mut self.frame_cache {
+            Some(cache) => {
+                let encoder = self.predictor.encoder();
+                let result = self.predictor.predict_clips_with(&clips, |frame, patches, cls| {
+                    let at = match cache.iter().position(|(t, _)| *t == frame.time_s) {
+                        Some(at) => at,
+                        None => {
+                            encoded += 1;
+                            cache.push((frame.time_s, encoder.encode(frame)));
+                            cache.len() - 1
+                        }
+                    };
+                    patches.extend_from_slice(&cache[at].1.patches);
+                    cls.extend_from_slice(&cache[at].1.cls);
+                });
+                // Frames that left the history leave the cache.
+                if let Some(oldest) = self.history.front().map(|f| f.time_s) {
+                    cache.retain(|(t, _)| *t >= oldest);
+                }
+                result
+            }
+            None => {
+                encoded = clips[0].0.len() as u64;
+                self.predictor.predict_clips(&clips)
+            }
+        };
+        self.compute.frames_encoded += encoded;
         if !pairs.is_empty() {
             let took = started.elapsed();
             self.compute.calls += 1;
@@ -195,6 +225,24 @@ impl SimModelSource {
         }
         self.predicted_from = Some(newest_time);
     }
+}
+
+/// The key frames of the window ending at the newest frame of `history`, oldest first.
+fn key_frames(history: &VecDeque<Observation>) -> Option<Vec<&Observation>> {
+    let newest = history.back()?;
+    let oldest = history.front()?;
+    Some(
+        (0..WINDOW_FRAMES)
+            .map(|k| {
+                let t = newest.time_s - (WINDOW_FRAMES - 1 - k) as f64;
+                history
+                    .iter()
+                    .min_by(|a, b| (a.time_s - t).abs().total_cmp(&(b.time_s - t).abs()))
+                    .filter(|f| (f.time_s - t).abs() <= KEY_FRAME_TOLERANCE_S)
+                    .unwrap_or(oldest)
+            })
+            .collect(),
+    )
 }
 
 impl Perception for SimModelSource {

@@ -109,6 +109,23 @@ fn check(name: &str, variant: Variant) {
         fast.logits.dims(),
         [cfg.horizons_s.len(), batch.pairs.len(), cfg.classes]
     );
+    // Prepared for inference (transposed weight copies): every intermediate and the fast
+    // path's logits still match; the training path still uses the variables.
+    let prepared = model
+        .prepared_for_inference()
+        .expect("prepare for inference");
+    assert!(prepared.is_prepared_for_inference());
+    let (_, trace) = prepared.forward_traced(&batch).expect("prepared traced");
+    for (key, want) in &expected {
+        let diff = max_abs_diff(&trace[key], want);
+        assert!(diff <= TOLERANCE, "{name}/prepared/{key}: max |Δ| = {diff}");
+    }
+    let fast = prepared.forward(&batch).expect("prepared forward");
+    let diff = max_abs_diff(&fast.logits, &expected["logits"]);
+    assert!(diff <= TOLERANCE, "{name}: prepared logits max |Δ| = {diff}");
+    let train = prepared.forward_t(&batch, true).expect("prepared training");
+    let diff = max_abs_diff(&train.logits, &expected["logits"]);
+    assert!(diff <= TOLERANCE, "{name}: prepared training logits max |Δ| = {diff}");
 }
 
 #[test]

@@ -83,3 +83,41 @@ fn the_source_scores_every_pair_in_view_at_every_horizon() {
     assert_eq!(source.stats().messages, 2);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_frame_cache_changes_no_prediction_and_encodes_each_frame_once() {
+    let setup = ModelSetup::seeded("tiny", 3).expect("tiny preset");
+    let varmap = VarMap::new();
+    Model::new(
+        &setup.config,
+        VarBuilder::from_varmap(&varmap, DType::F32, &Device::Cpu),
+    )
+    .expect("model");
+    let dir = std::env::temp_dir().join(format!("hoi-sim-model-cache-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("tiny.safetensors");
+    save(&path, &varmap, &setup, &[]).expect("save");
+    let load = || SimModelSource::from_weights(&path, HealthThresholds::default()).expect("load");
+    let mut cached = load();
+    let mut uncached = load().without_frame_cache();
+    // 12 s at 10 Hz: the window slides over 120 frames, with a gap where the person is away.
+    let mut steps_with_predictions = 0;
+    for i in 0..120 {
+        let t = f64::from(i) * 0.1;
+        let with_person = !(40..50).contains(&i);
+        cached.observe(frame(t, with_person), Vec::new());
+        uncached.observe(frame(t, with_person), Vec::new());
+        let now = Duration::from_secs_f64(t);
+        let a = cached.step(now);
+        let b = uncached.step(now);
+        assert_eq!(a.predictions, b.predictions, "step {i} at {t} s");
+        steps_with_predictions += usize::from(!a.predictions.is_empty());
+    }
+    assert!(steps_with_predictions > 100);
+    let (with, without) = (cached.compute_stats(), uncached.compute_stats());
+    assert_eq!(with.calls, without.calls);
+    // Each frame once with the cache; every key frame of every window without it.
+    assert_eq!(with.frames_encoded, 120);
+    assert_eq!(without.frames_encoded, 6 * 120);
+    std::fs::remove_dir_all(&dir).ok();
+}

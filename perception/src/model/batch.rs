@@ -52,6 +52,30 @@ pub fn clips_to_batch(
     table: &ClassTable,
     device: &Device,
 ) -> Result<PairBatch, ClassTableError> {
+    clips_to_batch_with(
+        clips,
+        encoder,
+        |frame, patches, cls| {
+            let encoded = encoder.encode(frame);
+            patches.extend_from_slice(&encoded.patches);
+            cls.extend_from_slice(&encoded.cls);
+        },
+        table,
+        device,
+    )
+}
+
+/// [`clips_to_batch`] with the frames' tokens from `append_tokens(frame, patches, cls)`, which
+/// appends `frame`'s patch tokens and cls token (as `encoder` encodes it) to the two buffers:
+/// how a caller that keeps already encoded frames (the `sim-model` source's frame cache)
+/// builds the batch without encoding them again. `encoder` gives the grid, width and image size.
+pub fn clips_to_batch_with(
+    clips: &[Clip<'_>],
+    encoder: &SyntheticEncoder,
+    mut append_tokens: impl FnMut(&Observation, &mut Vec<f32>, &mut Vec<f32>),
+    table: &ClassTable,
+    device: &Device,
+) -> Result<PairBatch, ClassTableError> {
     let (rows, cols) = encoder.grid();
     let (n, d) = (rows * cols, encoder.dim());
     let t = clips.first().map_or(0, |c| c.0.len());
@@ -72,9 +96,7 @@ pub fn clips_to_batch(
     };
     for (clip, (frames, clip_pairs)) in clips.iter().enumerate() {
         for f in frames {
-            let encoded = encoder.encode(f);
-            patches.extend_from_slice(&encoded.patches);
-            cls.extend_from_slice(&encoded.cls);
+            append_tokens(f, &mut patches, &mut cls);
         }
         let newest = frames.last().copied();
         for &(person, object) in clip_pairs {

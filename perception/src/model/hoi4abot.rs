@@ -512,6 +512,115 @@ impl Norm {
     }
 }
 
+/// A Linear layer `y = x Wᵀ + b` (W: (out, in), the variable), and once the model is
+/// [prepared for inference](Model::prepared_for_inference) a copy of W transposed to
+/// (in, out), contiguous: with few input rows (a few pairs) gemm streams that layout straight
+/// into its microkernel, while W itself it first repacks at every call.
+#[derive(Debug, Clone)]
+struct Dense {
+    linear: Linear,
+    /// Wᵀ, (in, out), contiguous; a snapshot of W taken by [`Dense::prepare`].
+    transposed: Option<Tensor>,
+}
+
+impl Dense {
+    fn new(in_dim: usize, out_dim: usize, vb: VarBuilder) -> Result<Self> {
+        Ok(Self {
+            linear: candle_nn::linear(in_dim, out_dim, vb)?,
+            transposed: None,
+        })
+    }
+
+    fn prepare(&mut self) -> Result<()> {
+        self.transposed = Some(self.linear.weight().t()?.contiguous()?.detach());
+        Ok(())
+    }
+
+    /// W, (out, in).
+    fn weight(&self) -> &Tensor {
+        self.linear.weight()
+    }
+
+    fn bias(&self, what: &str) -> Result<&Tensor> {
+        self.linear
+            .bias()
+            .ok_or_else(|| ModelError::InvalidConfig(format!("{what} projection without bias")))
+    }
+
+    /// `x (…, in) → (…, out)`; the prepared copy unless training (gradients reach W only
+    /// through the variable).
+    fn forward(&self, x: &Tensor, train: bool) -> Result<Tensor> {
+        match &self.transposed {
+            Some(wt) if !train => {
+                let dims = x.dims();
+                let in_dim = dims[dims.len() - 1];
+                let rows = x.elem_count() / in_dim.max(1);
+                let mut out_dims = dims.to_vec();
+                let (_, out_dim) = wt.dims2()?;
+                out_dims[dims.len() - 1] = out_dim;
+                let y = x
+                    .reshape((rows, in_dim))?
+                    .matmul(wt)?
+                    .broadcast_add(self.bias("linear")?)?;
+                Ok(y.reshape(out_dims)?)
+            }
+            _ => Ok(self.linear.forward(x)?),
+        }
+    }
+}
+
+/// GELU with erf, `0.5 x (1 + erf(x / √2))`, for inference: the MLP's activation as one pass
+/// of a rational erf (no backward pass). candle's `gelu_erf` calls libm's scalar `erff` per
+/// element from its thread pool, which the profile of a few-pair forward showed as ≈ 8 % of
+/// the call plus the pool's spin-waits; this loop vectorises.
+struct GeluErf;
+
+impl candle_core::CustomOp1 for GeluErf {
+    fn name(&self) -> &'static str {
+        "gelu-erf-rational"
+    }
+
+    fn cpu_fwd(
+        &self,
+        storage: &candle_core::CpuStorage,
+        layout: &candle_core::Layout,
+    ) -> candle_core::Result<(candle_core::CpuStorage, candle_core::Shape)> {
+        let candle_core::CpuStorage::F32(data) = storage else {
+            candle_core::bail!("{}: f32 input expected", self.name());
+        };
+        let Some((start, end)) = layout.contiguous_offsets() else {
+            candle_core::bail!("{}: contiguous input expected", self.name());
+        };
+        let input = &data[start..end];
+        let mut out = vec![0f32; input.len()];
+        for (y, &x) in out.iter_mut().zip(input) {
+            *y = 0.5 * x * (1.0 + erf_rational(x * std::f32::consts::FRAC_1_SQRT_2));
+        }
+        Ok((candle_core::CpuStorage::F32(out), layout.shape().clone()))
+    }
+}
+
+/// erf in f32 as a rational function of x on [−4, 4] (clamped outside, where erf is ±1 in
+/// f32): Eigen's and XLA's single-precision approximation (odd degree-13 numerator, even
+/// degree-8 denominator), within 5e-7 of the exact erf everywhere (test
+/// `erf_rational_is_within_5e_7_of_erf`). No branches, so a loop over it vectorises.
+#[allow(clippy::excessive_precision)] // the published coefficients, as written there
+fn erf_rational(x: f32) -> f32 {
+    let x = x.clamp(-4.0, 4.0);
+    let x2 = x * x;
+    let mut p = x2 * -2.726_142_3e-10 + 2.770_681_4e-8;
+    p = x2 * p + -2.101_024e-6;
+    p = x2 * p + -5.692_506_4e-5;
+    p = x2 * p + -7.349_906_3e-4;
+    p = x2 * p + -2.954_599_8e-3;
+    p = x2 * p + -1.609_603_3e-2;
+    let mut q = x2 * -1.456_607_2e-5 + -2.133_740_6e-4;
+    q = x2 * q + -1.682_827e-3;
+    q = x2 * q + -7.373_329e-3;
+    q = x2 * q + -1.426_473_9e-2;
+    x * p / q
+}
+
 /// Keys and values of a context, split into heads: (batch, heads, L, head_dim), contiguous.
 struct KeyValues {
     keys: Tensor,
@@ -533,13 +642,13 @@ impl KeyValues {
 struct Block {
     norm_query: Norm,
     norm_context: Option<Norm>,
-    query: Linear,
-    key: Linear,
-    value: Linear,
-    out: Linear,
+    query: Dense,
+    key: Dense,
+    value: Dense,
+    out: Dense,
     norm_mlp: Norm,
-    fc1: Linear,
-    fc2: Linear,
+    fc1: Dense,
+    fc2: Dense,
     heads: usize,
     dropout: f32,
 }
@@ -555,16 +664,30 @@ impl Block {
             } else {
                 None
             },
-            query: candle_nn::linear(b, b, vb.pp("query"))?,
-            key: candle_nn::linear(b, b, vb.pp("key"))?,
-            value: candle_nn::linear(b, b, vb.pp("value"))?,
-            out: candle_nn::linear(b, b, vb.pp("out"))?,
+            query: Dense::new(b, b, vb.pp("query"))?,
+            key: Dense::new(b, b, vb.pp("key"))?,
+            value: Dense::new(b, b, vb.pp("value"))?,
+            out: Dense::new(b, b, vb.pp("out"))?,
             norm_mlp: Norm::new(b, eps, vb.pp("norm_mlp"))?,
-            fc1: candle_nn::linear(b, cfg.mlp_ratio * b, vb.pp("fc1"))?,
-            fc2: candle_nn::linear(cfg.mlp_ratio * b, b, vb.pp("fc2"))?,
+            fc1: Dense::new(b, cfg.mlp_ratio * b, vb.pp("fc1"))?,
+            fc2: Dense::new(cfg.mlp_ratio * b, b, vb.pp("fc2"))?,
             heads: cfg.heads,
             dropout: cfg.dropout,
         })
+    }
+
+    fn prepare(&mut self) -> Result<()> {
+        for dense in [
+            &mut self.query,
+            &mut self.key,
+            &mut self.value,
+            &mut self.out,
+            &mut self.fc1,
+            &mut self.fc2,
+        ] {
+            dense.prepare()?;
+        }
+        Ok(())
     }
 
     /// (n, L, W) → (n, heads, L, W / heads), contiguous.
@@ -582,8 +705,8 @@ impl Block {
             None => self.norm_query.forward(context, train)?,
         };
         Ok(KeyValues {
-            keys: self.split_heads(&self.key.forward(&normed)?)?,
-            values: self.split_heads(&self.value.forward(&normed)?)?,
+            keys: self.split_heads(&self.key.forward(&normed, train)?)?,
+            values: self.split_heads(&self.value.forward(&normed, train)?)?,
         })
     }
 
@@ -624,11 +747,15 @@ impl Block {
             _ => self.attention(x, context, lq, w, train)?,
         };
         let x = (x + attention)?;
-        let hidden = self
+        let pre = self
             .fc1
-            .forward(&self.norm_mlp.forward(&x, train)?)?
-            .gelu_erf()?;
-        let x = (&x + self.drop(self.fc2.forward(&hidden)?, train)?)?;
+            .forward(&self.norm_mlp.forward(&x, train)?, train)?;
+        let hidden = if train {
+            pre.gelu_erf()?
+        } else {
+            pre.contiguous()?.apply_op1_no_bwd(&GeluErf)?
+        };
+        let x = (&x + self.drop(self.fc2.forward(&hidden, train)?, train)?)?;
         Ok(x)
     }
 
@@ -642,12 +769,14 @@ impl Block {
         w: usize,
         train: bool,
     ) -> Result<Tensor> {
-        let q = self.query.forward(&self.norm_query.forward(x, train)?)?;
+        let q = self
+            .query
+            .forward(&self.norm_query.forward(x, train)?, train)?;
         let attended = match context {
             Context::Normed(normed) => {
                 let kv = KeyValues {
-                    keys: self.split_heads(&self.key.forward(normed)?)?,
-                    values: self.split_heads(&self.value.forward(normed)?)?,
+                    keys: self.split_heads(&self.key.forward(normed, train)?)?,
+                    values: self.split_heads(&self.value.forward(normed, train)?)?,
                 };
                 self.attend(&q, &kv.keys, &kv.values, train)?
             }
@@ -673,7 +802,7 @@ impl Block {
                 }
             }
         };
-        self.drop(self.out.forward(&attended)?, train)
+        self.drop(self.out.forward(&attended, train)?, train)
     }
 
     /// Inference attention branch for rows in groups sharing one (short) key/value set, with
@@ -694,21 +823,19 @@ impl Block {
         let scale = 1.0 / (head_dim as f64).sqrt();
         let normed = self.norm_query.forward(x, false)?;
         let wq = self.query.weight().reshape((heads, head_dim, w))?;
-        let bq = self
-            .query
-            .bias()
-            .ok_or_else(|| ModelError::InvalidConfig("query projection without bias".into()))?
-            .reshape((heads, head_dim, 1))?;
-        let bo = self
-            .out
-            .bias()
-            .ok_or_else(|| ModelError::InvalidConfig("output projection without bias".into()))?;
-        // Wo (W_out, W_in) seen per head: (heads, W_out, head_dim).
-        let wo = self
-            .out
-            .weight()
-            .reshape((w, heads, head_dim))?
-            .transpose(0, 1)?;
+        let bq = self.query.bias("query")?.reshape((heads, head_dim, 1))?;
+        let bo = self.out.bias("output")?;
+        // Wo seen per head: (heads, W_out, head_dim) from W, or (heads, head_dim, W_out) from
+        // the prepared Wᵀ (contiguous).
+        let wo = match &self.out.transposed {
+            Some(wot) => wot.reshape((heads, head_dim, w))?,
+            None => self
+                .out
+                .weight()
+                .reshape((w, heads, head_dim))?
+                .transpose(0, 1)?,
+        };
+        let prepared_out = self.out.transposed.is_some();
         let mut parts = groups
             .iter()
             .map(|g| {
@@ -718,12 +845,16 @@ impl Block {
                 // r (heads · Lk, W), c (heads · Lk)
                 let r = (keys.matmul(&wq)? * scale)?.reshape((heads * lk, w))?;
                 let c = (keys.matmul(&bq)? * scale)?.reshape(heads * lk)?;
-                // u (heads · Lk, W): (heads, W_out, d) @ (heads, d, Lk) → (heads, W_out, Lk)
-                let u = wo
-                    .matmul(&values.transpose(1, 2)?)?
-                    .transpose(1, 2)?
-                    .contiguous()?
-                    .reshape((heads * lk, w))?;
+                // u (heads · Lk, W): (heads, Lk, d) @ (heads, d, W_out) with the prepared Wᵀ,
+                // else (heads, W_out, d) @ (heads, d, Lk) → (heads, W_out, Lk), transposed.
+                let u = if prepared_out {
+                    values.matmul(&wo)?.reshape((heads * lk, w))?
+                } else {
+                    wo.matmul(&values.transpose(1, 2)?)?
+                        .transpose(1, 2)?
+                        .contiguous()?
+                        .reshape((heads * lk, w))?
+                };
                 let rows = normed.narrow(0, g.start, g.len)?.reshape((g.len * lq, w))?;
                 let scores =
                     rows.matmul(&r.t()?)?
@@ -757,19 +888,17 @@ impl Block {
         let heads = self.heads;
         let head_dim = w / heads;
         let scale = 1.0 / (head_dim as f64).sqrt();
-        let bias = |l: &Linear, what: &str| -> Result<Tensor> {
-            l.bias()
-                .cloned()
-                .ok_or_else(|| ModelError::InvalidConfig(format!("{what} projection without bias")))
-        };
-        let q = (self.query.forward(&self.norm_query.forward(x, false)?)? * scale)?; // (n, Lq, W)
+        let q = (self
+            .query
+            .forward(&self.norm_query.forward(x, false)?, false)?
+            * scale)?; // (n, Lq, W)
         // Per head: (heads, n · Lq, d)
         let q_heads = q
             .reshape((n * lq, heads, head_dim))?
             .transpose(0, 1)?
             .contiguous()?;
         let wk = self.key.weight().reshape((heads, head_dim, w))?;
-        let bk = bias(&self.key, "key")?.reshape((heads, head_dim, 1))?;
+        let bk = self.key.bias("key")?.reshape((heads, head_dim, 1))?;
         // q'_h = Wk_hᵀ q_h: (heads, n · Lq, W) → (n, heads · Lq, W)
         let folded = q_heads
             .matmul(&wk)?
@@ -796,15 +925,23 @@ impl Block {
             .contiguous()?
             .reshape((heads, n * lq, w))?;
         // Wv_h (Σ_j a_hj c_j) + bv_h: (heads, n · Lq, d) → (n, Lq, W)
-        let wv = self.value.weight().reshape((heads, head_dim, w))?;
+        // Wv_hᵀ (heads, W_in, d): a view of the prepared Wᵀ (rows contiguous), else of W.
+        let wv_t = match &self.value.transposed {
+            Some(wvt) => wvt.reshape((w, heads, head_dim))?.transpose(0, 1)?,
+            None => self
+                .value
+                .weight()
+                .reshape((heads, head_dim, w))?
+                .transpose(1, 2)?,
+        };
         let attended = mixed
-            .matmul(&wv.transpose(1, 2)?)?
+            .matmul(&wv_t)?
             .reshape((heads, n, lq, head_dim))?
             .permute((1, 2, 0, 3))?
             .contiguous()?
             .reshape((n, lq, w))?
-            .broadcast_add(&bias(&self.value, "value")?)?;
-        Ok(self.out.forward(&attended)?)
+            .broadcast_add(self.value.bias("value")?)?;
+        self.out.forward(&attended, false)
     }
 
     /// The normalised context tokens for [`Context::Normed`].
@@ -841,16 +978,20 @@ enum Context<'a> {
 pub struct Model {
     cfg: Config,
     box_gaussian: Tensor,
-    box_merge: Linear,
+    box_merge: Dense,
     human_query: Tensor,
-    cls_proj: Linear,
-    semantic_proj: Linear,
+    cls_proj: Dense,
+    semantic_proj: Dense,
     object_query: Option<Tensor>,
     object_blender: Vec<Block>,
     human_blender: Vec<Block>,
     stacked: Vec<Block>,
     final_norm: Norm,
     heads: Vec<Linear>,
+    /// The heads stacked for one matmul, (W, heads · C) and (heads · C), once prepared for
+    /// inference (the trainer updates the heads' variables in place, so unprepared models
+    /// stack them at every call).
+    prepared_heads: Option<(Tensor, Tensor)>,
 }
 
 impl Model {
@@ -869,7 +1010,7 @@ impl Model {
                 stdev: cfg.fourier_scale,
             },
         )?;
-        let box_merge = candle_nn::linear(
+        let box_merge = Dense::new(
             4 * cfg.fourier_features,
             cfg.feature_dim,
             bb.pp("box_merge"),
@@ -882,8 +1023,8 @@ impl Model {
                 stdev: 0.02,
             },
         )?;
-        let cls_proj = candle_nn::linear(cfg.feature_dim, w, bb.pp("cls_proj"))?;
-        let semantic_proj = candle_nn::linear(cfg.semantic_dim, w, bb.pp("semantic_proj"))?;
+        let cls_proj = Dense::new(cfg.feature_dim, w, bb.pp("cls_proj"))?;
+        let semantic_proj = Dense::new(cfg.semantic_dim, w, bb.pp("semantic_proj"))?;
         let blocks = |name: &str, cross: bool| -> Result<Vec<Block>> {
             (0..cfg.depth)
                 .map(|i| Block::new(cfg, cross, bb.pp(name).pp(i)))
@@ -928,7 +1069,62 @@ impl Model {
             stacked,
             final_norm,
             heads,
+            prepared_heads: None,
         })
+    }
+
+    /// The model prepared for inference: every Linear weight also kept transposed
+    /// ((in, out), contiguous, the layout the matmul streams at few pairs without repacking)
+    /// and the heads stacked once. [`Model::forward`] and [`Model::forward_traced`] then use
+    /// those copies — the same function up to float rounding, faster at few pairs — and hold
+    /// about twice the weights' memory. The copies are a snapshot: prepare a model after
+    /// loading or training it, not one whose variables a trainer still changes
+    /// ([`Model::forward_t`] with `train` uses the variables themselves either way).
+    pub fn prepared_for_inference(mut self) -> Result<Self> {
+        for dense in [
+            &mut self.box_merge,
+            &mut self.cls_proj,
+            &mut self.semantic_proj,
+        ] {
+            dense.prepare()?;
+        }
+        for block in self
+            .object_blender
+            .iter_mut()
+            .chain(&mut self.human_blender)
+            .chain(&mut self.stacked)
+        {
+            block.prepare()?;
+        }
+        let (weight, bias) = self.stacked_heads()?;
+        self.prepared_heads = Some((weight.t()?.contiguous()?.detach(), bias.detach()));
+        Ok(self)
+    }
+
+    /// Whether [`Model::prepared_for_inference`] made this model.
+    pub fn is_prepared_for_inference(&self) -> bool {
+        self.prepared_heads.is_some()
+    }
+
+    /// The heads' weights stacked (heads · C, W) and biases (heads · C).
+    fn stacked_heads(&self) -> Result<(Tensor, Tensor)> {
+        let weight = Tensor::cat(
+            &self
+                .heads
+                .iter()
+                .map(|h| h.weight().clone())
+                .collect::<Vec<_>>(),
+            0,
+        )?;
+        let bias = Tensor::cat(
+            &self
+                .heads
+                .iter()
+                .filter_map(|h| h.bias().cloned())
+                .collect::<Vec<_>>(),
+            0,
+        )?;
+        Ok((weight, bias))
     }
 
     /// The configuration the model was built with.
@@ -989,13 +1185,17 @@ impl Model {
 
     /// Random-Fourier box embedding, boxes (E, T, 4) → (E, T, D).
     pub fn box_embedding(&self, boxes: &Tensor) -> Result<Tensor> {
+        self.box_embedding_t(boxes, false)
+    }
+
+    fn box_embedding_t(&self, boxes: &Tensor, train: bool) -> Result<Tensor> {
         let (e, t, _) = boxes.dims3()?;
         let f = self.cfg.fourier_features;
         let corners = ((boxes.reshape((e * t * 2, 2))? * 2.0)? - 1.0)?;
         let projected = (corners.matmul(&self.box_gaussian)? * (2.0 * std::f64::consts::PI))?;
         let fourier = Tensor::cat(&[projected.sin()?, projected.cos()?], D::Minus1)?;
         let fourier = fourier.reshape((e, t, 4 * f))?;
-        Ok(self.box_merge.forward(&fourier)?)
+        self.box_merge.forward(&fourier, train)
     }
 
     /// Per-entity visual features from patch weights (E, T, N) of entities in `clips`.
@@ -1107,7 +1307,7 @@ impl Model {
             |boxes: &Tensor, clips: &[usize]| -> Result<(Tensor, Tensor, Tensor, Tensor)> {
                 let weights = self.patch_weights(boxes)?;
                 let features = self.merge_patches(&batch.patch_tokens, &weights, clips)?;
-                let embedding = self.box_embedding(boxes)?;
+                let embedding = self.box_embedding_t(boxes, train)?;
                 let tokens = Tensor::cat(&[&embedding, &features], D::Minus1)?;
                 Ok((weights, features, embedding, tokens))
             };
@@ -1123,7 +1323,7 @@ impl Model {
         // Windows.
         let humans = batch.human_clips.len();
         let objects = batch.object_clips.len();
-        let cls = self.cls_proj.forward(&batch.cls_tokens.mean(1)?)?; // (B, W)
+        let cls = self.cls_proj.forward(&batch.cls_tokens.mean(1)?, train)?; // (B, W)
         let human_cls = cls.index_select(
             &index(batch.human_clips.iter().map(|&c| c as u32).collect())?,
             0,
@@ -1136,7 +1336,7 @@ impl Model {
             .broadcast_add(&sinusoidal(t + 2, w, &dev)?)?;
         let semantic = self
             .semantic_proj
-            .forward(&batch.object_semantics)?
+            .forward(&batch.object_semantics, train)?
             .unsqueeze(1)?;
         let object_window = Tensor::cat(&[semantic, object_tokens], 1)?
             .broadcast_add(&sinusoidal(t + 1, w, &dev)?)?;
@@ -1208,28 +1408,16 @@ impl Model {
         };
         record("last_token", &last);
         let normed = self.final_norm.forward(&last, train)?;
-        // All heads in one matmul: weights stacked (heads · C, W) at every call (they are
-        // variables a trainer updates in place).
+        // All heads in one matmul.
         let heads = self.heads.len();
-        let weight = Tensor::cat(
-            &self
-                .heads
-                .iter()
-                .map(|h| h.weight().clone())
-                .collect::<Vec<_>>(),
-            0,
-        )?;
-        let bias = Tensor::cat(
-            &self
-                .heads
-                .iter()
-                .filter_map(|h| h.bias().cloned())
-                .collect::<Vec<_>>(),
-            0,
-        )?;
-        let logits = normed
-            .matmul(&weight.t()?)?
-            .broadcast_add(&bias)?
+        let projected = match &self.prepared_heads {
+            Some((weight_t, bias)) if !train => normed.matmul(weight_t)?.broadcast_add(bias)?,
+            _ => {
+                let (weight, bias) = self.stacked_heads()?;
+                normed.matmul(&weight.t()?)?.broadcast_add(&bias)?
+            }
+        };
+        let logits = projected
             .reshape((p, heads, self.cfg.classes))?
             .transpose(0, 1)?
             .contiguous()?;
@@ -1288,4 +1476,55 @@ fn sinusoidal(len: usize, dim: usize, dev: &Device) -> Result<Tensor> {
         }
     }
     Ok(Tensor::from_vec(table, (len, dim), dev)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// erf in f64 by its Taylor series (|x| ≤ 3) or its asymptotic continued fraction.
+    fn erf_f64(x: f64) -> f64 {
+        let ax = x.abs();
+        let r = if ax <= 3.0 {
+            let mut term = ax;
+            let mut sum = ax;
+            let mut n = 0.0;
+            while term.abs() > 1e-17 * sum.abs() {
+                n += 1.0;
+                term *= -ax * ax / n;
+                sum += term / (2.0 * n + 1.0);
+            }
+            sum * 2.0 / std::f64::consts::PI.sqrt()
+        } else {
+            // erfc(x) = exp(−x²)/√π · 1/(x + 1/2/(x + 1/(x + 3/2/(x + …))))
+            let mut f = ax;
+            for k in (1..60).rev() {
+                f = ax + (k as f64 / 2.0) / f;
+            }
+            1.0 - (-ax * ax).exp() / std::f64::consts::PI.sqrt() / f
+        };
+        r.copysign(x)
+    }
+
+    #[test]
+    fn erf_rational_is_within_5e_7_of_erf() {
+        let mut worst: f64 = 0.0;
+        for i in -80_000..=80_000 {
+            let x = i as f64 * 1e-4;
+            let err = (f64::from(erf_rational(x as f32)) - erf_f64(x)).abs();
+            worst = worst.max(err);
+        }
+        assert!(worst < 5e-7, "max |Δ| = {worst}");
+    }
+
+    #[test]
+    fn the_inference_gelu_matches_candles_gelu_erf() -> Result<()> {
+        let x = Tensor::arange(-6000i64, 6000, &Device::Cpu)?.to_dtype(DType::F32)? * 1e-3;
+        let x = x?;
+        let fast = x.apply_op1_no_bwd(&GeluErf)?;
+        let exact = x.gelu_erf()?;
+        let diff = (fast - exact)?.abs()?.max(0)?.to_scalar::<f32>()?;
+        assert!(diff < 2e-6, "max |Δ| = {diff}");
+        Ok(())
+    }
 }

@@ -3,10 +3,11 @@
 
 use candle_core::{Device, Tensor};
 
-use crate::model::batch::{Clip, clips_to_batch, predicate_columns, window_clips};
+use crate::model::batch::{Clip, clips_to_batch, clips_to_batch_with, predicate_columns, window_clips};
+use crate::model::record::Observation;
 use crate::model::dataset::{Episode, WindowSample};
 use crate::model::evaluation::WindowPrediction;
-use crate::model::hoi4abot::Model;
+use crate::model::hoi4abot::{Model, PairBatch};
 use crate::model::synthetic_encoder::SyntheticEncoder;
 use crate::model::weights::{ModelSetup, WeightsError};
 
@@ -21,9 +22,15 @@ pub struct Predictor {
 }
 
 impl Predictor {
-    /// A predictor for `model` built with `setup`.
+    /// A predictor for `model` built with `setup` (it keeps the model
+    /// [prepared for inference](Model::prepared_for_inference)).
     pub fn new(model: Model, setup: ModelSetup) -> Result<Self, WeightsError> {
         let device = Device::Cpu;
+        let model = if model.is_prepared_for_inference() {
+            model
+        } else {
+            model.prepared_for_inference()?
+        };
         let columns = Tensor::new(predicate_columns(setup.config.classes).as_slice(), &device)?;
         Ok(Self {
             encoder: setup.frame_encoder(),
@@ -39,6 +46,11 @@ impl Predictor {
         &self.setup
     }
 
+    /// The frame encoder the model's inputs come from.
+    pub fn encoder(&self) -> &SyntheticEncoder {
+        &self.encoder
+    }
+
     /// The simulator predicates the model predicts, in the order of [`Self::predict_clips`]'s
     /// innermost vectors: the first [`Self::predicate_count`] of [`SIM_PREDICATES`](crate::model::dataset::SIM_PREDICATES).
     pub fn predicate_count(&self) -> usize {
@@ -50,12 +62,39 @@ impl Predictor {
     /// frames (oldest first) and its (person, object) track pairs.
     pub fn predict_clips(&self, clips: &[Clip<'_>]) -> Result<Vec<WindowPrediction>, WeightsError> {
         let batch = clips_to_batch(clips, &self.encoder, &self.setup.classes, &self.device)?;
+        self.predict_batch(clips, &batch)
+    }
+
+    /// [`Self::predict_clips`] with the frames' tokens from `append_tokens(frame, patches, cls)`
+    /// (see [`clips_to_batch_with`]): for a caller that keeps encoded frames. The result is
+    /// the same as [`Self::predict_clips`]'s when `append_tokens` appends what
+    /// [`Self::encoder`] encodes.
+    pub fn predict_clips_with(
+        &self,
+        clips: &[Clip<'_>],
+        append_tokens: impl FnMut(&Observation, &mut Vec<f32>, &mut Vec<f32>),
+    ) -> Result<Vec<WindowPrediction>, WeightsError> {
+        let batch = clips_to_batch_with(
+            clips,
+            &self.encoder,
+            append_tokens,
+            &self.setup.classes,
+            &self.device,
+        )?;
+        self.predict_batch(clips, &batch)
+    }
+
+    fn predict_batch(
+        &self,
+        clips: &[Clip<'_>],
+        batch: &PairBatch,
+    ) -> Result<Vec<WindowPrediction>, WeightsError> {
         if batch.pairs.is_empty() {
             return Ok(clips.iter().map(|_| Vec::new()).collect());
         }
         let probabilities = self
             .model
-            .forward(&batch)?
+            .forward(batch)?
             .probabilities()?
             .index_select(&self.columns, 2)?
             .to_vec3::<f32>()?; // (heads, P, C)
