@@ -162,18 +162,20 @@ impl SimModelSource {
         let result = match &mut self.frame_cache {
             Some(cache) => {
                 let encoder = self.predictor.encoder();
-                let result = self.predictor.predict_clips_with(&clips, |frame, patches, cls| {
-                    let at = match cache.iter().position(|(t, _)| *t == frame.time_s) {
-                        Some(at) => at,
-                        None => {
-                            encoded += 1;
-                            cache.push((frame.time_s, encoder.encode(frame)));
-                            cache.len() - 1
-                        }
-                    };
-                    patches.extend_from_slice(&cache[at].1.patches);
-                    cls.extend_from_slice(&cache[at].1.cls);
-                });
+                let result = self
+                    .predictor
+                    .predict_clips_with(&clips, |frame, patches, cls| {
+                        let at = match cache.iter().position(|(t, _)| *t == frame.time_s) {
+                            Some(at) => at,
+                            None => {
+                                encoded += 1;
+                                cache.push((frame.time_s, encoder.encode(frame)));
+                                cache.len() - 1
+                            }
+                        };
+                        patches.extend_from_slice(&cache[at].1.patches);
+                        cls.extend_from_slice(&cache[at].1.cls);
+                    });
                 // Frames that left the history leave the cache.
                 if let Some(oldest) = self.history.front().map(|f| f.time_s) {
                     cache.retain(|(t, _)| *t >= oldest);

@@ -122,10 +122,16 @@ fn check(name: &str, variant: Variant) {
     }
     let fast = prepared.forward(&batch).expect("prepared forward");
     let diff = max_abs_diff(&fast.logits, &expected["logits"]);
-    assert!(diff <= TOLERANCE, "{name}: prepared logits max |Δ| = {diff}");
+    assert!(
+        diff <= TOLERANCE,
+        "{name}: prepared logits max |Δ| = {diff}"
+    );
     let train = prepared.forward_t(&batch, true).expect("prepared training");
     let diff = max_abs_diff(&train.logits, &expected["logits"]);
-    assert!(diff <= TOLERANCE, "{name}: prepared training logits max |Δ| = {diff}");
+    assert!(
+        diff <= TOLERANCE,
+        "{name}: prepared training logits max |Δ| = {diff}"
+    );
 }
 
 #[test]

@@ -3,11 +3,13 @@
 
 use candle_core::{Device, Tensor};
 
-use crate::model::batch::{Clip, clips_to_batch, clips_to_batch_with, predicate_columns, window_clips};
-use crate::model::record::Observation;
+use crate::model::batch::{
+    Clip, clips_to_batch, clips_to_batch_with, predicate_columns, window_clips,
+};
 use crate::model::dataset::{Episode, WindowSample};
 use crate::model::evaluation::WindowPrediction;
 use crate::model::hoi4abot::{Model, PairBatch};
+use crate::model::record::Observation;
 use crate::model::synthetic_encoder::SyntheticEncoder;
 use crate::model::weights::{ModelSetup, WeightsError};
 

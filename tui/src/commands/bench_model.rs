@@ -58,7 +58,11 @@ pub struct ModelArgs {
     #[arg(long, value_name = "PYTHON")]
     pub torch: Option<PathBuf>,
     /// The PyTorch benchmark script `--torch` runs.
-    #[arg(long, value_name = "PATH", default_value = "scripts/bench_hoi4abot_torch.py")]
+    #[arg(
+        long,
+        value_name = "PATH",
+        default_value = "scripts/bench_hoi4abot_torch.py"
+    )]
     pub torch_script: PathBuf,
     /// Time the model as built for training (no `Model::prepared_for_inference`: the weights
     /// only in their (out, in) layout), for comparison.
@@ -334,7 +338,9 @@ impl TorchBench {
         if status.success() {
             Ok(())
         } else {
-            Err(miette!("--torch: the PyTorch benchmark script ended with {status}"))
+            Err(miette!(
+                "--torch: the PyTorch benchmark script ended with {status}"
+            ))
         }
     }
 }
