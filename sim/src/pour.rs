@@ -147,6 +147,24 @@ pub fn run_pour(setup: &PourSetup) -> Result<PourOutcome, SimError> {
     })
 }
 
+/// The pour-success rule of robotics-notes §5, the one copy every judge applies: at least 10 %
+/// of the fill (`total` balls) left the bottle (`poured`), at least 90 % of what left is in the
+/// cups (`in_cup`), and the bottle never hit a cup (`hit`).
+pub fn pour_succeeded(total: usize, poured: usize, in_cup: usize, hit: bool) -> bool {
+    total > 0 && poured as f64 >= 0.1 * total as f64 && in_cup as f64 >= 0.9 * poured as f64 && !hit
+}
+
+/// [`bottle_enters_cup`] for the shipped bottle ([`CylinderSpec::liquid_bottle`]) and cup
+/// ([`CylinderSpec::cup`]).
+pub fn shipped_bottle_enters_cup(bottle: &Pose, cup: &Pose) -> bool {
+    bottle_enters_cup(
+        bottle,
+        &CylinderSpec::liquid_bottle(),
+        cup,
+        &CylinderSpec::cup(),
+    )
+}
+
 /// Whether any of 24 × 12 points of the bottle's outer surface lies inside the cup's outer
 /// cylinder (below its rim), both given by their centre poses: the collision rule of the pour
 /// (robotics-notes §5) that `hoi-bt skill eval` and the run loop apply too.

@@ -154,6 +154,21 @@ pub struct ContactImpulses {
     pub fixed: f64,
 }
 
+/// The work table's centre in the floor plane (m, base frame).
+pub const WORK_TABLE_CENTRE_XY: [f64; 2] = [0.6, 0.0];
+/// Half the work table's size along x and y (m): it spans x 0.3–0.9 m, y −0.5–0.5 m.
+pub const WORK_TABLE_HALF_XY: [f64; 2] = [0.3, 0.5];
+
+/// The work table with its top at `top_z`, as a box from the floor: `(centre, half extents)`
+/// (m). The one copy of the table's geometry: the scenes, `skill eval` and the `scene` trace
+/// events use it.
+pub fn work_table(top_z: f64) -> (Vector3<f64>, Vector3<f64>) {
+    (
+        Vector3::new(WORK_TABLE_CENTRE_XY[0], WORK_TABLE_CENTRE_XY[1], top_z / 2.0),
+        Vector3::new(WORK_TABLE_HALF_XY[0], WORK_TABLE_HALF_XY[1], top_z / 2.0),
+    )
+}
+
 /// Track id of a human: `100 +` the scenario's id (objects count from 1 in the order added).
 pub fn human_track_id(id: u32) -> u32 {
     100 + id
@@ -284,7 +299,15 @@ impl SimWorld {
         self.external_torque = torque;
     }
 
-    /// Adds a fixed table: a box centred at `center` with half extents `half_extents` (m).
+    /// Adds the work table, the one geometry every scene uses: a box under x 0.3–0.9 m,
+    /// y −0.5–0.5 m ([`work_table`]) from the floor up to `top_z`.
+    pub fn add_work_table(&mut self, top_z: f64) {
+        let (center, half_extents) = work_table(top_z);
+        self.add_table(center, half_extents);
+    }
+
+    /// Adds a fixed box (a table, the floor) centred at `center` with half extents
+    /// `half_extents` (m).
     pub fn add_table(&mut self, center: Vector3<f64>, half_extents: Vector3<f64>) {
         insert_table(&mut self.physics, &center, &half_extents);
     }
@@ -817,11 +840,7 @@ impl SimWorld {
         let seed = config.seed;
         let mut world = Self::new(config);
         world.add_table(Vector3::new(0.0, 0.0, -0.05), Vector3::new(5.0, 5.0, 0.05));
-        let top = scenario.table_top_z;
-        world.add_table(
-            Vector3::new(0.6, 0.0, top / 2.0),
-            Vector3::new(0.3, 0.5, top / 2.0),
-        );
+        world.add_work_table(scenario.table_top_z);
         for (placement, bottom) in scenario.objects.iter().zip(scenario.placements(seed)) {
             world.add_cylinder(&placement.name, bottom, placement.kind.spec())?;
         }

@@ -15,7 +15,7 @@ use hoi_nodes::SharedRobot;
 use hoi_perception::Perception;
 
 use crate::commands::Cli;
-use crate::episode::{Episode, EpisodeConfig, PerceptionSpec};
+use hoi_episode::{EpisodeConfig, PerceptionSpec, SimEpisode};
 
 type Plugin = Box<dyn Fn(&mut Registry) -> Result<(), RegistryError>>;
 
@@ -142,9 +142,9 @@ impl App {
     /// Applies the user's perception source and robot driver (if any) to a new episode.
     pub fn customize_episode(
         &self,
-        episode: Episode,
+        episode: SimEpisode,
         config: &EpisodeConfig,
-    ) -> Result<Episode, String> {
+    ) -> Result<SimEpisode, String> {
         let mut episode = episode;
         if let Some(make) = &self.perception {
             if config.perception == PerceptionSpec::SimOracle {

@@ -5,7 +5,7 @@
 pub use bt_engine::prelude::*;
 
 pub use crate::app::{App, PerceptionFactory, PluginError, RobotFactory};
-pub use crate::episode::EpisodeConfig;
+pub use hoi_episode::EpisodeConfig;
 pub use hoi_nodes::{PerceptionState, PoseValue, RobotResource, SharedRobot};
 pub use hoi_perception::{
     Health, HoiPrediction, Interaction, Perception, PerceptionFrame, TrackId,

@@ -128,13 +128,17 @@ impl Side<'_> {
                 String::from_utf8_lossy(&out.stderr)
             ));
         }
-        // "… after N ticks (X s simulated)", the summary's first line (the episode's follow).
+        // "… after N ticks (X s simulated[, then Y s settling after the halt])", the summary's
+        // first line (the episode's follow): the simulated time is X + Y.
         let sim = stdout
             .lines()
-            .find(|l| l.ends_with(" s simulated)"))
-            .and_then(|l| l.rsplit_once('('))
-            .and_then(|(_, r)| r.split_whitespace().next())
-            .and_then(|x| x.parse::<f64>().ok())
+            .find(|l| l.starts_with("hoi-bt: tree ") && l.contains(" s simulated"))
+            .and_then(|l| l.rsplit_once(" ticks ("))
+            .map(|(_, r)| {
+                r.split_whitespace()
+                    .filter_map(|w| w.parse::<f64>().ok())
+                    .sum::<f64>()
+            })
             .unwrap_or(f64::NAN);
         Ok((wall, cpu, sim))
     }

@@ -119,6 +119,7 @@ fn measure(args: &ReloadArgs, app: &App, file: &Path) -> miette::Result<Vec<f64>
         max_time: None,
         start_paused: false,
         stay_after_finish: true,
+        tick_mode: bt_engine::TickMode::Once,
     };
     let mut run_loop = RunLoop::new(tree, clock, config)
         .with_reload(file.to_path_buf(), true)

@@ -23,7 +23,7 @@
 
 mod plot;
 mod table;
-mod trial;
+pub mod trial;
 
 use std::collections::BTreeMap;
 use std::io::{IsTerminal, Write};
@@ -36,13 +36,14 @@ use std::time::Instant;
 use hoi_perception::OracleConfig;
 use hoi_perception::model::dataset::HORIZONS_S;
 use hoi_perception::sim_model::SimModelSource;
-use hoi_sim::scenario::{BUILTIN_SCENARIOS, Scenario};
+use hoi_sim::scenario::Scenario;
 use miette::miette;
 use serde_json::json;
 
 use crate::app::App;
 use crate::diagnostics::eprint_diagnostics;
-use crate::episode::PerceptionSpec;
+use hoi_episode::PerceptionSpec;
+use hoi_episode::scenario::{ScenarioSource, load_scenario};
 use plot::{Plot, Series};
 pub use table::CellSummary;
 use table::TrialRow;
@@ -110,6 +111,9 @@ pub struct Args {
     /// Output directory (created; a second run resumes into it).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Serving time ends when the node of this name goes RUNNING.
+    #[arg(long, value_name = "NAME", default_value = "pour")]
+    pub serve_node: String,
 }
 
 /// What a finished sweep gave (the integration tests read it).
@@ -126,30 +130,13 @@ pub struct Outcome {
 }
 
 /// Loads a scenario by built-in name, or from a file when the name is a path that exists.
-fn load_scenario(name: &str) -> miette::Result<Scenario> {
-    let by_file = |path: &Path| -> miette::Result<Scenario> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| miette!("{}: cannot read the scenario: {e}", path.display()))?;
-        Scenario::from_yaml(&text).map_err(|e| miette!("{}: {e}", path.display()))
-    };
-    let path = Path::new(name);
-    if path.is_file() {
-        return by_file(path);
-    }
-    // A built-in name: the checkout's copy when it is here, else the compiled-in one.
-    let local = Path::new("scenarios").join(format!("{name}.yaml"));
-    if local.is_file() {
-        return by_file(&local);
-    }
-    match BUILTIN_SCENARIOS.iter().find(|(n, _)| *n == name) {
-        Some((_, text)) => Scenario::from_yaml(text).map_err(|e| miette!("built-in {name}: {e}")),
-        None => Err(miette!(
-            help = format!(
-                "the built-in scenarios are {}",
-                BUILTIN_SCENARIOS.map(|(n, _)| n).join(", ")
-            ),
-            "`{name}` is neither a scenario file nor a built-in scenario"
-        )),
+fn scenario_named(name: &str) -> miette::Result<Scenario> {
+    match load_scenario(&ScenarioSource::NameOrFile(name.to_string())) {
+        Ok((s, _)) => Ok(s),
+        Err(e) => Err(match e.help() {
+            Some(help) => miette!(help = help, "{e}"),
+            None => miette!("{e}"),
+        }),
     }
 }
 
@@ -316,7 +303,7 @@ pub fn execute(args: &Args, app: &App) -> miette::Result<Outcome> {
     let scenarios = args
         .scenarios
         .iter()
-        .map(|s| load_scenario(s).map(|s| prepare_scenario(s, args.liquid == Liquid::On)))
+        .map(|s| scenario_named(s).map(|s| prepare_scenario(s, args.liquid == Liquid::On)))
         .collect::<miette::Result<Vec<_>>>()?;
     let perception = choose_perception(args.perception)?;
     if perception.weights().is_some() {
@@ -351,6 +338,11 @@ pub fn execute(args: &Args, app: &App) -> miette::Result<Outcome> {
         horizons_s: horizons,
         skills: args.skills.clone(),
         liquid: args.liquid == Liquid::On,
+        serve_nodes: hoi_episode::ServeNodes {
+            serve: args.serve_node.clone(),
+            ..hoi_episode::ServeNodes::default()
+        },
+        grab_node: trial::DEFAULT_GRAB_NODE.to_string(),
     };
 
     // The output directory, its settings and the trials it has.

@@ -4,32 +4,36 @@
 //!
 //! A tree that uses a node needing a resource (the robot, perception: `DmpSkill`,
 //! `ImpedanceMove`, `Gripper`, `HoiCondition`, or a plugin's), or any run given `--scenario`,
-//! runs over the simulated world ([`crate::episode`]): the scenario (default
+//! runs over the simulated world ([`hoi_episode::SimEpisode`]): the scenario (default
 //! `scenarios/approach-grab.yaml`, or its built-in copy), stepped at 1 kHz between ticks, with
 //! the perception source of `--perception` at `--perception-hz` (default: `sim-model` over
 //! `models/hoi4abot-sim.safetensors` when that file is present, else `sim-oracle`, with a line
 //! on stderr saying so; an `App`'s own source replaces the default). A tree
 //! of built-in nodes only runs on the bare clock, as before. The run ends at the tree's end,
 //! a limit, or after the scenario's `duration_s` when no `--seconds`/`--ticks` is given; the
-//! summary then says the serving time, the pour's result and the particles in the cups
-//! (`--summary-json FILE` writes them as one JSON object).
+//! summary then says the serving time (until the `--serve-node` starts), the pour's result and
+//! the particles in the cups (`--summary-json FILE` writes them as one JSON object).
+//!
+//! The command reads parse → build ([`EpisodeBuilder`]) → run → print.
 
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use bt_engine::{SimClock, Speed, TraceWriter, Tree, Value};
-use hoi_sim::scenario::{DEFAULT_SCENARIO_PATH, Scenario};
+use bt_engine::{Speed, TickMode, TraceWriter, Value};
+use hoi_episode::builder::take_sim_report;
+use hoi_episode::scenario::{ScenarioSource, load_scenario, with_liquid};
+use hoi_episode::sim::summary_lines;
+use hoi_episode::{
+    EpisodeBuilder, EpisodeConfig, EpisodeError, EpisodeReport, PerceptionSpec, RunConfig,
+    ServeNodes, SimEpisode,
+};
 use serde_json::json;
 
 use crate::app::App;
 use crate::diagnostics::eprint_diagnostics;
-use crate::episode::{
-    Episode, EpisodeConfig, EpisodeError, EpisodeReport, PerceptionSpec, with_liquid,
-};
-use crate::run_loop::{End, RunConfig, RunLoop};
+use crate::run_loop::End;
 
 /// Arguments of `hoi-bt run`.
 #[derive(Debug, clap::Args)]
@@ -108,6 +112,13 @@ pub struct Args {
     /// Write the run's summary as one JSON object to this file.
     #[arg(long, value_name = "FILE")]
     pub summary_json: Option<PathBuf>,
+    /// Serving time ends when the node of this name goes RUNNING.
+    #[arg(long, value_name = "NAME", default_value = "pour")]
+    pub serve_node: String,
+    /// The balls in the cups after the pour are counted when the node of this name first
+    /// succeeds (the bottle upright again).
+    #[arg(long, value_name = "NAME", default_value = "tilt_back")]
+    pub upright_node: String,
 }
 
 /// What a run gave: its exit status and, over the simulated world, the episode's report.
@@ -132,28 +143,6 @@ impl RunOutcome {
             episode: None,
         }
     }
-}
-
-/// Reads the scenario of `--scenario` (or the default); `Err` is the message for stderr.
-fn load_scenario(path: Option<&Path>) -> Result<(Scenario, String), String> {
-    let (text, source) = match path {
-        Some(p) => (
-            std::fs::read_to_string(p)
-                .map_err(|e| format!("{}: cannot read the scenario: {e}", p.display()))?,
-            p.display().to_string(),
-        ),
-        None if Path::new(DEFAULT_SCENARIO_PATH).is_file() => (
-            std::fs::read_to_string(DEFAULT_SCENARIO_PATH)
-                .map_err(|e| format!("{DEFAULT_SCENARIO_PATH}: cannot read the scenario: {e}"))?,
-            DEFAULT_SCENARIO_PATH.to_owned(),
-        ),
-        None => (
-            hoi_sim::scenario::BUILTIN_SCENARIOS[0].1.to_owned(),
-            "built-in approach-grab".to_owned(),
-        ),
-    };
-    let scenario = Scenario::from_yaml(&text).map_err(|e| format!("{source}: {e}"))?;
-    Ok((scenario, source))
 }
 
 fn parse_bb(item: &str) -> miette::Result<(String, Value)> {
@@ -207,89 +196,6 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
             return Ok(RunOutcome::invalid());
         }
     };
-    let needs_world = args.scenario.is_some()
-        || set.all_trees().any(|(_, t)| {
-            let mut stack = vec![&t.root];
-            while let Some(n) = stack.pop() {
-                if registry
-                    .get(&n.type_name)
-                    .is_some_and(|m| !m.resources.is_empty())
-                {
-                    return true;
-                }
-                stack.extend(n.children.iter());
-            }
-            false
-        });
-    let mut episode = None;
-    let mut scenario_duration = None;
-    if needs_world {
-        let (scenario, source) = match load_scenario(args.scenario.as_deref()) {
-            Ok(s) => s,
-            Err(message) => {
-                eprintln!("{message}");
-                return Ok(RunOutcome::invalid());
-            }
-        };
-        let scenario = match args.particles {
-            Some(n) => with_liquid(scenario, n),
-            None => scenario,
-        };
-        scenario_duration = Some(scenario.duration_s);
-        let mut config = EpisodeConfig::new(scenario);
-        config.seed = args.seed;
-        config.perception = match &args.perception {
-            Some(p) => p.clone(),
-            // The `App`'s own source replaces the default (App::customize_episode).
-            None if app.has_perception() => PerceptionSpec::SimOracle,
-            None => {
-                let (spec, line) = PerceptionSpec::default_source();
-                eprintln!("hoi-bt: {line}");
-                spec
-            }
-        };
-        config.perception_hz = args.perception_hz;
-        config.scene_hz = args.scene_hz;
-        config.skills = args.skills.clone();
-        if let Some(l) = args.oracle_latency {
-            config.oracle.latency_s = l;
-        }
-        if let Some(l) = args.model_latency {
-            config.model_latency_s = l;
-        }
-        let e = Episode::new(&config).map_err(|e| match e {
-            EpisodeError::Weights { path, source } => miette::miette!(
-                help = "train weights with `hoi-bt train`, give another file with \
-                        --perception sim-model:FILE, or run with --perception sim-oracle",
-                "{}: cannot load the sim-model weights: {source}",
-                path.display()
-            ),
-            e => miette::miette!("{source}: {e}"),
-        })?;
-        // The `App`'s perception source and robot driver, when it has them.
-        let e = app
-            .customize_episode(e, &config)
-            .map_err(|e| miette::miette!("{e}"))?;
-        episode = Some((e, config));
-    }
-    let clock = SimClock::new();
-    let mut builder = Tree::builder(registry).clock(Arc::new(clock.clone()));
-    if let Some((e, config)) = &episode {
-        builder = builder.resources(e.resources(&config.skills));
-    }
-    if let Some(m) = &args.main_tree {
-        builder = builder.main_tree(m);
-    }
-    for (k, v) in entries {
-        builder = builder.entry(&k, v);
-    }
-    let mut tree = match builder.build(set) {
-        Ok(t) => t,
-        Err(d) => {
-            eprint_diagnostics(&d);
-            return Ok(RunOutcome::invalid());
-        }
-    };
     let trace_to_stdout = args.trace.as_deref() == Some(std::path::Path::new("-"));
     if trace_to_stdout && !args.headless {
         return Err(miette::miette!(
@@ -297,23 +203,17 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
             "`--trace -` needs --headless: the inspector owns the terminal"
         ));
     }
-    match &args.trace {
-        Some(_) if trace_to_stdout => {
-            tree.add_sink(Box::new(TraceWriter::new(
-                BufWriter::new(std::io::stdout()),
-            )));
+    let world = if args.scenario.is_some() || EpisodeBuilder::needs_world(&registry, &set) {
+        match sim_episode(&args, app)? {
+            Some(w) => Some(w),
+            None => return Ok(RunOutcome::invalid()),
         }
-        Some(p) => {
-            let f = std::fs::File::create(p).map_err(|e| {
-                miette::miette!("cannot create the trace file `{}`: {e}", p.display())
-            })?;
-            tree.add_sink(Box::new(TraceWriter::new(BufWriter::new(f))));
-        }
-        None => {}
-    }
+    } else {
+        None
+    };
     let paced = args.watch || !args.headless;
     let max_time = args.seconds.or(if args.ticks.is_none() {
-        scenario_duration
+        world.as_ref().map(|(_, duration)| *duration)
     } else {
         None
     });
@@ -328,13 +228,46 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         max_time: max_time.map(Duration::from_secs_f64),
         start_paused: false,
         stay_after_finish: !args.headless,
+        tick_mode: TickMode::Once,
     };
-    let mut run_loop = RunLoop::new(tree, clock, config)
+    let mut builder = EpisodeBuilder::new(registry, set, config);
+    if let Some((episode, _)) = world {
+        builder = builder.sim(episode, args.skills.clone());
+    }
+    if let Some(m) = &args.main_tree {
+        builder = builder.main_tree(m);
+    }
+    for (k, v) in entries {
+        builder = builder.entry(&k, v);
+    }
+    let mut run_loop = match builder.build() {
+        Ok(r) => r,
+        Err(d) => {
+            eprint_diagnostics(&d);
+            return Ok(RunOutcome::invalid());
+        }
+    };
+    match &args.trace {
+        Some(_) if trace_to_stdout => {
+            run_loop
+                .tree_mut()
+                .add_sink(Box::new(TraceWriter::new(
+                    BufWriter::new(std::io::stdout()),
+                )));
+        }
+        Some(p) => {
+            let f = std::fs::File::create(p).map_err(|e| {
+                miette::miette!("cannot create the trace file `{}`: {e}", p.display())
+            })?;
+            run_loop
+                .tree_mut()
+                .add_sink(Box::new(TraceWriter::new(BufWriter::new(f))));
+        }
+        None => {}
+    }
+    let run_loop = run_loop
         .with_reload(args.file.clone(), args.watch || !args.headless)
         .map_err(|e| miette::miette!("{e}"))?;
-    if let Some((e, _)) = episode {
-        run_loop = run_loop.with_world(Box::new(e));
-    }
 
     let wall = Instant::now();
     let (end, mut run_loop) = if args.headless {
@@ -349,21 +282,26 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         crate::inspector::run(run_loop, &log).map_err(|e| miette::miette!("{e}"))?
     };
     let wall_s = wall.elapsed().as_secs_f64();
-    let report = run_loop
-        .take_world()
-        .and_then(|w| w.into_any().downcast::<Episode>().ok())
-        .map(|e| e.report());
+    let report = take_sim_report(&mut run_loop);
     let tree = run_loop.tree_mut();
     let errors = tree.finish_sinks();
     let ticks = tree.tick_number();
-    let sim = run_loop.clock().now_duration().as_secs_f64();
+    let total_s = run_loop.clock().now_duration().as_secs_f64();
+    let settle_s = report.as_ref().map_or(0.0, |r| r.settle_s);
+    // The tree's end: the clock less the safe hold's settling after it.
+    let sim_s = total_s - settle_s;
+    let timing = if settle_s > 0.0 {
+        format!("{sim_s:.3} s simulated, then {settle_s:.3} s settling after the halt")
+    } else {
+        format!("{sim_s:.3} s simulated")
+    };
     let mut lines = vec![format!(
-        "hoi-bt: tree `{}` {} after {ticks} ticks ({sim:.3} s simulated)",
+        "hoi-bt: tree `{}` {} after {ticks} ticks ({timing})",
         run_loop.tree().main_tree(),
         end.describe()
     )];
     if let Some(r) = &report {
-        lines.extend(episode_lines(r));
+        lines.extend(summary_lines(r));
     }
     let summary_text = lines.join("\n");
     if trace_to_stdout || args.summary_stderr {
@@ -380,7 +318,8 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         "end": end.describe(),
         "exit_code": end.exit_code(),
         "ticks": ticks,
-        "sim_s": sim,
+        "sim_s": sim_s,
+        "settle_s": settle_s,
         "wall_s": wall_s,
         "serving_time_s": report.as_ref().and_then(|r| r.serving_times_s.first().copied()),
         "episode": report,
@@ -398,65 +337,62 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
     })
 }
 
-/// The summary lines of an episode: perception source, serving time, pour result, particles
-/// in the cups.
-fn episode_lines(r: &EpisodeReport) -> Vec<String> {
-    let mut out = vec![match (&r.perception_weights, r.model_latency_s) {
-        (Some(w), Some(l)) => format!(
-            "perception: {} ({w}; latency {l:.2} s simulated; {} calls, {:.1} ms mean, {:.1} ms max wall-clock)",
-            r.perception, r.model_calls, r.model_compute_ms_mean, r.model_compute_ms_max
-        ),
-        _ => format!("perception: {}", r.perception),
-    }];
-    match r.serving_times_s.as_slice() {
-        [] => out.push("serving time: n/a (the `pour` node never started after a hold)".into()),
-        [t] => out.push(format!("serving time: {t:.2} s")),
-        ts => out.push(format!(
-            "serving time: {:.2} s (each pour: {})",
-            ts[0],
-            ts.iter()
-                .map(|t| format!("{t:.2} s"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )),
-    }
-    let p = &r.pour;
-    let verdict = if r.pour_starts_s.is_empty() {
-        "not poured".to_string()
-    } else if p.success {
-        "success".to_string()
-    } else {
-        "failed".to_string()
+/// The simulated world of a run: the scenario, the perception source and the `App`'s own
+/// source and driver; with the scenario's `duration_s`. `None`: invalid input (reported).
+fn sim_episode(args: &Args, app: &App) -> miette::Result<Option<(SimEpisode, f64)>> {
+    let source = match &args.scenario {
+        Some(p) => ScenarioSource::File(p.clone()),
+        None => ScenarioSource::Default,
     };
-    out.push(format!(
-        "pour result: {verdict} ({} of {} particles left the bottle{})",
-        p.poured,
-        p.total,
-        if p.cup_hit {
-            "; the bottle hit a cup"
-        } else {
-            ""
+    let (scenario, origin) = match load_scenario(&source) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("{e}");
+            return Ok(None);
         }
-    ));
-    out.push(format!(
-        "particles in the cup: {} ({})",
-        p.in_cup,
-        p.in_cups
-            .iter()
-            .map(|(c, n)| format!("{c}: {n}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    ));
-    if let Some(n) = p.in_cup_after_pour {
-        out.push(format!(
-            "particles in the cup after the pour (bottle tilted back): {n}"
-        ));
+    };
+    let scenario = match args.particles {
+        Some(n) => with_liquid(scenario, n),
+        None => scenario,
+    };
+    let duration = scenario.duration_s;
+    let mut config = EpisodeConfig::new(scenario);
+    config.seed = args.seed;
+    config.perception = match &args.perception {
+        Some(p) => p.clone(),
+        // The `App`'s own source replaces the default (App::customize_episode).
+        None if app.has_perception() => PerceptionSpec::SimOracle,
+        None => {
+            let (spec, line) = PerceptionSpec::default_source();
+            eprintln!("hoi-bt: {line}");
+            spec
+        }
+    };
+    config.perception_hz = args.perception_hz;
+    config.scene_hz = args.scene_hz;
+    config.skills = args.skills.clone();
+    config.serve_nodes = ServeNodes {
+        serve: args.serve_node.clone(),
+        upright: args.upright_node.clone(),
+    };
+    if let Some(l) = args.oracle_latency {
+        config.oracle.latency_s = l;
     }
-    if r.malformed > 0 || r.disconnects > 0 || r.perception_losses > 0 {
-        out.push(format!(
-            "perception `{}`: {} messages, {} malformed, {} disconnects, lost {} times",
-            r.perception, r.messages, r.malformed, r.disconnects, r.perception_losses
-        ));
+    if let Some(l) = args.model_latency {
+        config.model_latency_s = l;
     }
-    out
+    let episode = SimEpisode::new(&config).map_err(|e| match e {
+        EpisodeError::Weights { path, source } => miette::miette!(
+            help = "train weights with `hoi-bt train`, give another file with \
+                    --perception sim-model:FILE, or run with --perception sim-oracle",
+            "{}: cannot load the sim-model weights: {source}",
+            path.display()
+        ),
+        e => miette::miette!("{origin}: {e}"),
+    })?;
+    // The `App`'s perception source and robot driver, when it has them.
+    let episode = app
+        .customize_episode(episode, &config)
+        .map_err(|e| miette::miette!("{e}"))?;
+    Ok(Some((episode, duration)))
 }

@@ -7,9 +7,9 @@
 //! areas), from the arrangement's seed. A tree of the shipped skills runs: the subtrees of
 //! `trees/pour-skills.xml`, which `trees/pour.xml` includes too (grab bottle, grasp, move to
 //! cup, pour, hold 1.5 s, tilt back, place the bottle where it was seen, open, go home). It runs
-//! with the nodes' run loop stand-in: object poses published as `{<class>#<n>_pose}` with
-//! seeded Gaussian noise (`--noise`, default σ = 5 mm), the tree ticked every 20 ms, the world
-//! stepped at 1 kHz in between.
+//! on the harness's run loop ([`hoi_episode::EpisodeBuilder`]): object poses published as
+//! `{<class>#<n>_pose}` with seeded Gaussian noise (`--noise`, default σ = 5 mm), the tree
+//! ticked every 20 ms (`ExactlyOnce`), the world stepped at 1 kHz in between.
 //!
 //! Grasp success: the gripper holds the bottle after the grasp. Pour success (robotics-notes
 //! §5): at least 10 % of the fill left the bottle, at least 90 % of what left is in the cup, and
@@ -23,14 +23,19 @@ use std::process::ExitCode;
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
-use bt_engine::{PortValue, Registry, Resources, SimClock, Status, TickMode, Tree, format};
-use hoi_nodes::{PoseValue, RobotResource, SharedRobot, SkillLibrary, write_object_poses};
-use hoi_sim::object_poses::{DEFAULT_POSE_NOISE_M, NoisyPoseSource, StaticPoseAverager};
-use hoi_sim::objects::ObjectMotion;
+mod arrangement;
+
+use bt_engine::{PortValue, Registry, Resources, SimClock, Status, TickMode, format};
+use hoi_episode::robot_lock::lock_robot;
+use hoi_episode::sim::ObjectPoseFeed;
+use hoi_episode::{End, EpisodeBuilder, RunConfig};
+use hoi_nodes::{PoseValue, RobotResource, SharedRobot, SkillLibrary};
+use hoi_sim::object_poses::DEFAULT_POSE_NOISE_M;
+use hoi_sim::pour::pour_succeeded;
+
+use arrangement::{ArrangementWorld, arrangement_scene};
 use hoi_sim::scenario::SplitMix64;
-use hoi_sim::{CylinderSpec, LiquidSpec, SimConfig, SimWorld};
 use miette::miette;
-use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 
 /// Table top height (m).
@@ -43,8 +48,6 @@ pub const CUP_AREA: ([f64; 2], [f64; 2]) = ([0.40, 0.60], [-0.30, -0.10]);
 pub const TICK_MS: u64 = 20;
 /// Frames (one per tick) the robot looks at the still scene before it starts.
 pub const LOOK_FRAMES: usize = 25;
-/// A measurement this far (m) from an object's mean position restarts its mean (it moved).
-pub const TRACK_JUMP_M: f64 = 0.03;
 
 /// The file of the skill subtrees (in `--trees`), which `trees/pour.xml` includes too.
 pub const SKILLS_TREE_FILE: &str = "pour-skills.xml";
@@ -193,17 +196,6 @@ pub struct EvalSummary {
     pub results: Vec<ArrangementResult>,
 }
 
-/// The pour's collision rule ([`hoi_sim::pour::bottle_enters_cup`]) for the shipped bottle
-/// and cup.
-fn bottle_enters_cup(bottle: &hoi_robot::Pose, cup: &hoi_robot::Pose) -> bool {
-    hoi_sim::pour::bottle_enters_cup(
-        bottle,
-        &CylinderSpec::liquid_bottle(),
-        cup,
-        &CylinderSpec::cup(),
-    )
-}
-
 /// Collects the nodes' log messages.
 struct WarningSink(Arc<Mutex<Vec<String>>>);
 
@@ -222,7 +214,8 @@ fn arrangement_seed(seed: u64, index: u32) -> u64 {
     rng.next_u64()
 }
 
-/// Runs one arrangement.
+/// Runs one arrangement: parse → build (the scene, then the episode with
+/// [`EpisodeBuilder`]) → run → measure.
 pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult, String> {
     let seed = arrangement_seed(args.seed, index);
     let mut rng = SplitMix64::new(seed);
@@ -234,45 +227,34 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         rng.uniform(CUP_AREA.0[0], CUP_AREA.0[1]),
         rng.uniform(CUP_AREA.1[0], CUP_AREA.1[1]),
     ];
-    let mut world = SimWorld::new(SimConfig {
-        seed,
-        ..SimConfig::default()
-    });
-    world.add_table(Vector3::new(0.0, 0.0, -0.05), Vector3::new(3.0, 3.0, 0.05));
-    world.add_table(
-        Vector3::new(0.6, 0.0, TABLE_TOP_Z / 2.0),
-        Vector3::new(0.3, 0.5, TABLE_TOP_Z / 2.0),
-    );
-    let e = |e: hoi_sim::SimError| e.to_string();
-    world
-        .add_object(
-            "bottle",
-            Vector3::new(bottle_xy[0], bottle_xy[1], TABLE_TOP_Z),
-            CylinderSpec::liquid_bottle(),
-            ObjectMotion::Dynamic,
-        )
-        .map_err(e)?;
-    world
-        .add_object(
-            "cup#1",
-            Vector3::new(cup_xy[0], cup_xy[1], TABLE_TOP_Z),
-            CylinderSpec::cup(),
-            ObjectMotion::Dynamic,
-        )
-        .map_err(e)?;
-    let liquid = LiquidSpec {
-        count: args.particles,
-        ..LiquidSpec::default()
-    };
-    if args.particles > 0 {
-        world
-            .fill_with_liquid("bottle", liquid, hoi_sim::world::LIQUID_SETTLE_S)
-            .map_err(e)?;
-    }
+    let world =
+        arrangement_scene(seed, bottle_xy, cup_xy, args.particles).map_err(|e| e.to_string())?;
     let cup_start = world.object_pose("cup#1").ok_or("no cup")?.position;
-    let total = world.particles_inside("bottle").map_err(e)?;
-
+    let total = world
+        .particles_inside("bottle")
+        .map_err(|e| e.to_string())?;
     let sim = Arc::new(Mutex::new(world));
+    let clock_before = SimClock::new();
+    // The robot looks at the scene for LOOK_FRAMES frames (one per tick, the arm still)
+    // before it moves; the tracker averages the frames of objects that stay still.
+    let mut objects = ObjectPoseFeed::new(seed, args.noise);
+    let mut estimates = Vec::new();
+    for _ in 0..LOOK_FRAMES {
+        let mut w = lock_robot(&sim);
+        estimates = objects.measure(&w).to_vec();
+        for _ in 0..TICK_MS {
+            w.step();
+        }
+        drop(w);
+        clock_before.advance(Duration::from_millis(TICK_MS));
+    }
+    // Where the bottle is first estimated: where it is put back.
+    let home = estimates
+        .iter()
+        .find(|d| d.instance == "bottle#1")
+        .map(|d| d.pose)
+        .ok_or("bottle not seen")?;
+
     let shared: SharedRobot = sim.clone();
     let mut resources = Resources::new();
     resources.insert(RobotResource::new(shared));
@@ -283,66 +265,7 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         .map_err(|e| e.to_string())?;
     let set = format::load_text("skill-eval.xml", Some(&args.trees), POUR_TREE)
         .map_err(|d| d.to_plain())?;
-    let clock = SimClock::new();
-    let mut tree = Tree::builder(Arc::new(registry))
-        .resources(resources)
-        .clock(Arc::new(clock.clone()))
-        .build(set)
-        .map_err(|d| d.to_plain())?;
-    let warnings = Arc::new(Mutex::new(Vec::new()));
-    tree.add_sink(Box::new(WarningSink(Arc::clone(&warnings))));
-    let mut poses = NoisyPoseSource::new(seed ^ 0x5eed, args.noise);
-    fn lock(s: &Mutex<SimWorld>) -> Result<std::sync::MutexGuard<'_, SimWorld>, String> {
-        s.lock()
-            .map_err(|_| "the simulator's lock is poisoned".to_owned())
-    }
-    // The robot looks at the scene for LOOK_FRAMES frames (one per tick, the arm still)
-    // before it moves; the tracker averages the frames of objects that stay still.
-    let mut tracker = StaticPoseAverager::new(TRACK_JUMP_M);
-    let mut estimates = Vec::new();
-    for _ in 0..LOOK_FRAMES {
-        let mut w = lock(&sim)?;
-        let seen = poses.observe(&w);
-        estimates = tracker.update(&seen);
-        for _ in 0..TICK_MS {
-            w.step();
-        }
-        drop(w);
-        clock.advance(Duration::from_millis(TICK_MS));
-    }
-    // Where the bottle is first estimated: where it is put back.
-    let home = estimates
-        .iter()
-        .find(|d| d.instance == "bottle#1")
-        .map(|d| d.pose)
-        .ok_or("bottle not seen")?;
-    tree.set_entry("bottle_home_pose", PoseValue(home).into_value())
-        .map_err(|e| e.to_string())?;
-    let grasp_uid = tree
-        .nodes()
-        .iter()
-        .find(|n| n.name == GRASP_NODE)
-        .map(|n| n.uid)
-        .ok_or("no grasp node")?;
-    let pour_uid = tree
-        .nodes()
-        .iter()
-        .find(|n| n.name == POUR_NODE)
-        .map(|n| n.uid)
-        .ok_or("no node named `pour`")?;
-    let tilt_back_uid = tree
-        .nodes()
-        .iter()
-        .find(|n| n.name == TILT_BACK_NODE)
-        .map(|n| n.uid)
-        .ok_or("no node named `tilt_back`")?;
-    let hold_uid = tree
-        .nodes()
-        .iter()
-        .find(|n| n.name == HOLD_NODE)
-        .map(|n| n.uid)
-        .ok_or("no node named `let_it_flow`")?;
-    let mut trace = match &args.trace_dir {
+    let trace = match &args.trace_dir {
         Some(dir) => {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
             let path = dir.join(format!("arrangement-{index}.csv"));
@@ -358,227 +281,83 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         }
         None => None,
     };
-    let mut pour_max_orientation_error_rad = 0.0f64;
-    let mut mouth_from_rim_m = None;
-    let mut bottle_tilt_rad = None;
-    let mut bottle_in_hand = None;
-    let mut cup_pose_error_m = None;
-    let mut last_seen_cup: Option<(Vector3<f64>, Vector3<f64>)>;
-    let mut pour_goal_error_m = None;
-    let mut cup_impulse = [0.0f64; 4];
-    let mut grasped = false;
-    let mut cup_moved_at_s = None;
-    let mut cup_hit = false;
-    let mut status = Status::Running;
-    let max_ticks = 40_000 / TICK_MS;
-    let mut ticks = 0;
-    while ticks < max_ticks {
-        {
-            let w = lock(&sim)?;
-            let seen = tracker.update(&poses.observe(&w));
-            last_seen_cup = seen
-                .iter()
-                .find(|d| d.instance == "cup#2")
-                .map(|d| d.pose.position)
-                .zip(w.object_pose("cup#1").map(|p| p.position));
-            drop(w);
-            write_object_poses(
-                &mut tree,
-                seen.iter().map(|d| (d.instance.as_str(), d.pose)),
-            )
-            .map_err(|e| e.to_string())?;
-        }
-        status = tree
-            .tick(TickMode::ExactlyOnce)
-            .map_err(|e| e.to_string())?;
-        if tree
-            .stats()
-            .get(grasp_uid as usize)
-            .is_some_and(|s| s.last_status == Status::Success)
-        {
-            if !grasped {
-                let w = lock(&sim)?;
-                if let Some(b) = w.object_pose("bottle") {
-                    let tcp = w.tcp_pose().to_isometry();
-                    let rel = tcp.inverse() * b.to_isometry();
-                    let designed = UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
-                        0.353553, 0.612372, 0.612372, -0.353553,
-                    ));
-                    let axis = rel.rotation * Vector3::z();
-                    let want = designed.inverse() * Vector3::z();
-                    let t = rel.translation.vector;
-                    bottle_in_hand = Some([t.x, t.y, t.z, axis.angle(&want)]);
-                }
-            }
-            grasped = true;
-        }
-        let running = |uid: u32| {
-            tree.stats()
-                .get(uid as usize)
-                .is_some_and(|s| s.last_status == Status::Running)
-        };
-        let pouring = running(pour_uid) || running(hold_uid);
-        if cup_pose_error_m.is_none()
-            && running(pour_uid)
-            && let Some((seen, truth)) = last_seen_cup
-        {
-            cup_pose_error_m = Some([seen.x - truth.x, seen.y - truth.y]);
-        }
-        let mut tick_impulse = [0.0f64; 4];
-        {
-            let mut w = lock(&sim)?;
-            for _ in 0..TICK_MS {
-                w.step();
-                let c = w.contact_impulses("cup#1").map_err(e)?;
-                let bottle: f64 = c
-                    .objects
-                    .iter()
-                    .filter(|(n, _)| n == "bottle")
-                    .map(|(_, v)| v)
-                    .sum();
-                for (acc, v) in tick_impulse
-                    .iter_mut()
-                    .zip([c.arm, bottle, c.liquid, c.fixed])
-                {
-                    *acc += v;
-                }
-            }
-            for (acc, v) in cup_impulse.iter_mut().zip(tick_impulse) {
-                *acc += v;
-            }
-            let tcp = w.tcp_pose();
-            let commanded = w.controller().filtered_target();
-            let angle_err = tcp.angle_to(&commanded);
-            if pouring {
-                pour_max_orientation_error_rad = pour_max_orientation_error_rad.max(angle_err);
-            }
-            if running(hold_uid) {
-                // The pour holds its goal as a direct setpoint while the hold sleeps.
-                pour_goal_error_m = Some((tcp.position - commanded.position).norm());
-                if let (Some(b), Some(c)) = (w.object_pose("bottle"), w.object_pose("cup#1")) {
-                    let spec_b = CylinderSpec::liquid_bottle();
-                    let spec_c = CylinderSpec::cup();
-                    let mouth =
-                        b.to_isometry() * nalgebra::Point3::new(0.0, 0.0, spec_b.height / 2.0);
-                    let rim = c.position + Vector3::new(0.0, 0.0, spec_c.height / 2.0);
-                    let d = mouth.coords - rim;
-                    mouth_from_rim_m = Some([d.x, d.y, d.z]);
-                    bottle_tilt_rad = Some((b.orientation * Vector3::z()).angle(&Vector3::z()));
-                }
-            }
-            if let Some(f) = trace.as_mut() {
-                let leaf = tree
-                    .nodes()
-                    .iter()
-                    .zip(tree.stats())
-                    .find(|(n, s)| n.children.is_empty() && s.last_status == Status::Running)
-                    .map_or("-", |(n, _)| n.name.as_str());
-                let cup = w.object_pose("cup#1").ok_or("no cup")?.position - cup_start;
-                let tilt = (tcp.orientation * Vector3::z()).angle(&(-Vector3::z()));
-                writeln!(
-                    f,
-                    "{:.3},{leaf},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.4},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{},{},{:.4},{}",
-                    w.time_s(),
-                    tcp.position.x,
-                    tcp.position.y,
-                    tcp.position.z,
-                    commanded.position.x,
-                    commanded.position.y,
-                    commanded.position.z,
-                    angle_err,
-                    tilt,
-                    cup.x,
-                    cup.y,
-                    tick_impulse[0],
-                    tick_impulse[1],
-                    tick_impulse[2],
-                    tick_impulse[3],
-                    w.particles_inside("bottle").map_err(e)?,
-                    w.particles_inside("cup#1").map_err(e)?,
-                    w.object_pose("bottle")
-                        .map_or(f64::NAN, |b| (b.orientation * Vector3::z()).angle(&Vector3::z())),
-                    {
-                        let (q, _) = w.joint_state();
-                        let tau = w.controller().last_torque();
-                        q.iter()
-                            .chain(tau.iter())
-                            .map(|v| format!("{v:.4}"))
-                            .collect::<Vec<_>>()
-                            .join(",")
-                    },
-                )
-                .map_err(|e| e.to_string())?;
-            }
-            if let (Some(b), Some(c)) = (w.object_pose("bottle"), w.object_pose("cup#1"))
-                && bottle_enters_cup(&b, &c)
-            {
-                cup_hit = true;
-            }
-            if cup_moved_at_s.is_none()
-                && w.object_pose("cup#1")
-                    .is_some_and(|p| (p.position - cup_start).norm() > 0.005)
-            {
-                cup_moved_at_s = Some(w.time_s());
-            }
-        }
-        clock.advance(Duration::from_millis(TICK_MS));
-        ticks += 1;
-        if status != Status::Running {
-            break;
-        }
-        if args.pour_only
-            && tree
-                .stats()
-                .get(tilt_back_uid as usize)
-                .is_some_and(|s| s.last_status == Status::Success)
-        {
-            break;
-        }
+    let world = ArrangementWorld::new(Arc::clone(&sim), objects, args.pour_only, trace, cup_start);
+    let run = RunConfig {
+        max_ticks: Some(40_000 / TICK_MS),
+        tick_mode: TickMode::ExactlyOnce,
+        ..RunConfig::headless(Duration::from_millis(TICK_MS), None)
+    };
+    let mut run_loop = EpisodeBuilder::new(Arc::new(registry), set, run)
+        .custom(Box::new(world), resources)
+        .entry("bottle_home_pose", PoseValue(home).into_value())
+        .build()
+        .map_err(|d| d.to_plain())?;
+    // The look phase's simulated time.
+    run_loop.clock().advance(clock_before.now_duration());
+    // The world stops the loop (`--pour-only`, a failed measurement) through its controls.
+    let mut world = run_loop
+        .take_world()
+        .and_then(|w| w.into_any().downcast::<ArrangementWorld>().ok())
+        .ok_or("the arrangement's world went missing")?;
+    world.controls = Some(run_loop.controls());
+    let mut run_loop = run_loop.with_world(world);
+    let warnings = Arc::new(Mutex::new(Vec::new()));
+    run_loop
+        .tree_mut()
+        .add_sink(Box::new(WarningSink(Arc::clone(&warnings))));
+    let end = run_loop.run(&mut |_, _| {});
+    if let End::NodeError(e) = &end {
+        return Err(e.clone());
     }
-    // Let the liquid settle in the cup.
-    {
-        let mut w = lock(&sim)?;
-        w.run_for(0.5);
-    }
+    let tree = run_loop.tree();
     let failed_node = tree
         .nodes()
         .iter()
         .zip(tree.stats())
         .find(|(n, s)| n.children.is_empty() && s.last_status == Status::Failure)
         .map(|(n, _)| n.path.clone());
-    let w = lock(&sim)?;
+    let m = run_loop
+        .take_world()
+        .and_then(|w| w.into_any().downcast::<ArrangementWorld>().ok())
+        .ok_or("the arrangement's world went missing")?;
+    if let Some(e) = m.error {
+        return Err(e);
+    }
+    let status = match &end {
+        End::Finished(s) => *s,
+        // Stopped (`--pour-only`, the tick limit): the last tick's result.
+        _ => m.root_status,
+    };
+    let w = lock_robot(&sim);
+    let e = |e: hoi_sim::SimError| e.to_string();
     let left = w.particles_inside("bottle").map_err(e)?;
     let in_cup = w.particles_inside("cup#1").map_err(e)?;
     let cup_end = w.object_pose("cup#1").ok_or("no cup")?.position;
     let poured = total.saturating_sub(left);
     let cup_moved_m = (cup_end - cup_start).norm();
-    let bottle_touched_cup = cup_impulse[1] > 0.0;
-    let pour_success = total > 0
-        && poured as f64 >= 0.1 * total as f64
-        && in_cup as f64 >= 0.9 * poured as f64
-        && !cup_hit
-        && !bottle_touched_cup;
+    let bottle_touched_cup = m.cup_impulse[1] > 0.0;
+    let pour_success = pour_succeeded(total, poured, in_cup, m.cup_hit || bottle_touched_cup);
     Ok(ArrangementResult {
         index,
         bottle_xy,
         cup_xy,
-        grasped,
+        grasped: m.grasped,
         total,
         poured,
         in_cup,
-        cup_hit,
+        cup_hit: m.cup_hit,
         bottle_touched_cup,
         cup_moved_m,
-        cup_moved_at_s,
-        pour_max_orientation_error_rad,
-        pour_goal_error_m,
-        mouth_from_rim_m,
-        bottle_tilt_rad,
-        bottle_in_hand,
-        cup_pose_error_m,
-        cup_impulse_arm: cup_impulse[0],
-        cup_impulse_bottle: cup_impulse[1],
-        cup_impulse_liquid: cup_impulse[2],
+        cup_moved_at_s: m.cup_moved_at_s,
+        pour_max_orientation_error_rad: m.pour_max_orientation_error_rad,
+        pour_goal_error_m: m.pour_goal_error_m,
+        mouth_from_rim_m: m.mouth_from_rim_m,
+        bottle_tilt_rad: m.bottle_tilt_rad,
+        bottle_in_hand: m.bottle_in_hand,
+        cup_pose_error_m: m.cup_pose_error_m,
+        cup_impulse_arm: m.cup_impulse[0],
+        cup_impulse_bottle: m.cup_impulse[1],
+        cup_impulse_liquid: m.cup_impulse[2],
         pour_success,
         tree_status: format!("{status:?}"),
         failed_node,

@@ -23,7 +23,6 @@ use std::process::ExitCode;
 
 use hoi_sim::human::HumanAction;
 use hoi_sim::scenario::{HumanScript, ObjectKind, ObjectPlacement, Scenario, SplitMix64};
-use hoi_sim::{SimConfig, SimWorld};
 use miette::{IntoDiagnostic, miette};
 use serde::Serialize;
 
@@ -246,14 +245,8 @@ fn generate(dir: &Path, args: &Args) -> miette::Result<ExitCode> {
     for i in 0..args.episodes {
         let seed = args.seed + i as u64;
         let (scenario, description) = variation(seed, args.split);
-        let mut world = SimWorld::from_scenario(
-            &scenario,
-            SimConfig {
-                seed,
-                ..SimConfig::default()
-            },
-        )
-        .map_err(|e| miette!("episode {seed}: cannot build the scene: {e}"))?;
+        let mut world = hoi_episode::sim::build_world(&scenario, seed)
+            .map_err(|e| miette!("episode {seed}: cannot build the scene: {e}"))?;
         let path = dir.join(&description.file);
         let file =
             File::create(&path).map_err(|e| miette!("cannot create `{}`: {e}", path.display()))?;

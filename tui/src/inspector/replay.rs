@@ -349,17 +349,21 @@ impl Trace {
                         halted: list("halted")?,
                     }
                 }
-                "log" => Record::Log {
-                    tick: field_u64(&o, "tick", "log", line)?,
-                    time: field_time(&o, "log", line)?,
-                    level: match o.get("level").and_then(Json::as_str) {
-                        Some("warn") => LogLevel::Warn,
-                        Some("error") => LogLevel::Error,
-                        _ => LogLevel::Info,
-                    },
-                    message: field_str(&o, "message", "log", line)?.to_string(),
-                    path: opt_str(&o, "path"),
-                },
+                "log" => {
+                    let log: hoi_episode::trace::LogEvent = hoi_episode::trace::parse(&o)
+                        .map_err(|e| err(line, format!("`log` event: {e}")))?;
+                    Record::Log {
+                        tick: field_u64(&o, "tick", "log", line)?,
+                        time: field_time(&o, "log", line)?,
+                        level: match log.level.as_str() {
+                            "warn" => LogLevel::Warn,
+                            "error" => LogLevel::Error,
+                            _ => LogLevel::Info,
+                        },
+                        message: log.message,
+                        path: log.path,
+                    }
+                }
                 _ => {
                     let tick = match o.get("tick") {
                         Some(_) => field_u64(&o, "tick", &kind, line)?,

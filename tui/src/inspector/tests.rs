@@ -89,7 +89,7 @@ fn small_terminal_world_tabs_say_no_events_arrived() {
 }
 
 /// Feeds `robot`, `scene` and `prediction` events, built per the run loop's schema
-/// (`notes/events.md`), through the inspector's sink, as the run loop's `emit_custom` would.
+/// (docs/trace.md), through the inspector's sink, as the run loop's `emit_custom` would.
 fn feed_world(state: &mut InspectorState, with_command: bool) {
     use bt_engine::{Event, EventSink};
     use serde_json::json;

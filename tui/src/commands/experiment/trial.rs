@@ -1,7 +1,9 @@
 //! One trial of the sweep: the pour tree at one (τ, θ) over one seeded scenario, run headless
-//! on the episode's world ([`crate::episode`]), and what the study measures of it.
+//! on the episode's world ([`hoi_episode::SimEpisode`], assembled by
+//! [`hoi_episode::EpisodeBuilder`] as `hoi-bt run` assembles it), and what the study measures
+//! of it.
 //!
-//! A [`Recorder`] wraps the [`Episode`] as the run loop's world stepper: it passes every call
+//! A [`Recorder`] wraps the [`SimEpisode`] as the run loop's world stepper: it passes every call
 //! through and, after each tick's world steps, samples what the episode's report does not
 //! keep — the humans' positions (the task window's start and the human leaving), the robot's
 //! TCP (home or not), the nodes that started (grabs) and the bottle's pose. When the task
@@ -29,7 +31,7 @@
 //!
 //! Start: the first moment a human is in the scene (within [`SCENE_RADIUS_M`] of the table,
 //! as the episode's camera sees them). End: when the drink was served (the `pour` node
-//! started), the first moment after that the robot is home — its TCP within [`HOME_TOLERANCE_M`]
+//! started; the serve node, `pour` by default), the first moment after that the robot is home — its TCP within [`HOME_TOLERANCE_M`]
 //! of where it started and slower than [`HOME_SPEED`]; when it was not, the first moment the
 //! robot is home at or after the last human left the scene. A window that has not closed by
 //! the scenario's `duration_s` ends there (`window_closed` false).
@@ -39,16 +41,19 @@ use std::sync::Arc;
 use std::sync::mpsc::Sender;
 use std::time::Duration;
 
-use bt_engine::{Registry, SimClock, Speed, Status, Tree, TreeSet, Value};
+use bt_engine::{Registry, SimClock, Status, Tree, TreeSet, Value};
+use hoi_episode::sim::SCENE_RADIUS_M;
+use hoi_episode::sim::judge::node_status_is;
+use hoi_episode::{
+    Control, End, EpisodeBuilder, EpisodeConfig, Gate, PerceptionSpec, PourResult, RunConfig,
+    ServeNodes, SimEpisode, WorldStepper,
+};
 use hoi_metrics::{ActivityLog, FluencyMetrics, fluency};
 use hoi_perception::OracleConfig;
 use hoi_robot::Robot;
 use hoi_sim::human::{Activity, ActivityInterval, HumanAction};
 use hoi_sim::scenario::Scenario;
 use nalgebra::{Vector2, Vector3};
-
-use crate::episode::{Episode, EpisodeConfig, PerceptionSpec, SCENE_RADIUS_M};
-use crate::run_loop::{Control, End, Gate, RunConfig, RunLoop, WorldStepper};
 
 /// The robot is home when its TCP is this close to where it started (m).
 pub const HOME_TOLERANCE_M: f64 = 0.03;
@@ -60,9 +65,8 @@ pub const BOTTLE_RETURN_TOLERANCE_M: f64 = 0.03;
 pub const BOTTLE_RETURN_TILT_RAD: f64 = 0.2;
 /// Simulated time between ticks.
 pub const TICK: Duration = Duration::from_millis(20);
-/// Node names the trial watches (the names in `trees/pour.xml`).
-const POUR_NODE: &str = "pour";
-const GRAB_NODE: &str = "grab_bottle";
+/// The grab the trial counts (the name in `trees/pour.xml`); the pour is the serve node.
+pub const DEFAULT_GRAB_NODE: &str = "grab_bottle";
 
 /// Which trial: a cell of the sweep and a seeded scenario.
 #[derive(Debug, Clone, PartialEq)]
@@ -94,6 +98,10 @@ pub struct TrialSetup {
     pub skills: PathBuf,
     /// Whether the bottle holds liquid (pour success is judged only then).
     pub liquid: bool,
+    /// The node names the judge watches (`--serve-node`).
+    pub serve_nodes: ServeNodes,
+    /// The node whose starts count as grabs.
+    pub grab_node: String,
 }
 
 /// What one trial measured.
@@ -125,6 +133,8 @@ pub struct TrialResult {
     pub human_took_cup: bool,
     /// Simulated seconds the trial ran.
     pub sim_s: f64,
+    /// The pour as the episode judged it (liquid on and poured only).
+    pub pour: Option<PourResult>,
 }
 
 /// A scenario for the sweep: with `liquid` off the bottle is empty and each `wait_until_filled`
@@ -166,7 +176,9 @@ fn active_intervals(intervals: &[ActivityInterval]) -> Vec<[f64; 2]> {
 
 /// The world stepper of a trial: the episode, watched (see the module documentation).
 struct Recorder {
-    episode: Episode,
+    episode: SimEpisode,
+    serve_node: String,
+    grab_node: String,
     controls: Sender<Control>,
     centre: Vector2<f64>,
     home: Option<Vector3<f64>>,
@@ -182,7 +194,12 @@ struct Recorder {
 }
 
 impl Recorder {
-    fn new(episode: Episode, controls: Sender<Control>, bottle: Option<String>) -> Self {
+    fn new(
+        episode: SimEpisode,
+        controls: Sender<Control>,
+        bottle: Option<String>,
+        setup: &TrialSetup,
+    ) -> Self {
         let c = episode.table_centre();
         let (home, bottle) = {
             let w = episode.world();
@@ -192,6 +209,8 @@ impl Recorder {
         };
         Recorder {
             episode,
+            serve_node: setup.serve_nodes.serve.clone(),
+            grab_node: setup.grab_node.clone(),
             controls,
             centre: Vector2::new(c[0], c[1]),
             home: Some(home),
@@ -209,18 +228,13 @@ impl Recorder {
 
     /// Node starts of the tick just made.
     fn watch_nodes(&mut self, tree: &Tree, now_s: f64) {
-        let running = |name: &str| {
-            tree.nodes()
-                .iter()
-                .zip(tree.stats())
-                .any(|(n, s)| n.name == name && s.status == Status::Running)
-        };
-        let pour = running(POUR_NODE);
+        let running = |name: &str| node_status_is(tree, name, Status::Running, false);
+        let pour = running(&self.serve_node);
         if pour && !self.pour_running {
             self.pour_starts_s.push(now_s);
         }
         self.pour_running = pour;
-        let grab = running(GRAB_NODE);
+        let grab = running(&self.grab_node);
         if grab && !self.grab_running {
             self.grab_starts_s.push(now_s);
         }
@@ -303,30 +317,22 @@ pub fn run_trial(setup: &TrialSetup, spec: &TrialSpec) -> Result<TrialResult, St
     config.seed = spec.seed;
     config.perception = setup.perception.clone();
     config.skills = setup.skills.clone();
+    config.serve_nodes = setup.serve_nodes.clone();
     config.oracle = OracleConfig {
         horizons_s: setup.horizons_s.clone(),
         ..OracleConfig::default()
     };
-    let episode = Episode::new(&config).map_err(|e| format!("{name}: {e}"))?;
-    let clock = SimClock::new();
-    let tree = Tree::builder(Arc::clone(&setup.registry))
-        .clock(Arc::new(clock.clone()))
-        .resources(episode.resources(&config.skills))
-        .entry("horizon", Value::Double(spec.tau_s))
-        .entry("threshold", Value::Double(spec.threshold))
-        .build(setup.tree.clone())
-        .map_err(|d| format!("the tree does not build: {d}"))?;
-    let run_config = RunConfig {
-        tick: TICK,
-        speed: Speed::Max,
-        max_ticks: None,
-        max_time: Some(duration),
-        start_paused: false,
-        stay_after_finish: false,
-    };
-    let run_loop = RunLoop::new(tree, clock, run_config);
-    let recorder = Recorder::new(episode, run_loop.controls(), bottle);
-    let mut run_loop = run_loop.with_world(Box::new(recorder));
+    let episode = SimEpisode::new(&config).map_err(|e| format!("{name}: {e}"))?;
+    let mut run_loop = EpisodeBuilder::new(
+        Arc::clone(&setup.registry),
+        setup.tree.clone(),
+        RunConfig::headless(TICK, Some(duration)),
+    )
+    .sim(episode, config.skills.clone())
+    .entry("horizon", Value::Double(spec.tau_s))
+    .entry("threshold", Value::Double(spec.threshold))
+    .build_wrapped(|episode, controls| Box::new(Recorder::new(episode, controls, bottle, setup)))
+    .map_err(|d| format!("the tree does not build: {d}"))?;
     run_loop.run(&mut |_, _| {});
     let sim_s = run_loop.clock().now_duration().as_secs_f64();
     let recorder = run_loop
@@ -396,6 +402,7 @@ fn measure(
         unneeded_grabs: if human_took_cup { 0 } else { grabs },
         human_took_cup,
         sim_s,
+        pour: (setup.liquid && !report.pour_starts_s.is_empty()).then(|| report.pour.clone()),
     }
 }
 

@@ -1,4 +1,4 @@
-//! Hot reload, the application's half: a file watcher (notify, debounced by
+//! Hot reload, the harness's half: a file watcher (notify, debounced by
 //! notify-debouncer-full) over the *directories* of the tree file and its includes — editors
 //! save by writing a new file and renaming it over the old one — and the re-load that hands a
 //! re-parsed, re-validated definition to the engine's [`Tree::replace`].
@@ -35,6 +35,26 @@ pub enum ReloadError {
         #[source]
         source: notify_debouncer_full::notify::Error,
     },
+}
+
+/// Every diagnostic as plain text without colours or links (the inspector's panel): header
+/// line, then miette's snippet with its label and help, drawn `width` columns wide.
+pub fn render_plain(diags: &bt_engine::Diagnostics, width: usize) -> String {
+    let handler =
+        miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::unicode_nocolor())
+            .with_links(false)
+            .with_width(width.max(20));
+    let mut out = String::new();
+    for (d, report) in diags.items.iter().zip(diags.reports()) {
+        out.push_str(&diags.header(d));
+        out.push('\n');
+        let diagnostic: &dyn miette::Diagnostic = report.as_ref();
+        if handler.render_report(&mut out, diagnostic).is_err() {
+            out.push_str(&d.message);
+        }
+        out.push('\n');
+    }
+    out
 }
 
 /// The result of one re-load.
@@ -273,7 +293,7 @@ impl Reloader {
                     tree.log(bt_engine::event::LogLevel::Warn, &e.to_string());
                 }
                 if let Ok(mut r) = self.rejected.lock() {
-                    *r = Some(crate::diagnostics::render_plain(&d, 76));
+                    *r = Some(render_plain(&d, 76));
                 }
                 let text = d.to_plain();
                 let text = text.trim_end();
@@ -316,7 +336,7 @@ mod tests {
         let got = rx.recv_timeout(Duration::from_secs(20)).unwrap();
         assert_eq!(got, Control::FilesChanged);
         // The reload names the include that changed, not the main file.
-        let registry = crate::App::new().registry().unwrap();
+        let registry = std::sync::Arc::new(bt_engine::Registry::with_builtins());
         let mut tree = bt_engine::Tree::builder(registry).build(set).unwrap();
         let log = bt_engine::event::EventLog::default();
         tree.add_sink(Box::new(log.clone()));

@@ -1,4 +1,5 @@
-//! The run loop shared by `hoi-bt run --headless` and the inspector: one simulated clock,
+//! The run loop shared by every episode (`hoi-bt run --headless`, the inspector, `experiment`,
+//! `skill eval`): one simulated clock,
 //! ticks paced against the wall clock by a [`Speed`], tick and time limits, hot reloads, and a
 //! control channel (pause/resume, step one tick, change speed, reload now, quit).
 //!
@@ -124,6 +125,24 @@ pub struct RunConfig {
     /// Keep running when the root completes (the inspector shows the result and waits for
     /// `q`); headless runs stop.
     pub stay_after_finish: bool,
+    /// How each tick runs the tree: [`TickMode::Once`] (`run`, `experiment`) or
+    /// [`TickMode::ExactlyOnce`] (`skill eval`).
+    pub tick_mode: TickMode,
+}
+
+impl RunConfig {
+    /// Headless at full speed, ticking every `tick`, stopping after `max_time` when given.
+    pub fn headless(tick: Duration, max_time: Option<Duration>) -> Self {
+        RunConfig {
+            tick,
+            speed: Speed::Max,
+            max_ticks: None,
+            max_time,
+            start_paused: false,
+            stay_after_finish: false,
+            tick_mode: TickMode::Once,
+        }
+    }
 }
 
 /// What the loop tells its observer after every tick and every control it handled.
@@ -319,7 +338,7 @@ impl RunLoop {
                 None => Gate::Tick,
             };
             if gate == Gate::Tick {
-                match self.tree.tick(TickMode::Once) {
+                match self.tree.tick(self.config.tick_mode) {
                     Ok(s) if s.is_completed() => {
                         if self.config.stay_after_finish {
                             finished = Some(s);
@@ -493,7 +512,7 @@ mod tests {
 </root>"#;
 
     fn run_loop(config: RunConfig) -> (RunLoop, EventLog) {
-        let registry = crate::App::new().registry().unwrap();
+        let registry = Arc::new(bt_engine::Registry::with_builtins());
         let set = bt_engine::format::load_text("t.xml", None, TREE).unwrap();
         let clock = SimClock::new();
         let mut tree = Tree::builder(registry)
@@ -513,6 +532,7 @@ mod tests {
             max_time: None,
             start_paused: true,
             stay_after_finish: false,
+            tick_mode: TickMode::Once,
         }
     }
 
@@ -616,7 +636,7 @@ mod tests {
 
     #[test]
     fn a_finished_tree_waits_and_runs_again_on_step() {
-        let registry = crate::App::new().registry().unwrap();
+        let registry = Arc::new(bt_engine::Registry::with_builtins());
         let text = TREE.replace(r#"running="-1""#, r#"running="1""#);
         let set = bt_engine::format::load_text("t.xml", None, &text).unwrap();
         let clock = SimClock::new();
