@@ -21,6 +21,9 @@ use bt_engine::{SimClock, Speed, Status, TickMode, Tree};
 
 use crate::reload::{ReloadOutcome, Reloader};
 
+/// The line the loop logs when it halts a tree that was still running at the end of the run.
+pub const RUN_ENDED_LOG: &str = "run ended; halting the tree";
+
 /// A request to the run loop, sent over its control channel.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Control {
@@ -396,7 +399,7 @@ impl RunLoop {
         };
         // Whatever ended the run, nothing is left running.
         if self.tree.root_status() == Status::Running {
-            self.tree.log(LogLevel::Info, "run ended; halting the tree");
+            self.tree.log(LogLevel::Info, RUN_ENDED_LOG);
             self.tree.halt();
         }
         if let Some(w) = &mut self.world {

@@ -38,21 +38,26 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
+/// `hoi-bt run trees/pour.xml --headless --perception sim-oracle` in the checkout.
+fn run_pour_tree() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_hoi-bt"));
+    c.current_dir(root()).args([
+        "run",
+        "trees/pour.xml",
+        "--headless",
+        "--perception",
+        "sim-oracle",
+    ]);
+    c
+}
+
 #[test]
 fn run_and_experiment_give_the_same_episode() {
     let dir = tempfile::tempdir().unwrap();
     let scene = dir.path().join("near-grab.yaml");
     std::fs::write(&scene, SCENE).unwrap();
     let summary = dir.path().join("summary.json");
-    let out = Command::new(env!("CARGO_BIN_EXE_hoi-bt"))
-        .current_dir(root())
-        .args([
-            "run",
-            "trees/pour.xml",
-            "--headless",
-            "--perception",
-            "sim-oracle",
-        ])
+    let out = run_pour_tree()
         .args(["--bb", "horizon=3", "--bb", "threshold=0.5"])
         .args([
             "--seed",
@@ -117,15 +122,7 @@ fn run_and_experiment_give_the_same_episode() {
 fn replay_of_a_run_trace_rebuilds_every_view() {
     let dir = tempfile::tempdir().unwrap();
     let trace = dir.path().join("trace.jsonl");
-    let out = Command::new(env!("CARGO_BIN_EXE_hoi-bt"))
-        .current_dir(root())
-        .args([
-            "run",
-            "trees/pour.xml",
-            "--headless",
-            "--perception",
-            "sim-oracle",
-        ])
+    let out = run_pour_tree()
         .args(["--seconds", "8", "--particles", "20", "--trace"])
         .arg(&trace)
         .output()
@@ -136,17 +133,18 @@ fn replay_of_a_run_trace_rebuilds_every_view() {
         String::from_utf8_lossy(&out.stderr)
     );
     for tab in ["blackboard", "events", "robot", "hoi", "scene"] {
+        // In the trace's folder, so the views name it the same on every machine.
         let out = Command::new(env!("CARGO_BIN_EXE_hoi-bt"))
+            .current_dir(dir.path())
             .args([
                 "replay",
+                "trace.jsonl",
                 "--dump-at",
                 "7.5",
                 "--size",
                 "120x40",
-                "--tab",
-                tab,
             ])
-            .arg(&trace)
+            .args(["--tab", tab])
             .output()
             .unwrap();
         assert!(

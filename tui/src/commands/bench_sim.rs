@@ -81,7 +81,9 @@ fn served_episode(
     if outcome.exit_code == 2 {
         return Err(miette!("`{}` is not a valid tree", tree.display()));
     }
-    let sim = outcome.summary["sim_s"].as_f64().unwrap_or(0.0);
+    // The whole run's simulated time: the tree's end and the settling after the halt.
+    let sim = outcome.summary["sim_s"].as_f64().unwrap_or(0.0)
+        + outcome.summary["settle_s"].as_f64().unwrap_or(0.0);
     Ok((sim, wall, outcome.summary))
 }
 

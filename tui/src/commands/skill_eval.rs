@@ -201,7 +201,9 @@ struct WarningSink(Arc<Mutex<Vec<String>>>);
 
 impl bt_engine::EventSink for WarningSink {
     fn event(&mut self, event: &bt_engine::Event<'_>) {
+        // The run loop's own line at a stop (`--pour-only`) is not a node's.
         if let bt_engine::Event::Log { time, message, .. } = event
+            && *message != hoi_episode::run_loop::RUN_ENDED_LOG
             && let Ok(mut w) = self.0.lock()
         {
             w.push(format!("{:.2} s: {message}", time.as_secs_f64()));
