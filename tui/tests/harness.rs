@@ -1,6 +1,6 @@
 //! The episode harness end to end: one seeded episode through `hoi-bt run` (the binary) and
 //! through `hoi-bt experiment --liquid on`'s trial (the same `EpisodeBuilder`) gives the same
-//! serving time and the same particle counts. A short scene with 40 balls keeps it cheap.
+//! serving time and the same particle counts. A short scene with 120 balls (the fewest that still pour some) keeps it cheap.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -31,7 +31,7 @@ humans:
       - walk_to: { x: 3.6, y: 1.5, speed: 0.5 }
 "#;
 
-const PARTICLES: usize = 40;
+const PARTICLES: usize = 120;
 const SEED: u64 = 3;
 
 fn root() -> PathBuf {
@@ -132,32 +132,40 @@ fn replay_of_a_run_trace_rebuilds_every_view() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    for tab in ["blackboard", "events", "robot", "hoi", "scene"] {
-        // In the trace's folder, so the views name it the same on every machine.
-        let out = Command::new(env!("CARGO_BIN_EXE_hoi-bt"))
-            .current_dir(dir.path())
-            .args([
-                "replay",
-                "trace.jsonl",
-                "--dump-at",
-                "7.5",
-                "--size",
-                "120x40",
-            ])
-            .args(["--tab", tab])
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let text = String::from_utf8(out.stdout).unwrap();
-        insta::with_settings!({
-            snapshot_path => "../src/inspector/snapshots",
-            prepend_module_to_snapshot => false,
-        }, {
-            insta::assert_snapshot!(format!("replay_of_run_{tab}"), text);
-        });
+    // In the trace's folder, so the views name it the same on every machine. At 120 × 40 the
+    // inspector lays out every view at once: tree, blackboard, robot, HOI, scene, events.
+    let out = Command::new(env!("CARGO_BIN_EXE_hoi-bt"))
+        .current_dir(dir.path())
+        .args([
+            "replay",
+            "trace.jsonl",
+            "--dump-at",
+            "7.5",
+            "--size",
+            "120x40",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    for view in [
+        "Tree",
+        "Blackboard",
+        "Robot",
+        "HOI predictions",
+        "Scene",
+        "Events",
+    ] {
+        assert!(text.contains(view), "no {view} view:\n{text}");
     }
+    insta::with_settings!({
+        snapshot_path => "../src/inspector/snapshots",
+        prepend_module_to_snapshot => false,
+    }, {
+        insta::assert_snapshot!("replay_of_a_run_trace", text);
+    });
 }
