@@ -19,7 +19,7 @@ enum World {
     /// Nothing: the tree ticks on the bare clock.
     Bare,
     /// The simulator's episode, with the skills' directory.
-    Sim(SimEpisode, PathBuf),
+    Sim(Box<SimEpisode>, PathBuf),
     /// Another world stepper, with the resources its nodes reach it through.
     Custom(Box<dyn WorldStepper>, Resources),
 }
@@ -92,7 +92,7 @@ impl EpisodeBuilder {
 
     /// Runs over the simulator's episode; the skill nodes find their skills in `skills`.
     pub fn sim(mut self, episode: SimEpisode, skills: PathBuf) -> Self {
-        self.world = World::Sim(episode, skills);
+        self.world = World::Sim(Box::new(episode), skills);
         self
     }
 
@@ -119,7 +119,7 @@ impl EpisodeBuilder {
             World::Bare => None,
             World::Sim(episode, skills) => {
                 builder = builder.resources(episode.resources(&skills));
-                Some(Ok(episode))
+                Some(Ok(*episode))
             }
             World::Custom(world, resources) => {
                 builder = builder.resources(resources);

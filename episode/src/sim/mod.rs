@@ -199,18 +199,17 @@ impl std::fmt::Debug for SimEpisode {
     }
 }
 
-/// Builds the perception source of `config`: `(source, camera, oracle truth, max horizon)`.
-fn perception_source(
-    config: &EpisodeConfig,
-) -> Result<
-    (
-        Box<dyn Perception>,
-        Option<CameraFeed>,
-        Option<Arc<Mutex<TruthLog>>>,
-        f64,
-    ),
-    EpisodeError,
-> {
+/// A perception source with what feeds it: the source, the `sim-model`'s camera, the
+/// oracle's ground truth, the longest horizon the oracle forecasts (s).
+type SourceParts = (
+    Box<dyn Perception>,
+    Option<CameraFeed>,
+    Option<Arc<Mutex<TruthLog>>>,
+    f64,
+);
+
+/// Builds the perception source of `config`.
+fn perception_source(config: &EpisodeConfig) -> Result<SourceParts, EpisodeError> {
     Ok(match &config.perception {
         #[cfg(feature = "model")]
         PerceptionSpec::SimModel(path) => {

@@ -36,6 +36,8 @@ pub struct Cli {
 }
 
 /// Every subcommand of `hoi-bt`.
+// Parsed once per process: boxing `run`'s arguments would save nothing that matters.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run a tree in the terminal inspector (`--headless` for none).
