@@ -164,7 +164,11 @@ pub const WORK_TABLE_HALF_XY: [f64; 2] = [0.3, 0.5];
 /// events use it.
 pub fn work_table(top_z: f64) -> (Vector3<f64>, Vector3<f64>) {
     (
-        Vector3::new(WORK_TABLE_CENTRE_XY[0], WORK_TABLE_CENTRE_XY[1], top_z / 2.0),
+        Vector3::new(
+            WORK_TABLE_CENTRE_XY[0],
+            WORK_TABLE_CENTRE_XY[1],
+            top_z / 2.0,
+        ),
         Vector3::new(WORK_TABLE_HALF_XY[0], WORK_TABLE_HALF_XY[1], top_z / 2.0),
     )
 }
