@@ -14,6 +14,7 @@ pub mod diagnostics;
 pub mod episode;
 pub mod inspector;
 pub mod prelude;
+pub mod progress;
 pub mod reload;
 pub mod run_loop;
 

@@ -26,12 +26,11 @@ mod table;
 mod trial;
 
 use std::collections::BTreeMap;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
-use std::time::Instant;
 
 use hoi_perception::OracleConfig;
 use hoi_perception::model::dataset::HORIZONS_S;
@@ -217,66 +216,6 @@ fn settings_json(
         map.insert("weights".into(), json!(w.display().to_string()));
     }
     settings
-}
-
-/// Progress on stderr: a bar redrawn in place on a terminal, a line every 5 % otherwise.
-struct Progress {
-    total: usize,
-    done: usize,
-    started: Instant,
-    tty: bool,
-    last_step: usize,
-}
-
-impl Progress {
-    fn new(total: usize) -> Self {
-        Progress {
-            total,
-            done: 0,
-            started: Instant::now(),
-            tty: std::io::stderr().is_terminal(),
-            last_step: 0,
-        }
-    }
-
-    fn tick(&mut self) {
-        self.done += 1;
-        let elapsed = self.started.elapsed().as_secs_f64();
-        let left = if self.done > 0 {
-            elapsed / self.done as f64 * (self.total - self.done) as f64
-        } else {
-            0.0
-        };
-        let width = 30;
-        let filled = (self.done * width).checked_div(self.total).unwrap_or(width);
-        let line = format!(
-            "[{}{}] {}/{} trials, {} elapsed, ~{} left",
-            "#".repeat(filled),
-            "-".repeat(width - filled),
-            self.done,
-            self.total,
-            clock(elapsed),
-            clock(left)
-        );
-        if self.tty {
-            eprint!("\r{line}");
-            if self.done == self.total {
-                eprintln!();
-            }
-        } else {
-            let step = (self.done * 20).checked_div(self.total).unwrap_or(20);
-            if step > self.last_step || self.done == self.total {
-                self.last_step = step;
-                eprintln!("experiment: {line}");
-            }
-        }
-        let _ = std::io::stderr().flush();
-    }
-}
-
-fn clock(s: f64) -> String {
-    let s = s.round() as u64;
-    format!("{}m{:02}s", s / 60, s % 60)
 }
 
 /// Runs `hoi-bt experiment`. Exit 0 when every trial ran; `Err` for invalid input (exit 2).
@@ -489,7 +428,7 @@ fn run_all(
 ) -> Option<String> {
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
-    let mut progress = Progress::new(todo.len());
+    let progress = crate::progress::Progress::counting("experiment", todo.len() as u64, "trials");
     let mut failure = None;
     std::thread::scope(|scope| {
         let (tx, rx) = mpsc::channel::<Result<TrialRow, String>>();
@@ -523,13 +462,14 @@ fn run_all(
         drop(tx);
         for result in rx {
             match result.and_then(&mut sink) {
-                Ok(()) => progress.tick(),
+                Ok(()) => progress.inc(),
                 Err(e) => {
                     stop.store(true, Ordering::Relaxed);
                     failure.get_or_insert(e);
                 }
             }
         }
+        progress.finish();
     });
     failure
 }

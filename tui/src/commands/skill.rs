@@ -71,10 +71,12 @@ pub enum FitScaling {
 pub struct RolloutArgs {
     /// The skill file written by `skill fit`.
     pub skill: PathBuf,
-    /// Start pose `x,y,z,qw,qx,qy,qz` (m; unit quaternion). Default: the demonstration's start.
+    /// Start pose `x;y;z;qw;qx;qy;qz` as trees write it, or comma-separated (m; unit
+    /// quaternion). Default: the demonstration's start.
     #[arg(long, value_name = "POSE", value_parser = parse_pose, allow_hyphen_values = true)]
     pub start: Option<[f64; 7]>,
-    /// Goal pose `x,y,z,qw,qx,qy,qz` (m; unit quaternion). Default: the demonstration's goal.
+    /// Goal pose `x;y;z;qw;qx;qy;qz` as trees write it, or comma-separated (m; unit
+    /// quaternion). Default: the demonstration's goal.
     #[arg(long, value_name = "POSE", value_parser = parse_pose, allow_hyphen_values = true)]
     pub goal: Option<[f64; 7]>,
     /// Duration (s). Default: the demonstration's.
@@ -88,13 +90,24 @@ pub struct RolloutArgs {
     pub out: PathBuf,
 }
 
-/// Parses `x,y,z,qw,qx,qy,qz`: seven finite numbers, the quaternion of unit norm.
+/// Parses a pose `x;y;z;qw;qx;qy;qz` (the trees' form) or `x,y,z,qw,qx,qy,qz`: seven finite
+/// numbers, the quaternion of unit norm, one separator throughout.
 fn parse_pose(text: &str) -> Result<[f64; 7], String> {
-    let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+    let separator = match (text.contains(';'), text.contains(',')) {
+        (true, true) => {
+            return Err(format!(
+                "`{text}` mixes `;` and `,`: expected x;y;z;qw;qx;qy;qz (or all commas)"
+            ));
+        }
+        (false, true) => ',',
+        _ => ';',
+    };
+    let fields: Vec<&str> = text.split(separator).map(str::trim).collect();
     if fields.len() != 7 {
         return Err(format!(
-            "expected 7 comma-separated numbers x,y,z,qw,qx,qy,qz, found {} fields",
-            fields.len()
+            "expected 7 numbers x;y;z;qw;qx;qy;qz (or comma-separated), found {} field{}",
+            fields.len(),
+            if fields.len() == 1 { "" } else { "s" }
         ));
     }
     let mut values = [0.0; 7];
@@ -285,22 +298,34 @@ mod tests {
 
     #[test]
     fn poses_parse_or_say_what_was_expected() {
-        assert_eq!(
-            parse_pose("0.1, -0.2,0.3,1,0,0,0").unwrap(),
-            [0.1, -0.2, 0.3, 1.0, 0.0, 0.0, 0.0]
-        );
+        let pose = [0.1, -0.2, 0.3, 1.0, 0.0, 0.0, 0.0];
+        assert_eq!(parse_pose("0.1, -0.2,0.3,1,0,0,0").unwrap(), pose);
+        // The trees' form.
+        assert_eq!(parse_pose("0.1;-0.2;0.3;1;0;0;0").unwrap(), pose);
+        assert_eq!(parse_pose(" 0.1; -0.2; 0.3; 1; 0; 0; 0 ").unwrap(), pose);
         assert!(
             parse_pose("0.1,0.2,0.3,1,0,0")
                 .unwrap_err()
-                .contains("expected 7 comma-separated numbers")
+                .contains("expected 7 numbers x;y;z;qw;qx;qy;qz (or comma-separated), found 6")
         );
+        assert!(
+            parse_pose("0.1;0.2;0.3;1;0;0")
+                .unwrap_err()
+                .contains("found 6 fields")
+        );
+        assert!(
+            parse_pose("0.1 0.2 0.3 1 0 0 0")
+                .unwrap_err()
+                .contains("found 1 field")
+        );
+        assert!(parse_pose("0.1;0.2;0.3,1,0,0,0").unwrap_err().contains("mixes"));
         assert!(
             parse_pose("0.1,0.2,x,1,0,0,0")
                 .unwrap_err()
                 .contains("found `x`")
         );
         assert!(
-            parse_pose("0.1,0.2,0.3,2,0,0,0")
+            parse_pose("0.1;0.2;0.3;2;0;0;0")
                 .unwrap_err()
                 .contains("unit quaternion")
         );

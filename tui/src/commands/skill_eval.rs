@@ -593,6 +593,11 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
     let next = Mutex::new(0u32);
     let results = Mutex::new(Vec::new());
     let failure = Mutex::new(None::<String>);
+    let progress = crate::progress::Progress::with_log_lines(
+        "skill eval",
+        u64::from(args.arrangements),
+        "arrangements",
+    );
     std::thread::scope(|scope| {
         for _ in 0..jobs {
             scope.spawn(|| {
@@ -607,7 +612,7 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
                     };
                     match run_arrangement(args, index) {
                         Ok(r) => {
-                            eprintln!(
+                            progress.println(&format!(
                                 "arrangement {index}: grasped {} poured {}/{} in cup {} hit {} touched {} → {}",
                                 r.grasped,
                                 r.poured,
@@ -616,7 +621,8 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
                                 r.cup_hit,
                                 r.bottle_touched_cup,
                                 r.pour_success
-                            );
+                            ));
+                            progress.inc();
                             if let Some(path) = &args.progress
                                 && let Ok(line) = serde_json::to_string(&r)
                                 && let Ok(mut f) = std::fs::OpenOptions::new()
@@ -641,6 +647,7 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
             });
         }
     });
+    progress.finish();
     if let Some(e) = failure.into_inner().ok().flatten() {
         return Err(e);
     }

@@ -362,28 +362,26 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
         windows.iter().filter(|w| w.changes).count()
     );
     let mut running = None::<f32>;
+    let progress = crate::progress::Progress::stepping("train");
     let trained = train(&setup, &episodes, &windows, &options, |p| {
         let avg = running.map_or(p.loss, |r| 0.95 * r + 0.05 * p.loss);
         running = Some(avg);
-        if p.batch + 1 == p.batches || p.batch % 16 == 0 {
-            eprint!(
-                "\rstage {} epoch {:>2} batch {:>3}/{} lr {:.2e} loss {:.5} (avg {:.5}) |g| {:.3} {:>5.0} s   ",
-                p.stage,
-                p.epoch,
-                p.batch + 1,
-                p.batches,
-                p.learning_rate,
-                p.loss,
-                avg,
-                p.grad_norm,
-                started.elapsed().as_secs_f64()
-            );
-        }
+        let numbers = format!(
+            "lr {:.2e} loss {:.5} (avg {:.5}) |g| {:.3} {:>5.0} s",
+            p.learning_rate,
+            p.loss,
+            avg,
+            p.grad_norm,
+            started.elapsed().as_secs_f64()
+        );
+        let at = format!("stage {} epoch {:>2}", p.stage, p.epoch);
+        progress.set((p.batch + 1) as u64, p.batches as u64, at.clone(), numbers.clone());
         if p.batch + 1 == p.batches {
-            eprintln!();
+            progress.println(&format!("{at} batch {}/{} {numbers}", p.batches, p.batches));
         }
     })
     .map_err(|e| miette!("training failed: {e}"))?;
+    progress.clear();
     let command = format!(
         "hoi-bt train --data {} --config {} --out {} --seed {} --detection-epochs {} --anticipation-epochs {} --fine-tune-epochs {} --epoch-size {} --batch-size {} --peak-lr {} --clip-norm {}",
         data.display(),

@@ -291,6 +291,13 @@ pub fn draw_predictions(frame: &mut Frame<'_>, area: Rect, state: &InspectorStat
         frame.render_widget(Paragraph::new(lines), body);
         return;
     }
+    // Human ids whole (`H101`), however many digits.
+    let who_width = sorted
+        .iter()
+        .map(|x| format!("H{}", x.human).len())
+        .chain(["who".len()])
+        .max()
+        .unwrap_or(3);
     let rows: Vec<Row> = sorted
         .into_iter()
         .map(|x| {
@@ -319,7 +326,7 @@ pub fn draw_predictions(frame: &mut Frame<'_>, area: Rect, state: &InspectorStat
     let table = Table::new(
         rows,
         [
-            Constraint::Length(3),
+            Constraint::Length(who_width as u16),
             Constraint::Fill(1),
             Constraint::Fill(1),
             Constraint::Length(4),

@@ -88,8 +88,8 @@ fn small_terminal_world_tabs_say_no_events_arrived() {
     insta::assert_snapshot!(render(&s, 80, 24));
 }
 
-/// Feeds `robot`, `scene` and `prediction` events, built per the run loop's schema
-/// (`notes/events.md`), through the inspector's sink, as the run loop's `emit_custom` would.
+/// Feeds `robot`, `scene` and `prediction` events, built per the run loop's schema, through
+/// the inspector's sink, as the run loop's `emit_custom` would.
 fn feed_world(state: &mut InspectorState, with_command: bool) {
     use bt_engine::{Event, EventSink};
     use serde_json::json;
@@ -233,6 +233,133 @@ fn large_terminal_tiles_every_view_with_the_world() {
         assert!(text.contains(title), "{title} missing:\n{text}");
     }
     insta::assert_snapshot!(text);
+}
+
+/// A state with the entries a served-drink run writes (`{bottle#1_pose}`, a home pose) and
+/// a prediction about human 101.
+fn state_with_poses_and_human_101() -> InspectorState {
+    use bt_engine::{Event, EventSink};
+    use serde_json::json;
+
+    let mut s = state_after(4);
+    if let Some(snap) = &mut s.snapshot {
+        let template = snap.blackboard[0].clone();
+        for (key, value) in [
+            ("bottle#1_pose", "0.452;-0.081;0.300;1;0;0;0"),
+            ("bottle_home_pose", "0.450;-0.080;0.300;1;0;0;0"),
+            ("cup#2_pose", "0.620;-0.250;0.420;1;0;0;0"),
+        ] {
+            let mut e = template.clone();
+            e.key = key.into();
+            e.type_name = "Pose".into();
+            e.value = Some(Value::from_cli(value));
+            e.writer = Some("Main/guarded_task/detect".into());
+            snap.blackboard.push(e);
+        }
+    }
+    let feed = FeedSink::default();
+    let mut sink = feed.clone();
+    let fields = json!({"source": "sim-model", "health": "fresh", "predictions": [
+        {"human": 101, "object": "cup#2", "object_class": "cup", "interaction": "hold",
+         "horizon_s": 3.0, "confidence": 0.81, "time": 2.3},
+        {"human": 7, "object": "cup#2", "object_class": "cup", "interaction": "next_to",
+         "horizon_s": 1.0, "confidence": 0.2, "time": 2.3}]});
+    let serde_json::Value::Object(fields) = fields else {
+        unreachable!("an object")
+    };
+    sink.event(&Event::Custom {
+        kind: "prediction",
+        tick: 4,
+        time: Duration::from_millis(80),
+        fields: &fields,
+    });
+    s.set_feed(&feed.feed.lock().unwrap());
+    s
+}
+
+#[test]
+fn at_120x40_blackboard_keys_and_human_ids_are_whole() {
+    let s = state_with_poses_and_human_101();
+    let text = render(&s, 120, 40);
+    for key in ["bottle#1_pose", "bottle_home_pose", "cup#2_pose", "human_present"] {
+        assert!(text.contains(key), "{key}:\n{text}");
+    }
+    assert!(text.contains("H101 "), "{text}");
+    assert!(text.contains("H7 "), "{text}");
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn at_80x24_keys_ids_and_node_names_are_whole() {
+    let mut s = state_with_poses_and_human_101();
+    let text = render(&s, 80, 24);
+    for key in ["bottle#1_pose", "bottle_home_pose", "human_present"] {
+        assert!(text.contains(key), "{key}:\n{text}");
+    }
+    // Status as a symbol: no status word in the tree panel, the names whole.
+    let tree: String = text
+        .lines()
+        .skip(2)
+        .map(|l| l.split('│').nth(1).unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join("\n");
+    for word in ["RUNNING", "SUCCESS", "IDLE"] {
+        assert!(!tree.contains(word), "{word}:\n{tree}");
+    }
+    for name in ["ReactiveSequence guarded_task", "Fallback serve_or_wait", "AlwaysSuccess aim"] {
+        assert!(tree.contains(name), "{name}:\n{tree}");
+    }
+    s.tab = Tab::Hoi;
+    let hoi = render(&s, 80, 24);
+    assert!(hoi.contains("H101 cup#2 hold"), "{hoi}");
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn long_node_names_wrap_under_the_type_and_keep_the_selection_on_screen() {
+    let registry = crate::App::new().registry().unwrap();
+    let long = "a_very_long_node_name_that_cannot_fit_beside_its_type_in_a_small_terminal";
+    let xml = format!(
+        r#"<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <Sequence name="outer">
+      <AlwaysSuccess name="{long}"/>
+      <TestAction id="last" running="-1"/>
+    </Sequence>
+  </BehaviorTree>
+</root>"#
+    );
+    let set = bt_engine::format::load_text("long.xml", None, &xml).unwrap();
+    let clock = SimClock::new();
+    let mut tree = Tree::builder(registry)
+        .clock(Arc::new(clock.clone()))
+        .build(set)
+        .unwrap();
+    tree.tick(TickMode::Once).unwrap();
+    let mut state = InspectorState::new("long.xml", false);
+    state.set_snapshot(tree.snapshot());
+    let text = render(&state, 80, 24);
+    let tree_text: String = text
+        .lines()
+        .skip(2)
+        .map(|l| l.split('│').nth(1).unwrap_or("").trim())
+        .collect();
+    assert!(tree_text.contains(long), "{text}");
+    // The running action, after the wrapped row, is on screen and selected (followed).
+    assert!(text.contains("TestAction"), "{text}");
+    insta::assert_snapshot!(text);
+}
+
+#[test]
+fn first_row_keeps_the_selection_whole_on_screen() {
+    use super::view::first_row_for_tests as first_row;
+    // One line each: as before wrapping existed.
+    assert_eq!(first_row(&[1; 30], 0, 10), 0);
+    assert_eq!(first_row(&[1; 30], 20, 10), 14);
+    assert_eq!(first_row(&[1; 30], 29, 10), 20);
+    // A tall selected row: it fits whole, fewer rows above it.
+    assert_eq!(first_row(&[1, 1, 1, 1, 1, 6, 1], 5, 8), 3);
+    assert_eq!(first_row(&[], 0, 8), 0);
 }
 
 #[test]

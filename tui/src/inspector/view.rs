@@ -310,11 +310,90 @@ fn draw_reload_error(frame: &mut Frame<'_>, area: Rect, state: &InspectorState, 
     );
 }
 
-/// The tree view.
+/// The symbol of a node's status in the tree view; its colour says the same where colour is
+/// on, and `NO_COLOR` keeps the symbol.
+pub fn status_symbol(s: Status) -> &'static str {
+    match s {
+        Status::Running => "▶",
+        Status::Success => "✓",
+        Status::Failure => "✗",
+        Status::Skipped => "↷",
+        Status::Idle => "·",
+    }
+}
+
+/// `spans` as lines of at most `width` columns: whole words where they fit, a word longer
+/// than a line cut where the line ends; every line after the first starts with `indent`
+/// blanks. Nothing is dropped.
+fn wrap_spans(spans: Vec<Span<'static>>, width: usize, indent: usize) -> Vec<Line<'static>> {
+    let width = width.max(1);
+    let indent = indent.min(width / 2);
+    let mut lines: Vec<Vec<Span<'static>>> = vec![Vec::new()];
+    let mut used = 0usize;
+    for span in spans {
+        let style = span.style;
+        // Words with the blanks before them, so a line break can fall on a blank.
+        let mut words: Vec<String> = Vec::new();
+        for (i, part) in span.content.split(' ').enumerate() {
+            if i == 0 {
+                words.push(part.to_string());
+            } else {
+                words.push(format!(" {part}"));
+            }
+        }
+        for word in words.into_iter().filter(|w| !w.is_empty()) {
+            let w = Span::raw(word.as_str()).width();
+            if used + w > width && used > indent {
+                // Start a new line; the blank that led the word is not carried over.
+                lines.push(vec![Span::raw(" ".repeat(indent))]);
+                used = indent;
+                let word = word.strip_prefix(' ').unwrap_or(&word).to_string();
+                push_cut(&mut lines, &mut used, word, style, width, indent);
+            } else {
+                push_cut(&mut lines, &mut used, word, style, width, indent);
+            }
+        }
+    }
+    lines.into_iter().map(Line::from).collect()
+}
+
+/// Appends `word` to the last line, cutting it onto new lines where it does not fit.
+fn push_cut(
+    lines: &mut Vec<Vec<Span<'static>>>,
+    used: &mut usize,
+    word: String,
+    style: Style,
+    width: usize,
+    indent: usize,
+) {
+    let mut piece = String::new();
+    for c in word.chars() {
+        let w = Span::raw(c.to_string()).width();
+        if *used + w > width && *used > indent {
+            if let Some(line) = lines.last_mut() {
+                line.push(Span::styled(std::mem::take(&mut piece), style));
+            }
+            lines.push(vec![Span::raw(" ".repeat(indent))]);
+            *used = indent;
+        }
+        piece.push(c);
+        *used += w;
+    }
+    if !piece.is_empty()
+        && let Some(line) = lines.last_mut()
+    {
+        line.push(Span::styled(piece, style));
+    }
+}
+
+/// The tree view: one row per visible node — breakpoint mark, status symbol, indentation,
+/// fold mark, kind glyph, type and name (a long row wraps under its name, nothing is cut),
+/// the last status of an idle node, tick counts.
 pub fn draw_tree(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
     let title = format!(" Tree{} ", if state.follow { " · following" } else { "" });
     let block = Block::bordered().title(title);
     let inner_height = area.height.saturating_sub(2) as usize;
+    let inner_width = area.width.saturating_sub(2) as usize;
     let Some(snap) = &state.snapshot else {
         frame.render_widget(
             Paragraph::new("waiting for the first tick…").block(block),
@@ -327,73 +406,123 @@ pub fn draw_tree(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
         .iter()
         .position(|(u, _)| *u == state.selected)
         .unwrap_or(0);
-    // Keep the selection on screen.
-    let first = if inner_height == 0 {
-        0
-    } else {
-        sel_at.saturating_sub(inner_height.saturating_sub(1).min(inner_height / 2 + 1))
-    };
-    let first = first.min(rows.len().saturating_sub(inner_height));
-    let mut lines = Vec::new();
-    for (uid, depth) in rows.iter().skip(first).take(inner_height.max(1)) {
-        let Some(node) = snap.nodes.get(*uid as usize) else {
-            continue;
-        };
-        let stats = snap.stats.get(*uid as usize).copied().unwrap_or_default();
-        let fold = if node.children.is_empty() {
-            "  "
-        } else if state.collapsed.contains(uid) {
-            "▸ "
-        } else {
-            "▾ "
-        };
-        let bp = if state.breakpoints.contains(&node.path) {
-            "●"
-        } else {
-            " "
-        };
-        let mut spans = vec![
-            Span::styled(bp, fg(state, Color::Magenta)),
-            Span::styled(
-                format!("{:<8}", stats.status.as_str()),
-                status_style(state, stats.status),
-            ),
-            Span::raw("  ".repeat(*depth)),
-            Span::raw(fold),
-            Span::raw(format!("{} ", glyph(node.kind, &node.type_name))),
-            Span::styled(
-                node.type_name.clone(),
-                Style::default().add_modifier(Modifier::BOLD),
-            ),
-        ];
-        if node.name != node.type_name {
-            spans.push(Span::raw(format!(" {}", node.name)));
-        }
-        if stats.status == Status::Idle && stats.last_status != Status::Idle {
-            spans.push(Span::styled(
-                format!(" (was {})", stats.last_status),
-                Style::default().add_modifier(Modifier::DIM),
-            ));
-        }
-        if state.tick_counts {
-            spans.push(Span::styled(
-                format!(" ×{}", stats.ticks),
-                Style::default().add_modifier(Modifier::DIM),
-            ));
-        }
-        let mut style = Style::default();
-        if stats.status == Status::Running {
-            style = style.add_modifier(Modifier::BOLD);
-            if state.color {
-                style = style.bg(Color::Rgb(40, 40, 0));
-            }
-        }
-        if *uid == state.selected {
-            style = style.add_modifier(Modifier::REVERSED);
-        }
-        lines.push(Line::from(spans).style(style));
-    }
+    let row_lines: Vec<Vec<Line<'static>>> = rows
+        .iter()
+        .map(|(uid, depth)| tree_row(state, snap, *uid, *depth, inner_width))
+        .collect();
+    let first = first_row(
+        &row_lines.iter().map(Vec::len).collect::<Vec<_>>(),
+        sel_at,
+        inner_height,
+    );
+    let lines: Vec<Line> = row_lines
+        .into_iter()
+        .skip(first)
+        .flatten()
+        .take(inner_height.max(1))
+        .collect();
     frame.render_widget(Paragraph::new(lines).block(block), area);
+}
+
+/// The first row to draw so that the selected row is on screen, whole, with up to half a
+/// screen of rows above it, and the screen filled to the end of the tree.
+fn first_row(heights: &[usize], selected: usize, screen: usize) -> usize {
+    let Some(&sel_height) = heights.get(selected) else {
+        return 0;
+    };
+    let want_above = (screen / 2 + 1).min(screen.saturating_sub(sel_height));
+    let (mut first, mut above) = (selected, 0usize);
+    while first > 0 && above + heights[first - 1] <= want_above {
+        first -= 1;
+        above += heights[first];
+    }
+    let mut total: usize = heights[first..].iter().sum();
+    while first > 0 && total + heights[first - 1] <= screen {
+        first -= 1;
+        total += heights[first];
+    }
+    first
+}
+
+/// [`first_row`], for the unit tests.
+#[cfg(test)]
+pub fn first_row_for_tests(heights: &[usize], selected: usize, screen: usize) -> usize {
+    first_row(heights, selected, screen)
+}
+
+/// The lines of one node's row.
+fn tree_row(
+    state: &InspectorState,
+    snap: &bt_engine::TreeSnapshot,
+    uid: u32,
+    depth: usize,
+    width: usize,
+) -> Vec<Line<'static>> {
+    let Some(node) = snap.nodes.get(uid as usize) else {
+        return Vec::new();
+    };
+    let stats = snap.stats.get(uid as usize).copied().unwrap_or_default();
+    let fold = if node.children.is_empty() {
+        "  "
+    } else if state.collapsed.contains(&uid) {
+        "▸ "
+    } else {
+        "▾ "
+    };
+    let bp = if state.breakpoints.contains(&node.path) {
+        "●"
+    } else {
+        " "
+    };
+    let lead = format!(
+        "{}{fold}{} ",
+        "  ".repeat(depth),
+        glyph(node.kind, &node.type_name)
+    );
+    // The continuation lines start under the type name.
+    let indent = 3 + Span::raw(lead.as_str()).width();
+    let mut spans = vec![
+        Span::styled(bp, fg(state, Color::Magenta)),
+        Span::styled(
+            status_symbol(stats.status),
+            status_style(state, stats.status),
+        ),
+        Span::raw(" "),
+        Span::raw(lead),
+        Span::styled(
+            node.type_name.clone(),
+            Style::default().add_modifier(Modifier::BOLD),
+        ),
+    ];
+    if node.name != node.type_name {
+        spans.push(Span::raw(format!(" {}", node.name)));
+    }
+    if stats.status == Status::Idle && stats.last_status != Status::Idle {
+        spans.push(Span::styled(
+            format!(" (was {})", status_symbol(stats.last_status)),
+            status_style(state, stats.last_status).add_modifier(Modifier::DIM),
+        ));
+    }
+    if state.tick_counts {
+        spans.push(Span::styled(
+            format!(" ×{}", stats.ticks),
+            Style::default().add_modifier(Modifier::DIM),
+        ));
+    }
+    let mut style = Style::default();
+    if stats.status == Status::Running {
+        style = style.add_modifier(Modifier::BOLD);
+        if state.color {
+            style = style.bg(Color::Rgb(40, 40, 0));
+        }
+    }
+    if uid == state.selected {
+        style = style.add_modifier(Modifier::REVERSED);
+    }
+    wrap_spans(spans, width, indent)
+        .into_iter()
+        .map(|l| l.style(style))
+        .collect()
 }
 
 fn value_text(v: &Option<Value>) -> String {
@@ -403,8 +532,13 @@ fn value_text(v: &Option<Value>) -> String {
     }
 }
 
+/// Columns of the blackboard's value (and writer) below which a row takes two lines.
+const BB_VALUE_MIN: usize = 24;
+
 /// The blackboard view: key, type, value, last writer and tick; keys written in the last
-/// tick highlighted.
+/// tick highlighted. Keys are shown whole: where the panel is too narrow for key, type,
+/// value and writer on one line, each entry takes two — key, type and tick, then the value
+/// indented below (the writer is left out).
 pub fn draw_blackboard(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
     let block = Block::bordered().title(" Blackboard ");
     let Some(snap) = &state.snapshot else {
@@ -415,7 +549,15 @@ pub fn draw_blackboard(frame: &mut Frame<'_>, area: Rect, state: &InspectorState
         frame.render_widget(Paragraph::new("the blackboard is empty").block(block), area);
         return;
     }
-    let rows: Vec<Row> = snap
+    struct Entry {
+        key: String,
+        type_name: String,
+        value: String,
+        writer: String,
+        tick: String,
+        style: Style,
+    }
+    let entries: Vec<Entry> = snap
         .blackboard
         .iter()
         .map(|e| {
@@ -424,39 +566,94 @@ pub fn draw_blackboard(frame: &mut Frame<'_>, area: Rect, state: &InspectorState
             } else {
                 format!("{}/{}", e.scope, e.key)
             };
-            let writer = e.writer.clone().unwrap_or_else(|| "(outside)".to_string());
             let touched = e.tick == snap.tick && snap.tick > 0;
-            let style = if touched {
-                fg(state, Color::Yellow).add_modifier(Modifier::BOLD)
-            } else {
-                Style::default()
-            };
-            Row::new(vec![
-                Cell::from(key),
-                Cell::from(e.type_name.clone()),
-                Cell::from(value_text(&e.value)),
-                Cell::from(writer),
-                Cell::from(e.tick.to_string()),
-            ])
-            .style(style)
+            Entry {
+                key,
+                type_name: e.type_name.clone(),
+                value: value_text(&e.value),
+                writer: e.writer.clone().unwrap_or_else(|| "(outside)".to_string()),
+                tick: e.tick.to_string(),
+                style: if touched {
+                    fg(state, Color::Yellow).add_modifier(Modifier::BOLD)
+                } else {
+                    Style::default()
+                },
+            }
         })
         .collect();
-    let table = Table::new(
-        rows,
-        [
-            Constraint::Fill(2),
-            Constraint::Length(7),
-            Constraint::Fill(2),
-            Constraint::Fill(2),
-            Constraint::Length(5),
-        ],
-    )
-    .header(
-        Row::new(vec!["key", "type", "value", "writer", "tick"])
-            .style(Style::default().add_modifier(Modifier::UNDERLINED)),
-    )
-    .block(block);
-    frame.render_widget(table, area);
+    let widest = |get: &dyn Fn(&Entry) -> &str, header: &str| {
+        entries
+            .iter()
+            .map(|e| Span::raw(get(e)).width())
+            .chain([header.len()])
+            .max()
+            .unwrap_or(0)
+    };
+    let inner = block.inner(area).width as usize;
+    let key_w = widest(&|e| &e.key, "key");
+    let type_w = widest(&|e| &e.type_name, "type").min(12);
+    let tick_w = widest(&|e| &e.tick, "tick");
+    let writer_w = widest(&|e| &e.writer, "writer").min(24);
+    let header_style = Style::default().add_modifier(Modifier::UNDERLINED);
+    let one_line = key_w + type_w + tick_w + writer_w + BB_VALUE_MIN + 4 <= inner;
+    let table = if one_line {
+        let rows: Vec<Row> = entries
+            .iter()
+            .map(|e| {
+                Row::new(vec![
+                    Cell::from(e.key.clone()),
+                    Cell::from(e.type_name.clone()),
+                    Cell::from(e.value.clone()),
+                    Cell::from(e.writer.clone()),
+                    Cell::from(e.tick.clone()),
+                ])
+                .style(e.style)
+            })
+            .collect();
+        Table::new(
+            rows,
+            [
+                Constraint::Length(key_w as u16),
+                Constraint::Length(type_w as u16),
+                Constraint::Fill(2),
+                Constraint::Length(writer_w as u16),
+                Constraint::Length(tick_w as u16),
+            ],
+        )
+        .header(Row::new(vec!["key", "type", "value", "writer", "tick"]).style(header_style))
+    } else {
+        // The key gets what type and tick leave; a key longer than that wraps.
+        let key_room = inner.saturating_sub(type_w + tick_w + 2).max(1);
+        let rows: Vec<Row> = entries
+            .iter()
+            .map(|e| {
+                let mut lines: Vec<Line> = wrap_spans(vec![Span::raw(e.key.clone())], key_room, 0);
+                let key_lines = lines.len();
+                lines.push(Line::from(Span::styled(format!("  {}", e.value), dim())));
+                Row::new(vec![
+                    Cell::from(ratatui::text::Text::from(lines)),
+                    Cell::from(e.type_name.clone()),
+                    Cell::from(e.tick.clone()),
+                ])
+                .height(key_lines as u16 + 1)
+                .style(e.style)
+            })
+            .collect();
+        Table::new(
+            rows,
+            [
+                Constraint::Fill(1),
+                Constraint::Length(type_w as u16),
+                Constraint::Length(tick_w as u16),
+            ],
+        )
+        .header(Row::new(vec!["key / value", "type", "tick"]).style(header_style))
+    };
+    frame.render_widget(table.block(block), area);
+}
+
+fn dim() -> Style {
+    Style::default().add_modifier(Modifier::DIM)
 }
 
 /// The events view: the newest lines at the bottom; a rejected reload shows its diagnostic.

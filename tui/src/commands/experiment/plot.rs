@@ -1,23 +1,28 @@
-//! Line plots as hand-written SVG: one metric against τ, a line per θ, each point with its 95 %
-//! confidence interval as an error bar (the series are nudged apart sideways so the bars do not
-//! cover each other), as the paper's figures draw them. Coordinates are printed to 0.1 px, so
-//! the same data gives the same file.
+//! Line plots as SVG, drawn with `plotters` (its SVG backend: text as SVG `<text>`, no font
+//! files): one metric against τ, a line per θ, each point a hollow square with its 95 %
+//! confidence interval as an error bar (the series nudged apart sideways so the bars do not
+//! cover each other), as the paper's figures draw them. The same data gives the same file.
 
-use std::fmt::Write as _;
+use plotters::coord::combinators::BindKeyPoints;
+use plotters::prelude::*;
 
-/// Plot size and margins (px).
-const WIDTH: f64 = 520.0;
-const HEIGHT: f64 = 340.0;
-const LEFT: f64 = 64.0;
-const RIGHT: f64 = 104.0;
-const TOP: f64 = 40.0;
-const BOTTOM: f64 = 52.0;
+/// Plot size (px).
+const SIZE: (u32, u32) = (520, 340);
 /// Sideways offset between neighbouring series (px).
-const NUDGE: f64 = 7.0;
+const NUDGE_PX: f64 = 7.0;
 /// Line colours, in series order (the paper's red, dark cyan and dark purple first).
-const COLOURS: [&str; 6] = [
-    "#d62728", "#008b8b", "#6a3d9a", "#ff7f0e", "#2ca02c", "#1f77b4",
+const COLOURS: [RGBColor; 6] = [
+    RGBColor(0xd6, 0x27, 0x28),
+    RGBColor(0x00, 0x8b, 0x8b),
+    RGBColor(0x6a, 0x3d, 0x9a),
+    RGBColor(0xff, 0x7f, 0x0e),
+    RGBColor(0x2c, 0xa0, 0x2c),
+    RGBColor(0x1f, 0x77, 0xb4),
 ];
+/// Grid lines.
+const GRID: RGBColor = RGBColor(0xdd, 0xdd, 0xdd);
+/// Frame, ticks and the zero line.
+const INK: RGBColor = RGBColor(0x44, 0x44, 0x44);
 
 /// One line: a label and its points `(x, y, 95 % half-width)`.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,13 +48,6 @@ pub struct Plot {
     pub series: Vec<Series>,
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 /// A "nice" tick step (1, 2 or 5 × 10^k) for about five ticks over `span`.
 fn tick_step(span: f64) -> f64 {
     let raw = span / 5.0;
@@ -67,6 +65,7 @@ fn tick_step(span: f64) -> f64 {
     nice * magnitude
 }
 
+/// `v` with as many decimals as `step` needs, never `-0`.
 fn label(v: f64, step: f64) -> String {
     let decimals = if step >= 1.0 {
         0
@@ -84,21 +83,38 @@ fn label(v: f64, step: f64) -> String {
     }
 }
 
-/// The plot as an SVG document.
+/// The plot as an SVG document. Should drawing fail (it draws into memory with no font files,
+/// so it does not), the document says so in its one line of text instead.
 pub fn svg(plot: &Plot) -> String {
-    let xs: Vec<f64> = plot
-        .x_ticks
-        .iter()
-        .copied()
-        .chain(
-            plot.series
-                .iter()
-                .flat_map(|s| s.points.iter().map(|p| p.0)),
-        )
-        .collect();
-    let (x_min, x_max) = bounds(xs.iter().copied()).unwrap_or((0.0, 1.0));
+    let mut out = String::new();
+    let drawn = draw(plot, &mut out);
+    match drawn {
+        Ok(()) => out,
+        Err(e) => format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\"><text x=\"10\" y=\"20\">the plot could not be drawn: {}</text></svg>\n",
+            SIZE.0,
+            SIZE.1,
+            escape(&e)
+        ),
+    }
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// The x and y ranges: the ticks and points padded 8 % (at least 0.5) sideways; the values
+/// with their intervals, out to whole tick steps, up and down. Also the y tick step.
+fn ranges(plot: &Plot) -> ((f64, f64), (f64, f64), f64) {
+    let xs = plot.x_ticks.iter().copied().chain(
+        plot.series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.0)),
+    );
+    let (x_min, x_max) = bounds(xs).unwrap_or((0.0, 1.0));
     let x_pad = ((x_max - x_min) * 0.08).max(0.5);
-    let (x_lo, x_hi) = (x_min - x_pad, x_max + x_pad);
     let ys = plot.series.iter().flat_map(|s| {
         s.points.iter().flat_map(|&(_, y, ci)| match (y, ci) {
             (Some(y), Some(c)) => vec![y - c, y + c],
@@ -114,159 +130,125 @@ pub fn svg(plot: &Plot) -> String {
     let step = tick_step(y_max - y_min);
     let y_lo = (y_min / step).floor() * step;
     let y_hi = (y_max / step).ceil() * step;
-    let plot_w = WIDTH - LEFT - RIGHT;
-    let plot_h = HEIGHT - TOP - BOTTOM;
-    let px = |x: f64| LEFT + (x - x_lo) / (x_hi - x_lo) * plot_w;
-    let py = |y: f64| TOP + (y_hi - y) / (y_hi - y_lo) * plot_h;
-
-    let mut out = String::new();
-    let _ = writeln!(
-        out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" font-family="sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(
-        out,
-        r#"<rect x="0" y="0" width="{WIDTH}" height="{HEIGHT}" fill="white"/>"#
-    );
-    let _ = writeln!(
-        out,
-        r#"<text x="{:.1}" y="22" text-anchor="middle" font-size="14" font-weight="bold">{}</text>"#,
-        LEFT + plot_w / 2.0,
-        escape(&plot.title)
-    );
-    // Grid and y ticks.
-    let ticks = ((y_hi - y_lo) / step).round() as i64;
-    for k in 0..=ticks {
-        let v = y_lo + step * k as f64;
-        let y = py(v);
-        let _ = writeln!(
-            out,
-            r##"<line x1="{LEFT:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#dddddd"/>"##,
-            LEFT + plot_w
-        );
-        let _ = writeln!(
-            out,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"#,
-            LEFT - 6.0,
-            y + 4.0,
-            label(v, step)
-        );
-    }
-    if y_lo < 0.0 && y_hi > 0.0 {
-        let y = py(0.0);
-        let _ = writeln!(
-            out,
-            r##"<line x1="{LEFT:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#888888"/>"##,
-            LEFT + plot_w
-        );
-    }
-    // x ticks.
-    for &t in &plot.x_ticks {
-        let x = px(t);
-        let _ = writeln!(
-            out,
-            r##"<line x1="{x:.1}" y1="{:.1}" x2="{x:.1}" y2="{:.1}" stroke="#444444"/>"##,
-            TOP + plot_h,
-            TOP + plot_h + 5.0
-        );
-        let _ = writeln!(
-            out,
-            r#"<text x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-            TOP + plot_h + 18.0,
-            label(t, 1.0_f64.min(tick_step_of(&plot.x_ticks)))
-        );
-    }
-    // Frame and axis labels.
-    let _ = writeln!(
-        out,
-        r##"<rect x="{LEFT:.1}" y="{TOP:.1}" width="{plot_w:.1}" height="{plot_h:.1}" fill="none" stroke="#444444"/>"##
-    );
-    let _ = writeln!(
-        out,
-        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-        LEFT + plot_w / 2.0,
-        HEIGHT - 12.0,
-        escape(&plot.x_label)
-    );
-    let _ = writeln!(
-        out,
-        r#"<text x="16" y="{:.1}" text-anchor="middle" transform="rotate(-90 16 {:.1})">{}</text>"#,
-        TOP + plot_h / 2.0,
-        TOP + plot_h / 2.0,
-        escape(&plot.y_label)
-    );
-    // Series.
-    let n = plot.series.len();
-    for (i, s) in plot.series.iter().enumerate() {
-        let colour = COLOURS[i % COLOURS.len()];
-        let dx = (i as f64 - (n as f64 - 1.0) / 2.0) * NUDGE;
-        let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
-        for &(x, y, ci) in &s.points {
-            let Some(y) = y else {
-                runs.push(Vec::new());
-                continue;
-            };
-            let (cx, cy) = (px(x) + dx, py(y));
-            if let Some(c) = ci {
-                let (top, bottom) = (py(y + c), py(y - c));
-                let _ = writeln!(
-                    out,
-                    r#"<path d="M{:.1} {top:.1}H{:.1}M{cx:.1} {top:.1}V{bottom:.1}M{:.1} {bottom:.1}H{:.1}" stroke="{colour}" fill="none"/>"#,
-                    cx - 3.0,
-                    cx + 3.0,
-                    cx - 3.0,
-                    cx + 3.0
-                );
-            }
-            let _ = writeln!(
-                out,
-                r#"<rect x="{:.1}" y="{:.1}" width="7" height="7" fill="white" stroke="{colour}" stroke-width="1.5"/>"#,
-                cx - 3.5,
-                cy - 3.5
-            );
-            if let Some(run) = runs.last_mut() {
-                run.push((cx, cy));
-            }
-        }
-        for run in runs.iter().filter(|r| r.len() > 1) {
-            let points: Vec<String> = run.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
-            let _ = writeln!(
-                out,
-                r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="1.5"/>"#,
-                points.join(" ")
-            );
-        }
-        let ly = TOP + 10.0 + 18.0 * i as f64;
-        let lx = LEFT + plot_w + 12.0;
-        let _ = writeln!(
-            out,
-            r#"<line x1="{lx:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="1.5"/>"#,
-            lx + 20.0
-        );
-        let _ = writeln!(
-            out,
-            r#"<rect x="{:.1}" y="{:.1}" width="7" height="7" fill="white" stroke="{colour}" stroke-width="1.5"/>"#,
-            lx + 6.5,
-            ly - 3.5
-        );
-        let _ = writeln!(
-            out,
-            r#"<text x="{:.1}" y="{:.1}">{}</text>"#,
-            lx + 26.0,
-            ly + 4.0,
-            escape(&s.label)
-        );
-    }
-    out.push_str("</svg>\n");
-    out
+    ((x_min - x_pad, x_max + x_pad), (y_lo, y_hi), step)
 }
 
-fn tick_step_of(ticks: &[f64]) -> f64 {
-    if ticks.iter().all(|t| t.fract() == 0.0) {
+fn draw(plot: &Plot, out: &mut String) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| e.to_string();
+    let ((x_lo, x_hi), (y_lo, y_hi), step) = ranges(plot);
+    let root = SVGBackend::with_string(out, SIZE).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(&e))?;
+    let y_ticks: Vec<f64> = (0..=((y_hi - y_lo) / step).round() as i64)
+        .map(|k| y_lo + step * k as f64)
+        .collect();
+    let x_step = if plot.x_ticks.iter().all(|t| t.fract() == 0.0) {
         1.0
     } else {
         0.1
+    };
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            &plot.title,
+            ("sans-serif", 14).into_font().style(FontStyle::Bold),
+        )
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(52)
+        .build_cartesian_2d(
+            (x_lo..x_hi).with_key_points(plot.x_ticks.clone()),
+            (y_lo..y_hi).with_key_points(y_ticks),
+        )
+        .map_err(|e| err(&e))?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(GRID)
+        .axis_style(INK)
+        .x_desc(&plot.x_label)
+        .y_desc(&plot.y_label)
+        .x_label_formatter(&|v| label(*v, x_step))
+        .y_label_formatter(&|v| label(*v, step))
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 12))
+        .draw()
+        .map_err(|e| err(&e))?;
+    if y_lo < 0.0 && y_hi > 0.0 {
+        chart
+            .draw_series(LineSeries::new([(x_lo, 0.0), (x_hi, 0.0)], INK))
+            .map_err(|e| err(&e))?;
     }
+    // The nudge, from pixels to x units.
+    let (width_px, _) = chart.plotting_area().dim_in_pixel();
+    let px = (x_hi - x_lo) / f64::from(width_px.max(1));
+    let n = plot.series.len();
+    for (i, s) in plot.series.iter().enumerate() {
+        let colour = COLOURS[i % COLOURS.len()];
+        let line = colour.stroke_width(2);
+        let dx = (i as f64 - (n as f64 - 1.0) / 2.0) * NUDGE_PX * px;
+        let points: Vec<(f64, f64, Option<f64>)> = s
+            .points
+            .iter()
+            .filter_map(|&(x, y, ci)| y.map(|y| (x + dx, y, ci)))
+            .collect();
+        chart
+            .draw_series(points.iter().filter_map(|&(x, y, ci)| {
+                ci.map(|c| ErrorBar::new_vertical(x, y - c, y, y + c, colour.stroke_width(1), 6))
+            }))
+            .map_err(|e| err(&e))?;
+        // One polyline per run of points without a gap; the legend entry on the first.
+        let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+        for &(x, y, _) in &s.points {
+            match y {
+                Some(y) => {
+                    if let Some(run) = runs.last_mut() {
+                        run.push((x + dx, y));
+                    }
+                }
+                None => runs.push(Vec::new()),
+            }
+        }
+        let mut labelled = false;
+        for run in runs.iter().filter(|r| r.len() > 1) {
+            let drawn = chart
+                .draw_series(LineSeries::new(run.iter().copied(), line))
+                .map_err(|e| err(&e))?;
+            if !labelled {
+                labelled = true;
+                drawn.label(&s.label).legend(move |(x, y)| {
+                    EmptyElement::at((x, y))
+                        + PathElement::new([(0, 0), (20, 0)], line)
+                        + Rectangle::new([(7, -3), (13, 3)], ShapeStyle::from(WHITE).filled())
+                        + Rectangle::new([(7, -3), (13, 3)], line)
+                });
+            }
+        }
+        let markers = chart
+            .draw_series(points.iter().map(|&(x, y, _)| {
+                EmptyElement::at((x, y))
+                    + Rectangle::new([(-3, -3), (4, 4)], ShapeStyle::from(WHITE).filled())
+                    + Rectangle::new([(-3, -3), (4, 4)], line)
+            }))
+            .map_err(|e| err(&e))?;
+        if !labelled {
+            // A series of single points still gets its legend entry.
+            markers.label(&s.label).legend(move |(x, y)| {
+                EmptyElement::at((x, y))
+                    + Rectangle::new([(7, -3), (13, 3)], ShapeStyle::from(WHITE).filled())
+                    + Rectangle::new([(7, -3), (13, 3)], line)
+            });
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(INK)
+        .label_font(("sans-serif", 12))
+        .draw()
+        .map_err(|e| err(&e))?;
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
 }
 
 fn bounds(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
@@ -307,18 +289,22 @@ mod tests {
     }
 
     #[test]
-    fn draws_every_point_bar_and_legend_entry() {
+    fn draws_title_axes_ticks_lines_and_legend() {
         let s = svg(&plot());
-        assert!(s.starts_with("<svg "));
-        assert!(s.ends_with("</svg>\n"));
-        // Markers: 3 + 2 points, plus 2 legend markers.
-        assert_eq!(s.matches("<rect x=").count() - 2, 5 + 2);
-        // Error bars where a half-width is given.
-        assert_eq!(s.matches("<path ").count(), 4);
-        // The missing point at τ = 3 breaks the first line: runs (0,1) and (5) → one polyline,
-        // and the second series' one.
-        assert_eq!(s.matches("<polyline").count(), 2);
-        assert!(s.contains("θ = 0.7 &lt;&amp;&gt;"));
+        assert!(s.starts_with("<svg "), "{s}");
+        assert!(s.trim_end().ends_with("</svg>"), "{s}");
+        for text in ["Serving time", "τ (s)", ">s<", "θ = 0.3", "θ = 0.7 &lt;&amp;&gt;"] {
+            assert!(s.contains(text), "{text}:\n{s}");
+        }
+        // The x ticks are the τ values.
+        for tick in [">0<", ">1<", ">3<", ">5<"] {
+            assert!(s.contains(tick), "{tick}:\n{s}");
+        }
+        // The missing point at τ = 3 breaks the first line: runs (0, 1) and (5) → one
+        // polyline, and the second series' one; and the two legend lines.
+        assert_eq!(s.matches("<polyline").count(), 2 + 2, "{s}");
+        // Each series' colour is used.
+        assert!(s.contains("#D62728") && s.contains("#008B8B"), "{s}");
         assert_eq!(s, svg(&plot()));
     }
 
@@ -330,5 +316,14 @@ mod tests {
         assert_eq!(tick_step(70.0), 20.0);
         assert_eq!(label(-0.0, 1.0), "0");
         assert_eq!(label(0.25, 0.05), "0.25");
+    }
+
+    #[test]
+    fn ranges_hold_every_interval_and_end_on_ticks() {
+        let ((x_lo, x_hi), (y_lo, y_hi), step) = ranges(&plot());
+        assert!(x_lo < 0.0 && x_hi > 5.0);
+        assert!(y_lo <= 0.8 && y_hi >= 3.9);
+        assert_eq!(step, 1.0);
+        assert_eq!((y_lo, y_hi), (0.0, 4.0));
     }
 }

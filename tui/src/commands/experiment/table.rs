@@ -3,7 +3,8 @@
 //!
 //! Every summary is computed from `trials.csv` as read back from disk — numbers at the file's
 //! six decimals, rows in key order — so a sweep resumed after an interruption and one run in a
-//! go give the same `summary.csv`, byte for byte.
+//! go give the same `summary.csv`, byte for byte. The `csv` crate reads and writes the records
+//! (quoting, line ends); this module says what each field holds and how numbers are printed.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -176,9 +177,9 @@ impl TrialRow {
         }
     }
 
-    /// The row as a CSV line (no newline).
-    pub fn to_line(&self) -> String {
-        [
+    /// The row's fields, as the file writes them.
+    pub fn to_record(&self) -> Vec<String> {
+        vec![
             self.tau_s.to_string(),
             self.threshold.to_string(),
             self.scenario.clone(),
@@ -200,7 +201,13 @@ impl TrialRow {
             flag(self.human_took_cup).into(),
             num(self.sim_s),
         ]
-        .join(",")
+    }
+
+    /// The row as a CSV line (no newline).
+    pub fn to_line(&self) -> String {
+        let mut line = csv_text([self.to_record()]);
+        line.pop();
+        line
     }
 
     /// This row's key.
@@ -210,7 +217,16 @@ impl TrialRow {
 
     /// Parses a line of `trials.csv`; `Err` names the bad field.
     pub fn parse(line: &str) -> Result<Self, String> {
-        let fields: Vec<&str> = line.split(',').collect();
+        let mut reader = reader(line);
+        match reader.records().next() {
+            Some(Ok(record)) => Self::from_record(&record),
+            Some(Err(e)) => Err(e.to_string()),
+            None => Err(format!("0 fields, expected {}", TRIAL_COLUMNS.len())),
+        }
+    }
+
+    /// The row of one record of `trials.csv` (fields trimmed); `Err` names the bad field.
+    pub fn from_record(fields: &csv::StringRecord) -> Result<Self, String> {
         if fields.len() != TRIAL_COLUMNS.len() {
             return Err(format!(
                 "{} fields, expected {}",
@@ -218,7 +234,7 @@ impl TrialRow {
                 TRIAL_COLUMNS.len()
             ));
         }
-        let field = |i: usize| fields[i].trim();
+        let field = |i: usize| fields.get(i).unwrap_or_default();
         let bad = |i: usize| format!("{} = `{}` is not valid", TRIAL_COLUMNS[i], field(i));
         let f64_at = |i: usize| -> Result<f64, String> {
             field(i)
@@ -282,6 +298,32 @@ pub fn trial_header() -> String {
     TRIAL_COLUMNS.join(",")
 }
 
+/// The CSV text of `records`, each ended by `\n`, quoted where a field needs it.
+fn csv_text(records: impl IntoIterator<Item = Vec<String>>) -> String {
+    // Flexible, so no record length is an error; writing into a `Vec` has no I/O error either.
+    let mut writer = csv::WriterBuilder::new()
+        .flexible(true)
+        .from_writer(Vec::new());
+    for record in records {
+        let _ = writer.write_record(&record);
+    }
+    let bytes = match writer.into_inner() {
+        Ok(bytes) => bytes,
+        Err(e) => e.into_inner().get_ref().clone(),
+    };
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+/// A reader of `trials.csv`'s records: no header row of its own (the caller checks it), any
+/// number of fields (a cut-off line is reported, not fatal), fields trimmed, blank lines skipped.
+fn reader(text: &str) -> csv::Reader<&[u8]> {
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes())
+}
+
 /// What `trials.csv`'s text holds: its rows by key (the first of duplicates) and the lines
 /// that did not parse (a trial cut off mid-write), with their line numbers and why.
 #[derive(Debug, Default)]
@@ -294,24 +336,33 @@ pub struct TrialFile {
 
 /// Parses `trials.csv`; `Err` when the header is not this version's.
 pub fn parse_trials(text: &str) -> Result<TrialFile, String> {
-    let mut lines = text.lines();
-    let header = lines.next().unwrap_or_default();
-    if header.trim() != trial_header() {
+    let mut records = reader(text).into_records();
+    let header_ok = match records.next() {
+        Some(Ok(header)) => header.iter().eq(TRIAL_COLUMNS),
+        _ => false,
+    };
+    if !header_ok {
         return Err(format!(
             "its header is not `{}` (a file of another version or command)",
             trial_header()
         ));
     }
     let mut file = TrialFile::default();
-    for (i, line) in lines.enumerate() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        match TrialRow::parse(line) {
-            Ok(row) => {
-                file.rows.entry(row.key()).or_insert(row);
+    for record in records {
+        match record {
+            Ok(record) => {
+                let line = record.position().map_or(0, |p| p.line() as usize);
+                match TrialRow::from_record(&record) {
+                    Ok(row) => {
+                        file.rows.entry(row.key()).or_insert(row);
+                    }
+                    Err(e) => file.skipped.push((line, e)),
+                }
             }
-            Err(e) => file.skipped.push((i + 2, e)),
+            Err(e) => {
+                let line = e.position().map_or(0, |p| p.line() as usize);
+                file.skipped.push((line, e.to_string()));
+            }
         }
     }
     Ok(file)
@@ -319,13 +370,8 @@ pub fn parse_trials(text: &str) -> Result<TrialFile, String> {
 
 /// `trials.csv`'s text for `rows` (header, then the rows in key order).
 pub fn trials_text<'a>(rows: impl IntoIterator<Item = &'a TrialRow>) -> String {
-    let mut out = trial_header();
-    out.push('\n');
-    for r in rows {
-        out.push_str(&r.to_line());
-        out.push('\n');
-    }
-    out
+    let header = TRIAL_COLUMNS.map(String::from).to_vec();
+    csv_text(std::iter::once(header).chain(rows.into_iter().map(TrialRow::to_record)))
 }
 
 /// The summary of one (τ, θ) cell.
@@ -390,12 +436,11 @@ pub fn summarise(tau_s: f64, threshold: f64, rows: &[&TrialRow]) -> CellSummary 
 /// `summary.csv`'s text: the header and one row per cell; empty cells where a number is
 /// undefined (no served trial, fewer than two values for an interval, liquid off).
 pub fn summary_csv(cells: &[CellSummary]) -> String {
-    let mut out = SUMMARY_COLUMNS.join(",");
-    out.push('\n');
     let mean = |m: &Option<MeanCi>| opt(m.map(|m| m.mean));
     let ci = |m: &Option<MeanCi>| opt(m.and_then(|m| m.ci95));
-    for c in cells {
-        let fields = [
+    let header = SUMMARY_COLUMNS.map(String::from).to_vec();
+    let rows = cells.iter().map(|c| {
+        vec![
             c.tau_s.to_string(),
             c.threshold.to_string(),
             c.trials.to_string(),
@@ -415,11 +460,9 @@ pub fn summary_csv(cells: &[CellSummary]) -> String {
             opt(c.pour_success),
             opt(c.bottle_returned),
             mean(&c.unneeded_grabs),
-        ];
-        out.push_str(&fields.join(","));
-        out.push('\n');
-    }
-    out
+        ]
+    });
+    csv_text(std::iter::once(header).chain(rows))
 }
 
 /// `mean ± ci` with `digits` decimals, `–` when undefined.
@@ -554,6 +597,42 @@ mod tests {
                 .all(|f| f.is_empty() || f.parse::<f64>().is_ok())
         );
         assert_eq!(fields[16], "");
+    }
+
+    /// The committed sweep (docs/experiment/): its `summary.csv` is recomputed, byte for byte,
+    /// from its `trials.csv`, cells τ major in the sweep's order (`--taus 0,1,3,5
+    /// --thresholds 0.3,0.5,0.7`), each cell's rows in key order as `hoi-bt experiment` does.
+    #[test]
+    fn the_committed_summary_is_recomputed_from_the_committed_trials() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/experiment");
+        let trials = std::fs::read_to_string(dir.join("trials.csv")).unwrap();
+        let committed = std::fs::read_to_string(dir.join("summary.csv")).unwrap();
+        let file = parse_trials(&trials).unwrap();
+        assert!(file.skipped.is_empty(), "{:?}", file.skipped);
+        assert_eq!(file.rows.len(), 12 * 21);
+        // The file reads back to itself.
+        assert_eq!(trials_text(file.rows.values()), trials);
+        let mut cells = Vec::new();
+        for tau in [0.0, 1.0, 3.0, 5.0] {
+            for theta in [0.3, 0.5, 0.7] {
+                let rows: Vec<&TrialRow> = file
+                    .rows
+                    .values()
+                    .filter(|r| r.tau_s == tau && r.threshold == theta)
+                    .collect();
+                cells.push(summarise(tau, theta, &rows));
+            }
+        }
+        assert_eq!(summary_csv(&cells), committed);
+    }
+
+    #[test]
+    fn fields_that_need_it_are_quoted_and_read_back() {
+        let mut r = row(3.0, 7, Some(1.25), 40.5);
+        r.scenario = "a, \"quoted\" name".into();
+        let line = r.to_line();
+        assert!(line.contains(r#""a, ""quoted"" name""#), "{line}");
+        assert_eq!(TrialRow::parse(&line).unwrap(), r);
     }
 
     #[test]
