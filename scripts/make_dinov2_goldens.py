@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Golden tensors for perception/src/model/dinov2.rs from HF transformers' `Dinov2Model`.
 
-    /work/venv-torch/bin/pip install torch transformers safetensors
-    python scripts/make_dinov2_goldens.py --out perception/tests/data/dinov2_golden.safetensors
+    "$VENV/bin/pip" install torch transformers safetensors   # VENV: any virtual environment
+    "$VENV/bin/python" scripts/make_dinov2_goldens.py --out perception/tests/data/dinov2_golden.safetensors
 
 No pretrained weights are downloaded: a tiny `Dinov2Config` (hidden 16, 2 layers, 2 heads,
 patch 14, image_size 28: a 2 × 2 grid of position embeddings) is initialised from a fixed seed,

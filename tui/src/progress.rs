@@ -17,7 +17,6 @@ const BAR_CELLS: usize = 30;
 const LOGGED_STEPS: u64 = 20;
 
 /// A progress bar on stderr, shared by the threads of one command (`&self` everywhere).
-#[derive(Debug)]
 pub struct Progress {
     bar: ProgressBar,
     /// Prefix of the logged lines (`experiment: …`).

@@ -581,19 +581,18 @@ pub fn draw_blackboard(frame: &mut Frame<'_>, area: Rect, state: &InspectorState
             }
         })
         .collect();
-    let widest = |get: &dyn Fn(&Entry) -> &str, header: &str| {
-        entries
-            .iter()
-            .map(|e| Span::raw(get(e)).width())
+    fn widest<'a>(values: impl Iterator<Item = &'a str>, header: &str) -> usize {
+        values
+            .map(|v| Span::raw(v).width())
             .chain([header.len()])
             .max()
             .unwrap_or(0)
-    };
+    }
     let inner = block.inner(area).width as usize;
-    let key_w = widest(&|e| &e.key, "key");
-    let type_w = widest(&|e| &e.type_name, "type").min(12);
-    let tick_w = widest(&|e| &e.tick, "tick");
-    let writer_w = widest(&|e| &e.writer, "writer").min(24);
+    let key_w = widest(entries.iter().map(|e| e.key.as_str()), "key");
+    let type_w = widest(entries.iter().map(|e| e.type_name.as_str()), "type").min(12);
+    let tick_w = widest(entries.iter().map(|e| e.tick.as_str()), "tick");
+    let writer_w = widest(entries.iter().map(|e| e.writer.as_str()), "writer").min(24);
     let header_style = Style::default().add_modifier(Modifier::UNDERLINED);
     let one_line = key_w + type_w + tick_w + writer_w + BB_VALUE_MIN + 4 <= inner;
     let table = if one_line {

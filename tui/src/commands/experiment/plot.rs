@@ -218,7 +218,7 @@ fn draw(plot: &Plot, out: &mut String) -> Result<(), String> {
                 drawn.label(&s.label).legend(move |(x, y)| {
                     EmptyElement::at((x, y))
                         + PathElement::new([(0, 0), (20, 0)], line)
-                        + Rectangle::new([(7, -3), (13, 3)], ShapeStyle::from(WHITE).filled())
+                        + Rectangle::new([(7, -3), (13, 3)], WHITE.filled())
                         + Rectangle::new([(7, -3), (13, 3)], line)
                 });
             }
@@ -226,7 +226,7 @@ fn draw(plot: &Plot, out: &mut String) -> Result<(), String> {
         let markers = chart
             .draw_series(points.iter().map(|&(x, y, _)| {
                 EmptyElement::at((x, y))
-                    + Rectangle::new([(-3, -3), (4, 4)], ShapeStyle::from(WHITE).filled())
+                    + Rectangle::new([(-3, -3), (4, 4)], WHITE.filled())
                     + Rectangle::new([(-3, -3), (4, 4)], line)
             }))
             .map_err(|e| err(&e))?;
@@ -234,7 +234,7 @@ fn draw(plot: &Plot, out: &mut String) -> Result<(), String> {
             // A series of single points still gets its legend entry.
             markers.label(&s.label).legend(move |(x, y)| {
                 EmptyElement::at((x, y))
-                    + Rectangle::new([(7, -3), (13, 3)], ShapeStyle::from(WHITE).filled())
+                    + Rectangle::new([(7, -3), (13, 3)], WHITE.filled())
                     + Rectangle::new([(7, -3), (13, 3)], line)
             });
         }

@@ -1,26 +1,16 @@
 //! `hoi-bt convert`, `hoi-bt nodes` and `hoi-bt validate` on YAML: the binary, its output and
 //! its exit status; the JSON Schema against every `trees/*.yaml`; `docs/nodes.md` is current.
 
-#![allow(clippy::unwrap_used, clippy::expect_used)] // test helpers
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use bt_engine::def::SourceMap;
 use bt_engine::format::{self, Format};
 use hoi_bt::App;
 use hoi_bt::commands::nodes::{NodesFormat, render};
 
-fn hoi_bt(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hoi-bt"))
-        .args(args)
-        .output()
-        .expect("the hoi-bt binary runs")
-}
+use super::util::{hoi_bt, root};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
+
 
 fn path(rel: &str) -> String {
     root().join(rel).to_string_lossy().into_owned()

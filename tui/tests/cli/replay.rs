@@ -3,18 +3,11 @@
 //! `prediction` events (written per the run loop's schema) rebuild the world panels; a bad
 //! trace line is an error naming its line, with exit status 2 and no panic.
 
-#![allow(clippy::unwrap_used)] // helpers outside #[test] fns; clippy.toml allows it in those only
 
-use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn hoi_bt(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hoi-bt"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
-}
+use super::util::{data_text, hoi_bt, root};
+
 
 fn text(o: &Output) -> String {
     format!(
@@ -25,10 +18,7 @@ fn text(o: &Output) -> String {
 }
 
 fn demo() -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../trees/demo.xml")
-        .display()
-        .to_string()
+    root().join("trees/demo.xml").display().to_string()
 }
 
 #[test]
@@ -89,23 +79,12 @@ fn a_recorded_trace_replays_to_the_same_tree_state() {
     assert!(small.lines().all(|l| l.chars().count() <= 80), "{small}");
 }
 
-const WORLD_TRACE: &str = r#"{"event":"tree","nodes":[{"uid":0,"path":"Main/Sequence[0]","type":"Sequence","name":"serve","parent":null,"kind":"Control"},{"uid":1,"path":"Main/serve/pour","type":"DmpSkill","name":"pour","parent":0,"kind":"Action"}]}
-{"event":"blackboard","tick":0,"time_s":0.0,"key":"threshold","value":0.6,"type":"double","writer":null}
-{"event":"status","tick":1,"time_s":0.0,"uid":0,"path":"Main/serve","type":"Sequence","name":"serve","status":"RUNNING","prev":"IDLE"}
-{"event":"status","tick":1,"time_s":0.0,"uid":1,"path":"Main/serve/pour","type":"DmpSkill","name":"pour","status":"RUNNING","prev":"IDLE"}
-{"event":"robot","tick":1,"time_s":0.0,"tcp":[0.45,-0.08,0.31,1,0,0,0],"tcp_speed":0.13,"gripper_width":0.04,"grasped":"bottle#1","command":{"owner":1,"node":"Main/serve/pour","kind":"dmp","progress":0.25},"safety":"ok","q":[0,-0.4,0,-2.1,0,1.7,0.8]}
-{"event":"scene","tick":1,"time_s":0.0,"objects":[{"name":"cup#1","class":"cup","pose":[0.55,0.2,0.42,1,0,0,0]},{"name":"bottle#1","class":"bottle","pose":[0.45,-0.08,0.3,1,0,0,0]}],"humans":[{"id":1,"position":[1.2,0.1,0],"heading":3.0,"hand":[0.95,0.15,0.9],"holding":null}],"liquid":{"in_bottle":200,"in_cup":{"cup#1":0},"spilled":0},"table":{"center":[0.6,0,0.4],"half_extents":[0.3,0.5,0.02]}}
-{"event":"prediction","tick":1,"time_s":0.0,"source":"sim-oracle","health":"fresh","predictions":[{"human":1,"object":"cup#1","object_class":"cup","interaction":"next_to","horizon_s":3.0,"confidence":0.72,"time":0.0}]}
-{"event":"tick_end","tick":1,"time_s":0.0,"status":"RUNNING"}
-{"event":"robot","tick":2,"time_s":0.02,"tcp":[0.46,-0.07,0.32,1,0,0,0],"tcp_speed":0.12,"gripper_width":0.04,"grasped":"bottle#1","command":{"owner":1,"node":"Main/serve/pour","kind":"dmp","progress":0.5},"safety":"ok","q":[0,-0.4,0,-2.1,0,1.7,0.8]}
-{"event":"tick_end","tick":2,"time_s":0.02,"status":"RUNNING"}
-"#;
 
 #[test]
 fn world_events_in_a_trace_rebuild_the_robot_hoi_and_scene_views() {
     let dir = tempfile::tempdir().unwrap();
     let trace = dir.path().join("world.jsonl");
-    std::fs::write(&trace, WORLD_TRACE).unwrap();
+    std::fs::write(&trace, data_text("world_trace.jsonl")).unwrap();
     let t = trace.to_str().unwrap();
     let first = hoi_bt(&["replay", t, "--dump-at", "0.0"]);
     assert!(first.status.success(), "{}", text(&first));
@@ -137,7 +116,8 @@ fn world_events_in_a_trace_rebuild_the_robot_hoi_and_scene_views() {
 fn a_bad_trace_line_is_an_error_with_its_line_number() {
     let dir = tempfile::tempdir().unwrap();
     let trace = dir.path().join("bad.jsonl");
-    let mut lines: Vec<&str> = WORLD_TRACE.lines().collect();
+    let world = data_text("world_trace.jsonl");
+    let mut lines: Vec<&str> = world.lines().collect();
     lines[2] = r#"{"event":"status","tick":1,"uid":9,"status":"RUNNING"}"#;
     std::fs::write(&trace, lines.join("\n")).unwrap();
     let o = hoi_bt(&["replay", trace.to_str().unwrap(), "--dump-at", "0"]);

@@ -3,7 +3,6 @@
 //! contiguous and the running action in the unchanged subtree is not halted; an invalid edit
 //! gives a `reload` event with `ok:false` while ticks continue.
 
-#![allow(clippy::unwrap_used)] // helpers outside #[test] fns; clippy.toml allows it in those only
 
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
@@ -11,28 +10,13 @@ use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
+use super::util::{self, save};
+
+/// The toy tree with its `check` leaf replaced by `check` (e.g. `AlwaysSuccess name="check_a"`).
 fn tree(check: &str) -> String {
-    format!(
-        r#"<root BTCPP_format="4" main_tree_to_execute="Main">
-  <BehaviorTree ID="Main">
-    <ReactiveSequence name="root">
-      <{check}/>
-      <Sequence name="job">
-        <TestAction id="work" running="-1"/>
-      </Sequence>
-    </ReactiveSequence>
-  </BehaviorTree>
-</root>
-"#
-    )
+    util::toy_tree().replace(r#"AlwaysSuccess name="check""#, check)
 }
 
-/// Saves like an editor does: a new file renamed over the old one.
-fn save(path: &Path, text: &str) {
-    let tmp = path.with_extension("xml.swp");
-    std::fs::write(&tmp, text).unwrap();
-    std::fs::rename(&tmp, path).unwrap();
-}
 
 /// The complete lines of the trace so far.
 fn events(trace: &Path) -> Vec<Value> {
@@ -84,7 +68,7 @@ fn watch_swaps_valid_edits_and_keeps_running_on_invalid_ones() {
     let file = dir.path().join("tree.xml");
     let trace = dir.path().join("trace.jsonl");
     save(&file, &tree(r#"AlwaysSuccess name="check_a""#));
-    let mut child = Command::new(env!("CARGO_BIN_EXE_hoi-bt"))
+    let mut child = Command::new(super::util::BIN)
         .args([
             "run",
             "--headless",

@@ -12,7 +12,6 @@
 //! A toy tree (no world) checks the rest in the same terminal: `NO_COLOR` draws no colour, `?`
 //! lists the keys, `/` searches by name, and the log file gets the engine's events.
 
-#![allow(clippy::unwrap_used)] // helpers outside #[test] fns; clippy.toml allows it in those only
 
 use std::io::{Read, Write};
 use std::num::NonZeroU16;
@@ -22,13 +21,11 @@ use std::time::{Duration, Instant};
 
 use portable_pty::{Child, CommandBuilder, MasterPty, PtySize, native_pty_system};
 
+use super::util::{BIN, root, save, toy_tree};
+
 /// How long any one step may take before the test gives up (a loaded machine, a debug build).
 const STEP_LIMIT: Duration = Duration::from_secs(90);
 
-/// The workspace root (the default `skills/` and `scenarios/` are found from there).
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
 
 /// The binary running in a pseudo-terminal, its output parsed into a screen.
 struct Pty {
@@ -50,7 +47,7 @@ impl Pty {
                 pixel_height: 0,
             })
             .unwrap();
-        let mut cmd = CommandBuilder::new(env!("CARGO_BIN_EXE_hoi-bt"));
+        let mut cmd = CommandBuilder::new(BIN);
         cmd.args(args);
         cmd.cwd(root());
         cmd.env("TERM", "xterm-256color");
@@ -184,14 +181,9 @@ fn footer(screen: &str) -> &str {
     screen.lines().last().unwrap_or("")
 }
 
-/// Saves like an editor does: a new file renamed over the old one.
-fn save(path: &Path, text: &str) {
-    let tmp = path.with_extension("xml.swp");
-    std::fs::write(&tmp, text).unwrap();
-    std::fs::rename(&tmp, path).unwrap();
-}
 
-/// The DmpSkill rows running on screen (their names).
+/// The DmpSkill rows running on screen (their names): the tree panel's rows whose status
+/// symbol is `▶` (RUNNING).
 fn running_skills(screen: &str) -> Vec<String> {
     screen
         .lines()
@@ -199,7 +191,9 @@ fn running_skills(screen: &str) -> Vec<String> {
             let cell = l.split('│').nth(1)?;
             let words: Vec<&str> = cell.split_whitespace().collect();
             let at = words.iter().position(|w| *w == "DmpSkill")?;
-            (words.first() == Some(&"RUNNING"))
+            // The first word is the status symbol, after a breakpoint mark when one is set.
+            let status = words.first()?.trim_start_matches('●');
+            (status == "▶")
                 .then(|| words.get(at + 1).map(|s| s.to_string()))
                 .flatten()
         })
@@ -408,24 +402,12 @@ fn pour_at_80x24_shows_the_tree_beside_tabs_and_quits_cleanly() {
     assert_eq!(pty.exit_code(), 0, "q exits 0");
 }
 
-/// A tree of built-in nodes (no world): one action running for ever under a reactive guard.
-const TOY_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Main">
-  <BehaviorTree ID="Main">
-    <ReactiveSequence name="root">
-      <AlwaysSuccess name="check"/>
-      <Sequence name="job">
-        <TestAction id="work" running="-1"/>
-      </Sequence>
-    </ReactiveSequence>
-  </BehaviorTree>
-</root>
-"#;
 
 #[test]
 fn toy_tree_breakpoint_edits_and_the_log_file() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("tree.xml");
-    std::fs::write(&file, TOY_TREE).unwrap();
+    std::fs::write(&file, toy_tree()).unwrap();
     let log = dir.path().join("inspector.log");
     let (tree_arg, log_arg) = (file.display().to_string(), log.display().to_string());
     let mut pty = Pty::spawn(&["run", &tree_arg, "--log", &log_arg], 100, 30, &[]);
@@ -443,7 +425,7 @@ fn toy_tree_breakpoint_edits_and_the_log_file() {
         !s.contains(" BREAK before ") && header_tick(s).is_some_and(|t| t > t_break + 2)
     });
     // An invalid edit, then a valid one that shows the new node.
-    let bad = TOY_TREE.replace(
+    let bad = toy_tree().replace(
         r#"AlwaysSuccess name="check""#,
         r#"AlwaysSucces name="check""#,
     );
@@ -451,7 +433,7 @@ fn toy_tree_breakpoint_edits_and_the_log_file() {
     let shown = pty.wait("the diagnostic", |s| s.contains("the old tree runs on"));
     assert!(shown.contains("AlwaysSucces"), "{shown}");
     assert!(shown.contains("tree.xml:4:"), "{shown}");
-    let good = TOY_TREE.replace(r#"name="check""#, r#"name="check_two""#);
+    let good = toy_tree().replace(r#"name="check""#, r#"name="check_two""#);
     save(&file, &good);
     pty.wait("the valid edit", |s| {
         s.contains("check_two") && !s.contains("the old tree runs on")
@@ -467,7 +449,7 @@ fn toy_tree_breakpoint_edits_and_the_log_file() {
 fn toy_tree_no_color_help_and_search() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("tree.xml");
-    std::fs::write(&file, TOY_TREE).unwrap();
+    std::fs::write(&file, toy_tree()).unwrap();
     let log = dir.path().join("inspector.log");
     let (tree_arg, log_arg) = (file.display().to_string(), log.display().to_string());
     let mut pty = Pty::spawn(

@@ -2,13 +2,12 @@
 //! short: the scenarios here put the human next to the cup at the start, so `next_to` and `hold`
 //! appear within 3 simulated seconds.
 
-// Helpers outside test functions are test code too.
-#![allow(clippy::unwrap_used)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_hoi-bt");
+use super::util::{self, BIN, hoi_bt, root};
+
 
 /// A human 0.8 m from the cup walks up to it, reaches and grabs it (no liquid: quick to build).
 const QUICK_GRAB: &str = r#"name: quick-grab
@@ -25,23 +24,12 @@ humans:
       - grab: { object: "cup#1" }
 "#;
 
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
 
 /// A fresh scratch directory per test.
 fn scratch(test: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli_sim")
-        .join(test);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    util::scratch("cli_sim", test)
 }
 
-fn hoi_bt(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().unwrap()
-}
 
 fn stdout_json(output: &Output) -> serde_json::Value {
     serde_json::from_slice(&output.stdout).unwrap()
@@ -168,7 +156,7 @@ fn without_a_scenario_the_default_runs() {
     let dir = scratch("default");
     let record = dir.join("record.jsonl");
     let output = Command::new(BIN)
-        .current_dir(workspace_root())
+        .current_dir(root())
         .args(["sim", "--seconds", "0.2", "--record"])
         .arg(&record)
         .output()
@@ -336,7 +324,7 @@ fn bench_sim_prints_one_json_line() {
 fn every_shipped_scenario_loads_and_records_its_first_frame() {
     let dir = scratch("shipped");
     let mut names = Vec::new();
-    for entry in std::fs::read_dir(workspace_root().join("scenarios")).unwrap() {
+    for entry in std::fs::read_dir(root().join("scenarios")).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_none_or(|e| e != "yaml") {
             continue;

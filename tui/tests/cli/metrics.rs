@@ -1,22 +1,17 @@
 //! End-to-end tests of `hoi-bt eval` and `hoi-bt fluency`: the binary, its JSON output and its
 //! exit status on malformed input.
 
-#![allow(clippy::unwrap_used)] // helpers outside #[test] fns; clippy.toml allows it in those only
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
-fn hoi_bt(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_hoi-bt"))
-        .args(args)
-        .output()
-        .expect("the hoi-bt binary runs")
-}
+use super::util::{hoi_bt, root};
+
 
 fn data_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../metrics/tests/data")
+    root().join("metrics/tests/data")
 }
 
 fn data_file(name: &str) -> String {

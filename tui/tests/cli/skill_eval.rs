@@ -2,11 +2,10 @@
 //! time): every grasp holds, the bottle never touches the cup (no contact impulse at all, as the
 //! §5 rule's collision clause is counted), every pour reaches its goal pose and passes the §5
 //! rule.
-#![allow(clippy::unwrap_used)]
-
-use std::path::PathBuf;
 
 use hoi_bt::commands::skill_eval::{EvalArgs, evaluate};
+
+use super::util::root;
 
 #[test]
 fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
@@ -15,8 +14,8 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
         seed: 7,
         noise: 0.005,
         particles: 400,
-        skills: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../skills"),
-        trees: PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../trees"),
+        skills: root().join("skills"),
+        trees: root().join("trees"),
         jobs: 2,
         pour_only: true,
         progress: None,

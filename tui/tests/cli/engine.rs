@@ -1,31 +1,22 @@
 //! End-to-end tests of `hoi-bt validate`, `run`, `test` and `bench tree` with the real binary.
-#![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_hoi-bt"))
+use super::util;
+
+
+
+
+fn run(args: &[&str]) -> Output {
+    util::hoi_bt(args)
 }
 
 fn data(name: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/data")
-        .join(name)
-        .display()
-        .to_string()
+    util::data(name).display().to_string()
 }
 
 fn repo(name: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join(name)
-        .display()
-        .to_string()
-}
-
-fn run(args: &[&str]) -> Output {
-    bin().args(args).output().unwrap()
+    util::root().join(name).display().to_string()
 }
 
 fn stdout(o: &Output) -> String {

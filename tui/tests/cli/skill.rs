@@ -1,29 +1,19 @@
 //! End-to-end tests of `hoi-bt skill fit` and `hoi-bt skill rollout`.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-const BIN: &str = env!("CARGO_BIN_EXE_hoi-bt");
+use super::util::{self, hoi_bt, root};
 
 fn data(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../robot/tests/data/dmp")
-        .join(name)
+    root().join("robot/tests/data/dmp").join(name)
 }
 
 /// A fresh scratch directory per test.
 fn scratch(test: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli_skill")
-        .join(test);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("scratch directory");
-    dir
+    util::scratch("cli_skill", test)
 }
 
-fn hoi_bt(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().expect("hoi-bt runs")
-}
 
 fn stdout_json(output: &Output) -> serde_json::Value {
     serde_json::from_slice(&output.stdout).expect("stdout is one JSON object")

@@ -10,7 +10,7 @@ fn bench_inspector_prints_one_json_line() {
         eprintln!("note: tmux is not installed; the inspector benchmark test is skipped");
         return;
     }
-    let out = Command::new(env!("CARGO_BIN_EXE_hoi-bt"))
+    let out = Command::new(super::util::BIN)
         .args([
             "bench",
             "inspector",

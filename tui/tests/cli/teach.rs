@@ -1,13 +1,14 @@
 //! `hoi-bt teach`: the shipped taught demonstration is reproduced byte for byte, and the
 //! simulated teacher brings the hand to the last waypoint.
-#![allow(clippy::unwrap_used)]
 
 use std::path::PathBuf;
 
 use hoi_bt::commands::teach::{Waypoints, record};
 
+use super::util::root;
+
 fn skills() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../skills")
+    root().join("skills")
 }
 
 #[test]

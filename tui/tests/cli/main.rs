@@ -1,0 +1,22 @@
+//! End-to-end tests of the `hoi-bt` binary and of the commands' library entry points: one test
+//! binary (one link instead of one per file), a module per theme, as ripgrep lays out its
+//! tests. Shared helpers are in [`util`]; fixtures are under `tui/tests/data/`.
+
+// Helpers outside #[test] fns are test code too (clippy.toml allows these inside tests only).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod util;
+
+mod bench_inspector;
+mod engine;
+mod formats;
+mod inspector_pty;
+mod metrics;
+mod reload;
+mod replay;
+mod sim;
+mod skill;
+mod skill_eval;
+mod teach;
+// The episode harness's end-to-end test (`tui/tests/harness.rs` on its branch) joins as
+// `mod harness;` here.

@@ -1,0 +1,54 @@
+//! Helpers and fixtures shared by the test modules.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The binary under test.
+pub const BIN: &str = env!("CARGO_BIN_EXE_hoi-bt");
+
+/// The workspace root (the default `trees/`, `skills/` and `scenarios/` are found from there).
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// A fixture under `tui/tests/data/`.
+pub fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+}
+
+/// The text of a fixture under `tui/tests/data/`.
+pub fn data_text(name: &str) -> String {
+    std::fs::read_to_string(data(name)).unwrap()
+}
+
+/// Runs `hoi-bt ARGS…` in the `tui/` directory and waits for it.
+pub fn hoi_bt(args: &[&str]) -> Output {
+    Command::new(BIN)
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the hoi-bt binary runs")
+}
+
+/// A fresh scratch directory per test: `target/tmp/GROUP/TEST`.
+pub fn scratch(group: &str, test: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(group).join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Saves like an editor does: a new file renamed over the old one.
+pub fn save(path: &Path, text: &str) {
+    let tmp = path.with_extension("xml.swp");
+    std::fs::write(&tmp, text).unwrap();
+    std::fs::rename(&tmp, path).unwrap();
+}
+
+/// The toy tree of built-in nodes (no world) that the reload and inspector tests edit: one
+/// action running for ever under a reactive guard, `<AlwaysSuccess name="check"/>`.
+pub fn toy_tree() -> String {
+    data_text("toy_reactive.xml")
+}
