@@ -318,7 +318,11 @@ mod tests {
                 .unwrap_err()
                 .contains("found 1 field")
         );
-        assert!(parse_pose("0.1;0.2;0.3,1,0,0,0").unwrap_err().contains("mixes"));
+        assert!(
+            parse_pose("0.1;0.2;0.3,1,0,0,0")
+                .unwrap_err()
+                .contains("mixes")
+        );
         assert!(
             parse_pose("0.1,0.2,x,1,0,0,0")
                 .unwrap_err()

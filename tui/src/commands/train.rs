@@ -375,7 +375,12 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
             started.elapsed().as_secs_f64()
         );
         let at = format!("stage {} epoch {:>2}", p.stage, p.epoch);
-        progress.set((p.batch + 1) as u64, p.batches as u64, at.clone(), numbers.clone());
+        progress.set(
+            (p.batch + 1) as u64,
+            p.batches as u64,
+            at.clone(),
+            numbers.clone(),
+        );
         if p.batch + 1 == p.batches {
             progress.println(&format!("{at} batch {}/{} {numbers}", p.batches, p.batches));
         }

@@ -281,7 +281,12 @@ fn state_with_poses_and_human_101() -> InspectorState {
 fn at_120x40_blackboard_keys_and_human_ids_are_whole() {
     let s = state_with_poses_and_human_101();
     let text = render(&s, 120, 40);
-    for key in ["bottle#1_pose", "bottle_home_pose", "cup#2_pose", "human_present"] {
+    for key in [
+        "bottle#1_pose",
+        "bottle_home_pose",
+        "cup#2_pose",
+        "human_present",
+    ] {
         assert!(text.contains(key), "{key}:\n{text}");
     }
     assert!(text.contains("H101 "), "{text}");
@@ -306,7 +311,11 @@ fn at_80x24_keys_ids_and_node_names_are_whole() {
     for word in ["RUNNING", "SUCCESS", "IDLE"] {
         assert!(!tree.contains(word), "{word}:\n{tree}");
     }
-    for name in ["ReactiveSequence guarded_task", "Fallback serve_or_wait", "AlwaysSuccess aim"] {
+    for name in [
+        "ReactiveSequence guarded_task",
+        "Fallback serve_or_wait",
+        "AlwaysSuccess aim",
+    ] {
         assert!(tree.contains(name), "{name}:\n{tree}");
     }
     s.tab = Tab::Hoi;

@@ -621,32 +621,32 @@ pub fn draw_blackboard(frame: &mut Frame<'_>, area: Rect, state: &InspectorState
         )
         .header(Row::new(vec!["key", "type", "value", "writer", "tick"]).style(header_style))
     } else {
-        // The key gets what type and tick leave; a key longer than that wraps.
+        // One column: key (wrapped where longer than type and tick leave), type and tick on
+        // the first line, the value on the lines below across the whole width.
         let key_room = inner.saturating_sub(type_w + tick_w + 2).max(1);
+        let head = |key: &str, type_name: &str, tick: &str| {
+            format!("{key:<key_room$} {type_name:<type_w$} {tick}")
+        };
         let rows: Vec<Row> = entries
             .iter()
             .map(|e| {
-                let mut lines: Vec<Line> = wrap_spans(vec![Span::raw(e.key.clone())], key_room, 0);
-                let key_lines = lines.len();
-                lines.push(Line::from(Span::styled(format!("  {}", e.value), dim())));
-                Row::new(vec![
-                    Cell::from(ratatui::text::Text::from(lines)),
-                    Cell::from(e.type_name.clone()),
-                    Cell::from(e.tick.clone()),
-                ])
-                .height(key_lines as u16 + 1)
-                .style(e.style)
+                let mut keys = wrap_spans(vec![Span::raw(e.key.clone())], key_room, 0);
+                let first = keys.remove(0).to_string();
+                let mut lines = vec![Line::from(head(&first, &e.type_name, &e.tick))];
+                lines.extend(keys);
+                lines.extend(wrap_spans(
+                    vec![Span::styled(format!("  {}", e.value), dim())],
+                    inner,
+                    2,
+                ));
+                let height = lines.len() as u16;
+                Row::new(vec![Cell::from(ratatui::text::Text::from(lines))])
+                    .height(height)
+                    .style(e.style)
             })
             .collect();
-        Table::new(
-            rows,
-            [
-                Constraint::Fill(1),
-                Constraint::Length(type_w as u16),
-                Constraint::Length(tick_w as u16),
-            ],
-        )
-        .header(Row::new(vec!["key / value", "type", "tick"]).style(header_style))
+        Table::new(rows, [Constraint::Fill(1)])
+            .header(Row::new(vec![head("key / value", "type", "tick")]).style(header_style))
     };
     frame.render_widget(table.block(block), area);
 }

@@ -4,9 +4,6 @@ use std::process::Output;
 
 use super::util;
 
-
-
-
 fn run(args: &[&str]) -> Output {
     util::hoi_bt(args)
 }

@@ -1,16 +1,12 @@
 //! `hoi-bt convert`, `hoi-bt nodes` and `hoi-bt validate` on YAML: the binary, its output and
 //! its exit status; the JSON Schema against every `trees/*.yaml`; `docs/nodes.md` is current.
 
-
-
 use bt_engine::def::SourceMap;
 use bt_engine::format::{self, Format};
 use hoi_bt::App;
 use hoi_bt::commands::nodes::{NodesFormat, render};
 
 use super::util::{hoi_bt, root};
-
-
 
 fn path(rel: &str) -> String {
     root().join(rel).to_string_lossy().into_owned()

@@ -12,7 +12,6 @@
 //! A toy tree (no world) checks the rest in the same terminal: `NO_COLOR` draws no colour, `?`
 //! lists the keys, `/` searches by name, and the log file gets the engine's events.
 
-
 use std::io::{Read, Write};
 use std::num::NonZeroU16;
 use std::path::{Path, PathBuf};
@@ -25,7 +24,6 @@ use super::util::{BIN, root, save, toy_tree};
 
 /// How long any one step may take before the test gives up (a loaded machine, a debug build).
 const STEP_LIMIT: Duration = Duration::from_secs(90);
-
 
 /// The binary running in a pseudo-terminal, its output parsed into a screen.
 struct Pty {
@@ -180,7 +178,6 @@ fn tcp(screen: &str) -> Option<String> {
 fn footer(screen: &str) -> &str {
     screen.lines().last().unwrap_or("")
 }
-
 
 /// The DmpSkill rows running on screen (their names): the tree panel's rows whose status
 /// symbol is `▶` (RUNNING).
@@ -401,7 +398,6 @@ fn pour_at_80x24_shows_the_tree_beside_tabs_and_quits_cleanly() {
     pty.keys("q");
     assert_eq!(pty.exit_code(), 0, "q exits 0");
 }
-
 
 #[test]
 fn toy_tree_breakpoint_edits_and_the_log_file() {

@@ -1,14 +1,12 @@
 //! End-to-end tests of `hoi-bt eval` and `hoi-bt fluency`: the binary, its JSON output and its
 //! exit status on malformed input.
 
-
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Output;
 
 use serde_json::Value;
 
 use super::util::{hoi_bt, root};
-
 
 fn data_dir() -> PathBuf {
     root().join("metrics/tests/data")

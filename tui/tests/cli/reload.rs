@@ -3,7 +3,6 @@
 //! contiguous and the running action in the unchanged subtree is not halted; an invalid edit
 //! gives a `reload` event with `ok:false` while ticks continue.
 
-
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -16,7 +15,6 @@ use super::util::{self, save};
 fn tree(check: &str) -> String {
     util::toy_tree().replace(r#"AlwaysSuccess name="check""#, check)
 }
-
 
 /// The complete lines of the trace so far.
 fn events(trace: &Path) -> Vec<Value> {

@@ -3,11 +3,9 @@
 //! `prediction` events (written per the run loop's schema) rebuild the world panels; a bad
 //! trace line is an error naming its line, with exit status 2 and no panic.
 
-
 use std::process::Output;
 
 use super::util::{data_text, hoi_bt, root};
-
 
 fn text(o: &Output) -> String {
     format!(
@@ -78,7 +76,6 @@ fn a_recorded_trace_replays_to_the_same_tree_state() {
     assert!(small.contains("RUNNING"), "{small}");
     assert!(small.lines().all(|l| l.chars().count() <= 80), "{small}");
 }
-
 
 #[test]
 fn world_events_in_a_trace_rebuild_the_robot_hoi_and_scene_views() {

@@ -2,12 +2,10 @@
 //! short: the scenarios here put the human next to the cup at the start, so `next_to` and `hold`
 //! appear within 3 simulated seconds.
 
-
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use super::util::{self, BIN, hoi_bt, root};
-
 
 /// A human 0.8 m from the cup walks up to it, reaches and grabs it (no liquid: quick to build).
 const QUICK_GRAB: &str = r#"name: quick-grab
@@ -24,12 +22,10 @@ humans:
       - grab: { object: "cup#1" }
 "#;
 
-
 /// A fresh scratch directory per test.
 fn scratch(test: &str) -> PathBuf {
     util::scratch("cli_sim", test)
 }
-
 
 fn stdout_json(output: &Output) -> serde_json::Value {
     serde_json::from_slice(&output.stdout).unwrap()

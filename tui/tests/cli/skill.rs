@@ -14,7 +14,6 @@ fn scratch(test: &str) -> PathBuf {
     util::scratch("cli_skill", test)
 }
 
-
 fn stdout_json(output: &Output) -> serde_json::Value {
     serde_json::from_slice(&output.stdout).expect("stdout is one JSON object")
 }
@@ -117,7 +116,8 @@ fn rollout_honours_start_goal_duration_and_dt() {
     let trajectory = dir.join("traj.csv");
     let half = std::f64::consts::FRAC_1_SQRT_2.to_string();
     let start = format!("-0.1,0.35,0.4,0,{half},{half},0");
-    let goal = "-0.25,-0.2,0.15,0,1,0,0";
+    // The start comma-separated, the goal in the trees' form: both are accepted.
+    let goal = "-0.25;-0.2;0.15;0;1;0;0";
     let output = hoi_bt(&[
         "skill",
         "rollout",
@@ -147,7 +147,7 @@ fn rollout_honours_start_goal_duration_and_dt() {
             && (rows[0][5] - 0.5f64.sqrt()).abs() < 1e-15
     );
     let end = &rows[750];
-    let goal_values: Vec<f64> = goal.split(',').map(|f| f.parse().unwrap()).collect();
+    let goal_values: Vec<f64> = goal.split(';').map(|f| f.parse().unwrap()).collect();
     let position_error = distance(&end[1..4], &goal_values[..3]);
     // Quaternion distance up to sign; the rotation angle is 2 acos(|q·g|).
     let dot: f64 = end[4..8]
@@ -245,7 +245,7 @@ fn bad_rollout_inputs_are_invalid_input() {
     let out = out.to_str().unwrap();
     assert_invalid_input(
         &hoi_bt(&["skill", "rollout", skill, "--goal", "1,2,3", "--out", out]),
-        &["x,y,z,qw,qx,qy,qz"],
+        &["x;y;z;qw;qx;qy;qz"],
     );
     assert_invalid_input(
         &hoi_bt(&[

@@ -34,7 +34,9 @@ pub fn hoi_bt(args: &[&str]) -> Output {
 
 /// A fresh scratch directory per test: `target/tmp/GROUP/TEST`.
 pub fn scratch(group: &str, test: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(group).join(test);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(group)
+        .join(test);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir

@@ -3,7 +3,6 @@
 //! confidence interval as an error bar (the series nudged apart sideways so the bars do not
 //! cover each other), as the paper's figures draw them. The same data gives the same file.
 
-use plotters::coord::combinators::BindKeyPoints;
 use plotters::prelude::*;
 
 /// Plot size (px).
@@ -42,7 +41,7 @@ pub struct Plot {
     pub x_label: String,
     /// Beside the y axis.
     pub y_label: String,
-    /// Where the x ticks are (the τ values).
+    /// The τ values: they set the x range and whether tick labels need decimals.
     pub x_ticks: Vec<f64>,
     /// The lines.
     pub series: Vec<Series>,
@@ -138,30 +137,29 @@ fn draw(plot: &Plot, out: &mut String) -> Result<(), String> {
     let ((x_lo, x_hi), (y_lo, y_hi), step) = ranges(plot);
     let root = SVGBackend::with_string(out, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(&e))?;
-    let y_ticks: Vec<f64> = (0..=((y_hi - y_lo) / step).round() as i64)
-        .map(|k| y_lo + step * k as f64)
-        .collect();
+    let y_ticks = ((y_hi - y_lo) / step).round() as usize + 1;
     let x_step = if plot.x_ticks.iter().all(|t| t.fract() == 0.0) {
         1.0
     } else {
         0.1
     };
+    // At most one x tick per `x_step`: plotters puts them on multiples of a 1-2-5 step.
+    let x_ticks = ((x_hi - x_lo) / x_step).floor() as usize + 1;
     let mut chart = ChartBuilder::on(&root)
         .caption(
             &plot.title,
-            ("sans-serif", 14).into_font().style(FontStyle::Bold),
+            ("sans-serif", 17).into_font().style(FontStyle::Bold),
         )
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(52)
-        .build_cartesian_2d(
-            (x_lo..x_hi).with_key_points(plot.x_ticks.clone()),
-            (y_lo..y_hi).with_key_points(y_ticks),
-        )
+        .build_cartesian_2d(x_lo..x_hi, y_lo..y_hi)
         .map_err(|e| err(&e))?;
     chart
         .configure_mesh()
         .disable_x_mesh()
+        .x_labels(x_ticks)
+        .y_labels(y_ticks)
         .light_line_style(TRANSPARENT)
         .bold_line_style(GRID)
         .axis_style(INK)
@@ -169,8 +167,8 @@ fn draw(plot: &Plot, out: &mut String) -> Result<(), String> {
         .y_desc(&plot.y_label)
         .x_label_formatter(&|v| label(*v, x_step))
         .y_label_formatter(&|v| label(*v, step))
-        .label_style(("sans-serif", 12))
-        .axis_desc_style(("sans-serif", 12))
+        .label_style(("sans-serif", 15))
+        .axis_desc_style(("sans-serif", 15))
         .draw()
         .map_err(|e| err(&e))?;
     if y_lo < 0.0 && y_hi > 0.0 {
@@ -244,7 +242,7 @@ fn draw(plot: &Plot, out: &mut String) -> Result<(), String> {
         .position(SeriesLabelPosition::UpperRight)
         .background_style(WHITE.mix(0.85))
         .border_style(INK)
-        .label_font(("sans-serif", 12))
+        .label_font(("sans-serif", 15))
         .draw()
         .map_err(|e| err(&e))?;
     root.present().map_err(|e| err(&e))?;
@@ -288,23 +286,43 @@ mod tests {
         }
     }
 
+    /// The lines of `svg` that draw element `tag` in `colour`.
+    fn drawn<'a>(svg: &'a str, tag: &str, colour: &str) -> Vec<&'a str> {
+        svg.lines()
+            .filter(|l| l.starts_with(tag) && l.contains(&format!("stroke=\"{colour}\"")))
+            .collect()
+    }
+
     #[test]
-    fn draws_title_axes_ticks_lines_and_legend() {
+    fn draws_title_axes_ticks_lines_bars_markers_and_legend() {
         let s = svg(&plot());
         assert!(s.starts_with("<svg "), "{s}");
         assert!(s.trim_end().ends_with("</svg>"), "{s}");
-        for text in ["Serving time", "τ (s)", ">s<", "θ = 0.3", "θ = 0.7 &lt;&amp;&gt;"] {
-            assert!(s.contains(text), "{text}:\n{s}");
+        // Texts (plotters writes each on its own line, escaped).
+        for text in [
+            "Serving time",
+            "τ (s)",
+            "s",
+            "θ = 0.3",
+            "θ = 0.7 &lt;&amp;&gt;",
+        ] {
+            assert!(s.contains(&format!("\n{text}\n</text>")), "{text}:\n{s}");
         }
-        // The x ticks are the τ values.
-        for tick in [">0<", ">1<", ">3<", ">5<"] {
-            assert!(s.contains(tick), "{tick}:\n{s}");
+        // x tick labels at whole τ values; y tick labels.
+        for tick in ["0", "1", "3", "5"] {
+            assert!(s.contains(&format!("\n{tick}\n</text>")), "{tick}:\n{s}");
         }
+        let (red, cyan) = ("#D62728", "#008B8B");
         // The missing point at τ = 3 breaks the first line: runs (0, 1) and (5) → one
-        // polyline, and the second series' one; and the two legend lines.
-        assert_eq!(s.matches("<polyline").count(), 2 + 2, "{s}");
-        // Each series' colour is used.
-        assert!(s.contains("#D62728") && s.contains("#008B8B"), "{s}");
+        // polyline; the second series' one; each with its legend line.
+        assert_eq!(drawn(&s, "<polyline", red).len(), 1 + 1, "{s}");
+        assert_eq!(drawn(&s, "<polyline", cyan).len(), 1 + 1, "{s}");
+        // Error bars (a stem and two caps) where a half-width is given: 2 and 2.
+        assert_eq!(drawn(&s, "<line", red).len(), 2 * 3, "{s}");
+        assert_eq!(drawn(&s, "<line", cyan).len(), 2 * 3, "{s}");
+        // Hollow square markers: 3 and 2 points, and one in each legend entry.
+        assert_eq!(drawn(&s, "<rect", red).len(), 3 + 1, "{s}");
+        assert_eq!(drawn(&s, "<rect", cyan).len(), 2 + 1, "{s}");
         assert_eq!(s, svg(&plot()));
     }
 

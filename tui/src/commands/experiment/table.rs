@@ -216,6 +216,7 @@ impl TrialRow {
     }
 
     /// Parses a line of `trials.csv`; `Err` names the bad field.
+    #[cfg(test)]
     pub fn parse(line: &str) -> Result<Self, String> {
         let mut reader = reader(line);
         match reader.records().next() {
