@@ -14,6 +14,7 @@ pub mod commands;
 pub mod diagnostics;
 pub mod inspector;
 pub mod prelude;
+pub mod progress;
 
 pub use hoi_episode as episode;
 pub use hoi_episode::{reload, run_loop};
