@@ -1,5 +1,8 @@
 //! Tick cost and blackboard access (`cargo bench -p bt-engine --bench tick`).
-//! Figures go in README as ratios to the 100-leaf Sequence measured in the same run.
+//! The three tree shapes of docs/performance.md ("Ticks"): a Sequence of 100 leaves, a
+//! 1,000-node mix whose ticks visit 885 nodes, a chain of 100 nested decorators; plus the
+//! 1,000-node mix whose ticks stop early (66 visited). Divide by the visited count for the
+//! figure per visited node (`hoi-bt bench tree FILE` prints it directly).
 
 use std::sync::Arc;
 
@@ -16,7 +19,12 @@ fn tree_from(path: &str) -> Tree {
 }
 
 fn ticks(c: &mut Criterion) {
-    for file in ["trees/bench/sequence-100.xml", "trees/bench/mixed-1000.xml"] {
+    for file in [
+        "trees/bench/sequence-100.xml",
+        "trees/bench/mixed-1000-visited.xml",
+        "trees/bench/decorators-100.xml",
+        "trees/bench/mixed-1000.xml",
+    ] {
         let mut tree = tree_from(file);
         c.bench_function(&format!("tick {file}"), |b| {
             b.iter(|| black_box(tree.tick(TickMode::ExactlyOnce).ok()))

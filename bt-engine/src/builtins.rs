@@ -14,6 +14,7 @@ use crate::decorators::{
     Delay, EntryUpdated, ForceFailure, ForceSuccess, Inverter, KeepRunningUntilFailure, LoopKind,
     LoopNode, Precondition, Repeat, RetryUntilSuccessful, RunOnce, Timeout, check_loop,
 };
+use crate::node::InlineNode;
 use crate::port::PortSpec;
 use crate::registry::{ChildRule, NodeConfig, NodeManifest, Registry, RegistryError};
 use crate::script::script_port_type;
@@ -57,6 +58,7 @@ pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
     )?;
     r.register(
         NodeManifest::decorator("Inverter", |_| Ok(Inverter))
+            .inline(InlineNode::Inverter)
             .describe("Turns SUCCESS into FAILURE and FAILURE into SUCCESS"),
     )?;
     r.register(
@@ -102,10 +104,12 @@ pub fn register(r: &mut Registry) -> Result<(), RegistryError> {
     )?;
     r.register(
         NodeManifest::sync_action("AlwaysSuccess", |_| Ok(AlwaysSuccess))
+            .inline(InlineNode::AlwaysSuccess)
             .describe("Returns SUCCESS"),
     )?;
     r.register(
         NodeManifest::sync_action("AlwaysFailure", |_| Ok(AlwaysFailure))
+            .inline(InlineNode::AlwaysFailure)
             .describe("Returns FAILURE"),
     )?;
     r.register(
@@ -265,10 +269,12 @@ fn register_library(r: &mut Registry) -> Result<(), RegistryError> {
     // ---- decorators ----
     r.register(
         NodeManifest::decorator("ForceSuccess", |_| Ok(ForceSuccess))
+            .inline(InlineNode::ForceSuccess)
             .describe("Returns SUCCESS when the child completes"),
     )?;
     r.register(
         NodeManifest::decorator("ForceFailure", |_| Ok(ForceFailure))
+            .inline(InlineNode::ForceFailure)
             .describe("Returns FAILURE when the child completes"),
     )?;
     r.register(

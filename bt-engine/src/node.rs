@@ -92,12 +92,36 @@ pub(crate) enum Behavior {
     Decorator(Box<dyn Decorator>),
     /// The built-in SubTree wrapper: transparent around the subtree's root.
     SubTree,
+    /// A stateless built-in the tree ticks itself (no context, virtual call or unwind guard
+    /// per visit): the same behavior as its `SyncAction`/`Decorator` struct.
+    Inline(InlineNode),
+}
+
+/// The built-in nodes [`Behavior::Inline`] ticks without a trait object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum InlineNode {
+    /// [`crate::actions::AlwaysSuccess`].
+    AlwaysSuccess,
+    /// [`crate::actions::AlwaysFailure`].
+    AlwaysFailure,
+    /// [`crate::decorators::Inverter`].
+    Inverter,
+    /// [`crate::decorators::ForceSuccess`].
+    ForceSuccess,
+    /// [`crate::decorators::ForceFailure`].
+    ForceFailure,
 }
 
 impl Behavior {
     /// Decorators and SubTrees reset a completed child right after their own tick
     /// (BehaviorTree.CPP's `DecoratorNode::executeTick`).
     pub(crate) fn resets_completed_child(&self) -> bool {
-        matches!(self, Behavior::Decorator(_) | Behavior::SubTree)
+        match self {
+            Behavior::Decorator(_) | Behavior::SubTree => true,
+            Behavior::Inline(n) => {
+                !matches!(n, InlineNode::AlwaysSuccess | InlineNode::AlwaysFailure)
+            }
+            _ => false,
+        }
     }
 }

@@ -213,6 +213,12 @@ impl NodeManifest {
         )
     }
 
+    /// Builds this (built-in) node as `node`, which the tree ticks without a trait object.
+    pub(crate) fn inline(mut self, node: crate::node::InlineNode) -> Self {
+        self.build = Arc::new(move |_| Ok(Behavior::Inline(node)));
+        self
+    }
+
     pub(crate) fn subtree() -> Self {
         let mut m = Self::new(
             "SubTree",

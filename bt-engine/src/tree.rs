@@ -14,7 +14,7 @@ use crate::def::TreeSet;
 use crate::diagnostic::Diagnostics;
 use crate::event::{EntrySnapshot, Event, EventSink, LogLevel, NodeInfo, NodeStats, TreeSnapshot};
 use crate::hooks::{BreakHandler, Hook, HookAction, HookId, NodeSelector, Resume, path_matches};
-use crate::node::{Behavior, NodeError, NodeResult};
+use crate::node::{Behavior, InlineNode, NodeError, NodeResult};
 use crate::port::{PortSpec, PortValue};
 use crate::registry::Registry;
 use crate::resources::Resources;
@@ -257,6 +257,9 @@ impl Env {
     }
 }
 
+/// Sets a node's status and its stats; an event only when someone listens. Inlined into the
+/// tick path (three calls per visited node), with the event part out of line.
+#[inline(always)]
 fn change_status(env: &mut Env, uid: u32, slot: &mut Status, new: Status) {
     let prev = *slot;
     if prev == new {
@@ -271,17 +274,23 @@ fn change_status(env: &mut Env, uid: u32, slot: &mut Status, new: Status) {
         }
     }
     if !env.sinks.is_empty() {
-        let infos = env.infos.clone();
-        if let Some(node) = infos.get(uid as usize) {
-            let ev = Event::Status {
-                tick: env.tick,
-                time: env.now(),
-                node,
-                status: new,
-                prev,
-            };
-            env.emit(&ev);
-        }
+        emit_status(env, uid, new, prev);
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn emit_status(env: &mut Env, uid: u32, new: Status, prev: Status) {
+    let infos = env.infos.clone();
+    if let Some(node) = infos.get(uid as usize) {
+        let ev = Event::Status {
+            tick: env.tick,
+            time: env.now(),
+            node,
+            status: new,
+            prev,
+        };
+        env.emit(&ev);
     }
 }
 
@@ -297,13 +306,54 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 
 /// Ticks the node at `slots[0]` (BehaviorTree.CPP's `TreeNode::executeTick`): hooks, the
 /// node's own tick with panics caught, status bookkeeping, and the decorator child reset.
+#[inline]
 pub(crate) fn execute(slots: &mut [Slot], env: &mut Env) -> NodeResult {
-    let Some((uid, hooked, prev)) = slots.first().map(|s| (s.uid, s.hooked, s.status)) else {
-        return Err(NodeError::new("internal error: ticked an empty node range"));
+    let Some((me, rest)) = slots.split_first_mut() else {
+        return Err(empty_range());
     };
+    let uid = me.uid;
     if let Some(st) = env.stats.get_mut(uid as usize) {
         st.ticks += 1;
     }
+    if me.hooked || me.conditions.is_some() {
+        return execute_guarded(slots, env);
+    }
+    // No pre/post-condition scripts and no hooks (most nodes): `execute_guarded` without the
+    // steps that would do nothing.
+    let status = dispatch(me, rest, env)?;
+    finish_tick(me, rest, env, status);
+    Ok(status)
+}
+
+#[cold]
+fn empty_range() -> NodeError {
+    NodeError::new("internal error: ticked an empty node range")
+}
+
+/// The end of `executeTick`: the status (a skipped node stays IDLE but reports SKIPPED to
+/// its parent), then a decorator's or SubTree's completed child is reset.
+#[inline(always)]
+fn finish_tick(me: &mut Slot, rest: &mut [Slot], env: &mut Env, status: Status) {
+    if status != Status::Skipped {
+        change_status(env, me.uid, &mut me.status, status);
+    }
+    if me.behavior.resets_completed_child() {
+        if let Some(child) = rest.first_mut() {
+            if child.status.is_completed() {
+                let cu = child.uid;
+                change_status(env, cu, &mut child.status, Status::Idle);
+            }
+        }
+    }
+}
+
+/// [`execute`] for a node with pre/post-condition scripts or hooks (its tick count is
+/// already counted).
+#[inline(never)]
+fn execute_guarded(slots: &mut [Slot], env: &mut Env) -> NodeResult {
+    let Some((uid, hooked, prev)) = slots.first().map(|s| (s.uid, s.hooked, s.status)) else {
+        return Err(empty_range());
+    };
     let pre = check_preconditions(slots, env).map_err(|mut e| {
         e.uid.get_or_insert(uid);
         e
@@ -334,18 +384,7 @@ pub(crate) fn execute(slots: &mut [Slot], env: &mut Env) -> NodeResult {
     if me.hooked {
         status = run_post_hooks(env, uid, status);
     }
-    // A skipped node stays IDLE but reports SKIPPED to its parent.
-    if status != Status::Skipped {
-        change_status(env, uid, &mut me.status, status);
-    }
-    if me.behavior.resets_completed_child() {
-        if let Some(child) = rest.first_mut() {
-            if child.status.is_completed() {
-                let cu = child.uid;
-                change_status(env, cu, &mut child.status, Status::Idle);
-            }
-        }
-    }
+    finish_tick(me, rest, env, status);
     Ok(status)
 }
 
@@ -376,7 +415,11 @@ fn split_node<'a>(
     (behavior, ctx)
 }
 
+#[inline(always)]
 fn dispatch(me: &mut Slot, rest: &mut [Slot], env: &mut Env) -> NodeResult {
+    if let Behavior::Inline(node) = me.behavior {
+        return tick_inline(node, me, rest, env);
+    }
     let uid = me.uid;
     let (behavior, mut ctx) = split_node(me, rest, env);
     let outcome = catch_unwind(AssertUnwindSafe(|| tick_behavior(behavior, &mut ctx)));
@@ -386,32 +429,93 @@ fn dispatch(me: &mut Slot, rest: &mut [Slot], env: &mut Env) -> NodeResult {
             e.uid.get_or_insert(uid);
             Err(e)
         }
-        Err(payload) => {
-            let msg = panic_message(payload.as_ref());
-            ctx.env.log(
-                LogLevel::Error,
-                &format!("node panicked: {msg}; its result is FAILURE"),
-                Some(uid),
-            );
-            // Stop whatever the node had started, so the robot stays safe.
-            if let Behavior::Stateful(b) = behavior {
-                let halted = catch_unwind(AssertUnwindSafe(|| b.on_halted(&mut ctx)));
-                if halted.is_err() {
-                    ctx.env.log(
-                        LogLevel::Error,
-                        "node panicked again while being halted",
-                        Some(uid),
-                    );
-                }
-            }
-            ctx.reset_children();
-            Ok(Status::Failure)
-        }
+        Err(payload) => Ok(after_panic(behavior, &mut ctx, payload.as_ref(), uid)),
     }
 }
 
+/// Ticks a [`Behavior::Inline`] node: exactly what its struct's `tick` does through a
+/// [`Ctx`] (`AlwaysSuccess`, `Inverter`, …), on the slots directly. None of it can panic; the
+/// child is ticked through [`execute`], with its own guard.
+#[inline(always)]
+fn tick_inline(node: InlineNode, me: &mut Slot, rest: &mut [Slot], env: &mut Env) -> NodeResult {
+    let (on_success, on_failure, resets) = match node {
+        InlineNode::AlwaysSuccess => return Ok(Status::Success),
+        InlineNode::AlwaysFailure => return Ok(Status::Failure),
+        InlineNode::Inverter => (Status::Failure, Status::Success, true),
+        InlineNode::ForceSuccess => (Status::Success, Status::Success, false),
+        InlineNode::ForceFailure => (Status::Failure, Status::Failure, false),
+    };
+    let uid = me.uid;
+    change_status(env, uid, &mut me.status, Status::Running);
+    let Some(child) = me
+        .children
+        .first()
+        .and_then(|off| rest.get_mut(*off as usize - 1..))
+    else {
+        let mut e = child_out_of_range(0);
+        e.uid = Some(uid);
+        return Err(e);
+    };
+    let status = match execute(child, env)? {
+        Status::Success => on_success,
+        Status::Failure => on_failure,
+        s @ (Status::Running | Status::Skipped) => return Ok(s),
+        Status::Idle => {
+            let mut e = NodeError::new("the child returned IDLE");
+            e.uid = Some(uid);
+            return Err(e);
+        }
+    };
+    // The Inverter resets its child itself (BT.CPP's `resetChild`); the others leave it to
+    // the decorator reset after the tick.
+    if resets {
+        halt_slot(child, env);
+    }
+    Ok(status)
+}
+
+/// A node panicked while ticking: log it, stop what it started; its result is FAILURE.
+#[cold]
+#[inline(never)]
+fn after_panic(
+    behavior: &mut Behavior,
+    ctx: &mut Ctx<'_>,
+    payload: &(dyn std::any::Any + Send),
+    uid: u32,
+) -> Status {
+    let msg = panic_message(payload);
+    ctx.env.log(
+        LogLevel::Error,
+        &format!("node panicked: {msg}; its result is FAILURE"),
+        Some(uid),
+    );
+    // Stop whatever the node had started, so the robot stays safe.
+    if let Behavior::Stateful(b) = behavior {
+        let halted = catch_unwind(AssertUnwindSafe(|| b.on_halted(ctx)));
+        if halted.is_err() {
+            ctx.env.log(
+                LogLevel::Error,
+                "node panicked again while being halted",
+                Some(uid),
+            );
+        }
+    }
+    ctx.reset_children();
+    Status::Failure
+}
+
+#[inline(always)]
 fn tick_behavior(b: &mut Behavior, ctx: &mut Ctx<'_>) -> NodeResult {
+    use crate::node::{Decorator as _, SyncAction as _};
     let s = match b {
+        // `dispatch` ticks these without a context; through one they are their structs.
+        Behavior::Inline(n) => match n {
+            InlineNode::AlwaysSuccess => crate::actions::AlwaysSuccess.tick(ctx)?,
+            InlineNode::AlwaysFailure => crate::actions::AlwaysFailure.tick(ctx)?,
+            InlineNode::Inverter => crate::decorators::Inverter.tick(ctx)?,
+            InlineNode::ForceSuccess => crate::decorators::ForceSuccess.tick(ctx)?,
+            InlineNode::ForceFailure => crate::decorators::ForceFailure.tick(ctx)?,
+        },
         Behavior::Sync(n) => {
             let s = n.tick(ctx)?;
             if s == Status::Running {
@@ -546,12 +650,23 @@ fn resolve_hooks(env: &mut Env) {
 }
 
 /// Halts (if RUNNING) and resets the node at `slots[0]` (BehaviorTree.CPP's `haltChild`).
+#[inline]
 pub(crate) fn halt_slot(slots: &mut [Slot], env: &mut Env) {
-    halt_node(slots, env, false);
+    // Resetting a node that is not RUNNING is only a status change (controls reset every
+    // child this way after each completed tick).
+    match slots.first_mut() {
+        Some(me) if me.status != Status::Running => {
+            let uid = me.uid;
+            change_status(env, uid, &mut me.status, Status::Idle);
+        }
+        Some(_) => halt_node(slots, env, false),
+        None => {}
+    }
 }
 
 /// BehaviorTree.CPP's `haltNode` (`halt()` then `_onHalted`) when `always`, else its
 /// `haltChild` (only a RUNNING node is halted; any node is reset).
+#[inline(never)]
 fn halt_node(slots: &mut [Slot], env: &mut Env, always: bool) {
     let Some((me, rest)) = slots.split_first_mut() else {
         return;
@@ -586,6 +701,11 @@ fn halt_node(slots: &mut [Slot], env: &mut Env, always: bool) {
     }
     let uid = me.uid;
     change_status(env, uid, &mut me.status, Status::Idle);
+}
+
+#[cold]
+fn child_out_of_range(i: usize) -> NodeError {
+    NodeError::new(format!("child index {i} out of range"))
 }
 
 /// What a node sees while it is ticked or halted: its ports, the blackboard, resources,
@@ -631,6 +751,7 @@ impl<'a> Ctx<'a> {
 
     /// Marks this node RUNNING now, before ticking children (BehaviorTree.CPP's controls do
     /// this so observers see the parent running while its children tick).
+    #[inline]
     pub fn set_running(&mut self) {
         change_status(self.env, self.uid, self.status, Status::Running);
     }
@@ -653,13 +774,12 @@ impl<'a> Ctx<'a> {
     }
 
     /// Ticks child `i` and returns its status.
+    #[inline]
     pub fn tick_child(&mut self, i: usize) -> NodeResult {
-        let off = *self
-            .offsets
-            .get(i)
-            .ok_or_else(|| NodeError::new(format!("child index {i} out of range")))?
-            as usize;
-        let Some(range) = self.children.get_mut(off - 1..) else {
+        let Some(&off) = self.offsets.get(i) else {
+            return Err(child_out_of_range(i));
+        };
+        let Some(range) = self.children.get_mut(off as usize - 1..) else {
             return Err(NodeError::new(
                 "internal error: child outside the node's range",
             ));
@@ -678,6 +798,7 @@ impl<'a> Ctx<'a> {
 
     /// Halts child `i` if it is RUNNING, then resets it to IDLE (BehaviorTree.CPP's
     /// `haltChild`; also what `resetChild` does for a completed child).
+    #[inline]
     pub fn halt_child(&mut self, i: usize) {
         let Some(off) = self.offsets.get(i).copied() else {
             return;

@@ -3,14 +3,15 @@
 //! ports and attributes (`name`, `_skipIf`, …) and, for controls and decorators,
 //! `children:` (a list of nodes); a leaf without ports may be a bare string.
 //!
-//! Read with marked-yaml, which keeps a position for every scalar, so every node and
-//! attribute of the resulting [`TreeDef`] has its span. All scalars are read as text (a
-//! port literal `3` is the string `"3"`, exactly as the XML attribute `num_cycles="3"`).
+//! Read with a one-pass reader for the common part of YAML (`reader.rs`: block maps and lists,
+//! one-line flow collections, plain and quoted scalars), and with marked-yaml for everything
+//! else and for every error; both keep a position for every node, so every node and attribute
+//! of the resulting [`TreeDef`] has its span. All scalars are read as text (a port literal `3`
+//! is the string `"3"`, exactly as the XML attribute `num_cycles="3"`).
 
 use std::fmt::Write as _;
 
-use marked_yaml::types::{MarkedMappingNode, MarkedScalarNode};
-use marked_yaml::{LoadError, LoaderOptions, Node};
+use marked_yaml::{LoadError, LoaderOptions};
 
 use crate::def::{
     Attribute, BehaviorTreeDef, FileId, IncludeDef, ModelDef, NodeDef, NodeKind, PortModelDef,
@@ -20,6 +21,10 @@ use crate::diagnostic::Diagnostic;
 use crate::port::PortDirection;
 
 use super::xml::MAX_DEPTH;
+
+mod reader;
+
+use reader::{Mark, Scalar, YNode};
 
 /// The format name written as `format: hoi-bt/1`.
 pub const FORMAT_NAME: &str = "hoi-bt/1";
@@ -40,18 +45,18 @@ struct Ctx<'s> {
 }
 
 impl Ctx<'_> {
-    /// The span of a marked-yaml span start, `len` bytes long (clamped to the text).
-    fn span_of(&self, span: &marked_yaml::Span, len: usize) -> Span {
+    /// The span of a node starting at `mark`, `len` bytes long (clamped to the text).
+    fn span_of(&self, mark: Option<Mark>, len: usize) -> Span {
         let Some(src) = self.sources.get(self.file) else {
             return Span::default();
         };
-        match span.start() {
+        match mark {
             Some(m) => {
-                let (line, col) = (m.line() as u32, m.column() as u32);
-                // The marker has the line and column; only the byte offset is left to find
+                let (line, col) = (m.line, m.col);
+                // The mark has the line and column; only the byte offset is left to find
                 // (it is the character index when the text is ASCII).
                 let start = if self.ascii {
-                    m.character().min(src.text.len())
+                    m.index.min(src.text.len())
                 } else {
                     src.offset_of(line, col)
                 };
@@ -69,8 +74,8 @@ impl Ctx<'_> {
     }
 
     /// The span of a scalar: its text (quotes excluded where it was quoted).
-    fn scalar_span(&self, s: &MarkedScalarNode) -> Span {
-        let mut span = self.span_of(s.span(), s.as_str().len());
+    fn scalar_span(&self, s: &Scalar) -> Span {
+        let mut span = self.span_of(s.mark, s.as_str().len());
         if let Some(src) = self.sources.get(self.file) {
             let at = span.start as usize;
             if matches!(src.text.as_bytes().get(at), Some(b'"' | b'\'')) && !s.as_str().is_empty() {
@@ -84,10 +89,10 @@ impl Ctx<'_> {
         span
     }
 
-    fn node_span(&self, n: &Node) -> Span {
+    fn node_span(&self, n: &YNode) -> Span {
         match n {
-            Node::Scalar(s) => self.scalar_span(s),
-            other => self.span_of(other.span(), 1),
+            YNode::Scalar(s) => self.scalar_span(s),
+            other => self.span_of(other.mark(), 1),
         }
     }
 
@@ -96,11 +101,11 @@ impl Ctx<'_> {
     }
 }
 
-fn kind_name(n: &Node) -> &'static str {
+fn kind_name(n: &YNode) -> &'static str {
     match n {
-        Node::Scalar(_) => "a scalar",
-        Node::Mapping(_) => "a map",
-        Node::Sequence(_) => "a list",
+        YNode::Scalar(_) => "a scalar",
+        YNode::Mapping(..) => "a map",
+        YNode::Sequence(..) => "a list",
     }
 }
 
@@ -145,31 +150,12 @@ pub fn parse(text: &str, file: FileId, sources: &SourceMap) -> Result<TreeDef, V
         ascii: text.is_ascii(),
         diags: Vec::new(),
     };
-    if flow_nesting(text) > MAX_FLOW_NESTING {
-        let span = sources.span(file, 0, 0);
-        cx.error(
-            span,
-            format!("malformed YAML: `[`/`{{` nest more than {MAX_FLOW_NESTING} levels deep"),
-            "too deep",
-        );
-        return Err(cx.diags);
-    }
-    let opts = LoaderOptions::default().error_on_duplicate_keys(true);
-    // marked-yaml has internal assertions; a bug there must not take the caller down.
-    let parsed = std::panic::catch_unwind(|| {
-        marked_yaml::parse_yaml_with_options(file.0 as usize, text, opts)
-    });
-    let root = match parsed {
-        Ok(Ok(n)) => n,
-        Ok(Err(e)) => {
-            cx.diags.push(load_error(&cx, &e));
-            return Err(cx.diags);
-        }
-        Err(_) => {
-            let span = sources.span(file, 0, 0);
-            cx.error(span, "malformed YAML: the parser failed", "here");
-            return Err(cx.diags);
-        }
+    let root = match reader::read_common(text) {
+        Some(root) => root,
+        None => match read_marked(&mut cx, text) {
+            Some(root) => root,
+            None => return Err(cx.diags),
+        },
     };
     let mut def = TreeDef {
         file,
@@ -226,10 +212,48 @@ pub fn parse(text: &str, file: FileId, sources: &SourceMap) -> Result<TreeDef, V
     }
 }
 
+/// Reads `text` with marked-yaml (any YAML; the errors with their positions).
+fn read_marked(cx: &mut Ctx, text: &str) -> Option<YNode<'static>> {
+    let (file, sources) = (cx.file, cx.sources);
+    if flow_nesting(text) > MAX_FLOW_NESTING {
+        let span = sources.span(file, 0, 0);
+        cx.error(
+            span,
+            format!("malformed YAML: `[`/`{{` nest more than {MAX_FLOW_NESTING} levels deep"),
+            "too deep",
+        );
+        return None;
+    }
+    let opts = LoaderOptions::default().error_on_duplicate_keys(true);
+    // marked-yaml has internal assertions; a bug there must not take the caller down.
+    let parsed = std::panic::catch_unwind(|| {
+        marked_yaml::parse_yaml_with_options(file.0 as usize, text, opts)
+    });
+    match parsed {
+        Ok(Ok(n)) => Some(reader::from_marked(&n)),
+        Ok(Err(e)) => {
+            let d = load_error(cx, &e);
+            cx.diags.push(d);
+            None
+        }
+        Err(_) => {
+            let span = sources.span(file, 0, 0);
+            cx.error(span, "malformed YAML: the parser failed", "here");
+            None
+        }
+    }
+}
+
 fn load_error(cx: &Ctx, e: &LoadError) -> Diagnostic {
     let at = |m: &marked_yaml::Marker| {
-        let s = marked_yaml::Span::new_start(*m);
-        cx.span_of(&s, 1)
+        cx.span_of(
+            Some(Mark {
+                index: m.character(),
+                line: m.line() as u32,
+                col: m.column() as u32,
+            }),
+            1,
+        )
     };
     match e {
         LoadError::ScanError(m, se) => {
@@ -259,14 +283,14 @@ fn load_error(cx: &Ctx, e: &LoadError) -> Diagnostic {
             "tag",
         ),
         LoadError::DuplicateKey(inner) => {
-            let first = cx.scalar_span(&inner.prev_key);
+            let first = cx.scalar_span(&reader::scalar_of(&inner.prev_key));
             let where_ = cx
                 .sources
                 .get(first.file)
                 .map(|f| format!("{}:{}:{}", f.name, first.line, first.col))
                 .unwrap_or_default();
             Diagnostic::at(
-                cx.scalar_span(&inner.key),
+                cx.scalar_span(&reader::scalar_of(&inner.key)),
                 format!(
                     "malformed YAML: the key `{}` appears twice in one map (first at {where_})",
                     inner.key.as_str()
@@ -277,11 +301,11 @@ fn load_error(cx: &Ctx, e: &LoadError) -> Diagnostic {
     }
 }
 
-fn parse_includes(cx: &mut Ctx, v: &Node, out: &mut Vec<IncludeDef>) {
-    let items: Vec<&Node> = match v {
-        Node::Sequence(s) => s.iter().collect(),
-        Node::Scalar(_) => vec![v],
-        Node::Mapping(_) => {
+fn parse_includes(cx: &mut Ctx, v: &YNode, out: &mut Vec<IncludeDef>) {
+    let items: Vec<&YNode> = match v {
+        YNode::Sequence(s, _) => s.iter().collect(),
+        YNode::Scalar(_) => vec![v],
+        YNode::Mapping(..) => {
             let span = cx.node_span(v);
             cx.error(
                 span,
@@ -309,7 +333,7 @@ fn parse_includes(cx: &mut Ctx, v: &Node, out: &mut Vec<IncludeDef>) {
     }
 }
 
-fn parse_trees(cx: &mut Ctx, v: &Node, out: &mut Vec<BehaviorTreeDef>) {
+fn parse_trees(cx: &mut Ctx, v: &YNode, out: &mut Vec<BehaviorTreeDef>) {
     let Some(map) = v.as_mapping() else {
         let span = cx.node_span(v);
         cx.error(
@@ -341,7 +365,7 @@ fn is_attribute_name(name: &str) -> bool {
         && chars.all(|c| c.is_alphanumeric() || matches!(c, '_' | '-' | '.'))
 }
 
-fn parse_node(cx: &mut Ctx, n: &Node, depth: usize) -> Option<NodeDef> {
+fn parse_node(cx: &mut Ctx, n: &YNode, depth: usize) -> Option<NodeDef> {
     let span = cx.node_span(n);
     if depth > MAX_DEPTH {
         cx.error(
@@ -352,7 +376,7 @@ fn parse_node(cx: &mut Ctx, n: &Node, depth: usize) -> Option<NodeDef> {
         return None;
     }
     let map = match n {
-        Node::Scalar(s) => {
+        YNode::Scalar(s) => {
             if s.as_str().is_empty() {
                 cx.error(span, "a node needs a type name", "empty node");
                 return None;
@@ -362,7 +386,7 @@ fn parse_node(cx: &mut Ctx, n: &Node, depth: usize) -> Option<NodeDef> {
                 ..NodeDef::new(s.as_str())
             });
         }
-        Node::Sequence(_) => {
+        YNode::Sequence(..) => {
             cx.error(
                 span,
                 "a node is `Type: body` or a bare type name, found a list",
@@ -370,7 +394,7 @@ fn parse_node(cx: &mut Ctx, n: &Node, depth: usize) -> Option<NodeDef> {
             );
             return None;
         }
-        Node::Mapping(m) => m,
+        YNode::Mapping(m, _) => m,
     };
     let mut entries = map.iter();
     let (Some((ty, body)), None) = (entries.next(), entries.next()) else {
@@ -396,8 +420,8 @@ fn parse_node(cx: &mut Ctx, n: &Node, depth: usize) -> Option<NodeDef> {
         ..NodeDef::new(ty.as_str())
     };
     match body {
-        Node::Scalar(s) if s.as_str().is_empty() || s.as_str() == "~" => {}
-        Node::Mapping(b) => parse_body(cx, b, &mut node, depth),
+        YNode::Scalar(s) if s.as_str().is_empty() || s.as_str() == "~" => {}
+        YNode::Mapping(b, _) => parse_body(cx, b, &mut node, depth),
         other => {
             let bspan = cx.node_span(other);
             cx.diags.push(
@@ -417,20 +441,20 @@ fn parse_node(cx: &mut Ctx, n: &Node, depth: usize) -> Option<NodeDef> {
     Some(node)
 }
 
-fn parse_body(cx: &mut Ctx, body: &MarkedMappingNode, node: &mut NodeDef, depth: usize) {
+fn parse_body(cx: &mut Ctx, body: &[(Scalar, YNode)], node: &mut NodeDef, depth: usize) {
     for (k, v) in body.iter() {
         let key = k.as_str();
         let kspan = cx.scalar_span(k);
         if key == "children" {
             match v {
-                Node::Sequence(items) => {
+                YNode::Sequence(items, _) => {
                     for item in items.iter() {
                         if let Some(c) = parse_node(cx, item, depth + 1) {
                             node.children.push(c);
                         }
                     }
                 }
-                Node::Scalar(s) if s.as_str().is_empty() => {}
+                YNode::Scalar(s) if s.as_str().is_empty() => {}
                 other => {
                     let span = cx.node_span(other);
                     cx.error(
@@ -509,7 +533,7 @@ fn parse_direction(s: &str) -> Option<PortDirection> {
     }
 }
 
-fn parse_models(cx: &mut Ctx, v: &Node, out: &mut Vec<ModelDef>) {
+fn parse_models(cx: &mut Ctx, v: &YNode, out: &mut Vec<ModelDef>) {
     let Some(map) = v.as_mapping() else {
         let span = cx.node_span(v);
         cx.error(
@@ -528,8 +552,8 @@ fn parse_models(cx: &mut Ctx, v: &Node, out: &mut Vec<ModelDef>) {
             span,
         };
         match body {
-            Node::Scalar(s) if s.as_str().is_empty() => {}
-            Node::Mapping(b) => {
+            YNode::Scalar(s) if s.as_str().is_empty() => {}
+            YNode::Mapping(b, _) => {
                 for (k, v) in b.iter() {
                     let kspan = cx.scalar_span(k);
                     match k.as_str() {
@@ -545,7 +569,7 @@ fn parse_models(cx: &mut Ctx, v: &Node, out: &mut Vec<ModelDef>) {
                             }
                         },
                         "ports" => match v {
-                            Node::Sequence(ps) => {
+                            YNode::Sequence(ps, _) => {
                                 for p in ps.iter() {
                                     if let Some(port) = parse_port(cx, p) {
                                         model.ports.push(port);
@@ -582,7 +606,7 @@ fn parse_models(cx: &mut Ctx, v: &Node, out: &mut Vec<ModelDef>) {
     }
 }
 
-fn parse_port(cx: &mut Ctx, p: &Node) -> Option<PortModelDef> {
+fn parse_port(cx: &mut Ctx, p: &YNode) -> Option<PortModelDef> {
     let pspan = cx.node_span(p);
     let Some(map) = p.as_mapping() else {
         cx.error(
