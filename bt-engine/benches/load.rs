@@ -1,5 +1,6 @@
-//! Load + validate of a generated 1,000-node tree, in both formats (target: < 1 ms;
-//! BehaviorTree.CPP needs 2.3 ms here). Run with `cargo bench -p bt-engine --bench load`.
+//! Load + validate of a generated 1,000-node tree, in both formats (target: < 1 ms), and
+//! marked-yaml's parse of the same YAML for scale. Run with
+//! `cargo bench -p bt-engine --bench load`.
 
 #![allow(clippy::unwrap_used)] // test helpers; clippy.toml allows it inside #[test] fns only
 
@@ -69,6 +70,12 @@ fn bench(c: &mut Criterion) {
             let f = sm.add_text("bench", None, text.as_str());
             b.iter(|| black_box(fmt.parse(black_box(&text), f, &sm).is_ok()))
         });
+        if fmt == Format::Yaml {
+            // The general YAML parser the reader falls back to, on the same text, for scale.
+            c.bench_function("marked-yaml parse only 1000 nodes (Yaml)", |b| {
+                b.iter(|| black_box(marked_yaml::parse_yaml(0, black_box(&text)).is_ok()))
+            });
+        }
     }
     let set = match format::load_text_as(Format::Xml, "bench", None, &Format::Xml.print(&def)) {
         Ok(s) => s,
