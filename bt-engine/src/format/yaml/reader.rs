@@ -246,18 +246,15 @@ impl<'a> Reader<'a> {
     /// The indentation of the next content line, staying before it (`None` at the end).
     fn peek_indent(&mut self) -> Option<usize> {
         let (pos, line, start) = (self.pos, self.line, self.line_start);
-        let indent = self.next_content_line();
-        if indent.is_none() {
-            return None;
-        }
+        let indent = self.next_content_line()?;
         self.pos = pos;
         self.line = line;
         self.line_start = start;
-        indent
+        Some(indent)
     }
 
     /// Moves to the first content character of the next content line (known to exist).
-    fn to_content(&mut self) {
+    fn skip_to_content(&mut self) {
         let _ = self.next_content_line();
     }
 
@@ -291,7 +288,7 @@ impl<'a> Reader<'a> {
                     self.end_line()?;
                     match self.peek_indent() {
                         Some(i) if i > indent => {
-                            self.to_content();
+                            self.skip_to_content();
                             self.block_node(i, indent)?
                         }
                         // An empty value, or a list at the key's own indentation.
@@ -308,7 +305,7 @@ impl<'a> Reader<'a> {
             };
             entries.push((key, value));
             match self.peek_indent() {
-                Some(i) if i == indent => self.to_content(),
+                Some(i) if i == indent => self.skip_to_content(),
                 Some(i) if i > indent => return None,
                 _ => break,
             }
@@ -333,7 +330,7 @@ impl<'a> Reader<'a> {
                     self.end_line()?;
                     match self.peek_indent() {
                         Some(i) if i > indent => {
-                            self.to_content();
+                            self.skip_to_content();
                             self.block_node(i, indent)?
                         }
                         _ => return None,
@@ -356,7 +353,7 @@ impl<'a> Reader<'a> {
             };
             items.push(item);
             match self.peek_indent() {
-                Some(i) if i == indent => self.to_content(),
+                Some(i) if i == indent => self.skip_to_content(),
                 Some(i) if i > indent => return None,
                 _ => break,
             }
