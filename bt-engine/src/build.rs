@@ -450,7 +450,7 @@ pub(crate) fn build_layout(
         diags: Vec::new(),
     };
     if let Some(tree) = idx.trees.get(main.as_str()) {
-        let path = format!("{}/{}", main, component(&tree.root, 0, &[]));
+        let path = format!("{}/{}", main, component(&tree.root, 0, &HashMap::new()));
         b.node(&tree.root, path, None, ScopeId::ROOT);
     }
     if !b.diags.is_empty() {
@@ -462,16 +462,24 @@ pub(crate) fn build_layout(
     Ok(b.layout)
 }
 
-/// A node's path component: its name when unique among its siblings, else `Type[index]`
-/// (or `name[index]` for a repeated name).
-fn component(def: &NodeDef, index: usize, siblings: &[NodeDef]) -> String {
+/// How many siblings carry each name (one pass over the children, so that building a node
+/// with many children stays linear).
+fn name_counts(siblings: &[NodeDef]) -> HashMap<&str, usize> {
+    let mut counts: HashMap<&str, usize> = HashMap::new();
+    for s in siblings {
+        if let Some(n) = &s.name {
+            *counts.entry(n.as_str()).or_insert(0) += 1;
+        }
+    }
+    counts
+}
+
+/// A node's path component: its name when unique among its siblings (`counts`, from
+/// [`name_counts`]), else `Type[index]` (or `name[index]` for a repeated name).
+fn component(def: &NodeDef, index: usize, counts: &HashMap<&str, usize>) -> String {
     match &def.name {
         Some(n) => {
-            let same = siblings
-                .iter()
-                .filter(|s| s.name.as_deref() == Some(n))
-                .count();
-            if same > 1 {
+            if counts.get(n.as_str()).copied().unwrap_or(0) > 1 {
                 format!("{n}[{index}]")
             } else {
                 n.clone()
@@ -534,6 +542,7 @@ impl LayoutBuilder<'_> {
             size: 1,
             ports: Box::new([]),
             conditions: conditions_of(def),
+            reload: crate::reload::ReloadKeys::default(),
         });
         self.layout.infos.push(NodeInfo {
             uid,
@@ -556,6 +565,28 @@ impl LayoutBuilder<'_> {
             .collect();
         attrs.sort_unstable();
         attrs.hash(&mut h);
+        let reload = {
+            let hash_of = |f: &dyn Fn(&mut DefaultHasher)| {
+                let mut k = DefaultHasher::new();
+                def.type_name.hash(&mut k);
+                f(&mut k);
+                k.finish()
+            };
+            crate::reload::ReloadKeys {
+                named: hash_of(&|k| def.name.hash(k)),
+                kind: hash_of(&|k| {
+                    if m.kind == NodeKind::SubTree {
+                        def.attr("ID").map(|a| a.value.as_str()).hash(k);
+                    }
+                }),
+                shallow: hash_of(&|k| {
+                    attrs
+                        .iter()
+                        .filter(|(n, _)| *n != "name")
+                        .for_each(|a| a.hash(k))
+                }),
+            }
+        };
 
         let mut child_uids = Vec::new();
         if m.kind == NodeKind::SubTree {
@@ -563,14 +594,15 @@ impl LayoutBuilder<'_> {
             let target = def.attr("ID").map(|a| a.value.as_str()).unwrap_or("");
             if let Some(t) = self.idx.trees.get(target) {
                 child_uids.push(self.layout.slots.len() as u32);
-                let cpath = format!("{path}/{}", component(&t.root, 0, &[]));
+                let cpath = format!("{path}/{}", component(&t.root, 0, &HashMap::new()));
                 let ch = self.node(&t.root, cpath, Some(uid), child_scope);
                 ch.hash(&mut h);
             }
         } else {
+            let counts = name_counts(&def.children);
             for (i, c) in def.children.iter().enumerate() {
                 child_uids.push(self.layout.slots.len() as u32);
-                let cpath = format!("{path}/{}", component(c, i, &def.children));
+                let cpath = format!("{path}/{}", component(c, i, &counts));
                 let ch = self.node(c, cpath, Some(uid), scope);
                 ch.hash(&mut h);
             }
@@ -641,6 +673,7 @@ impl LayoutBuilder<'_> {
         slot.children = child_uids.iter().map(|c| c - uid).collect();
         slot.size = size;
         slot.ports = ports.into();
+        slot.reload = reload;
         let info = &mut self.layout.infos[uid as usize];
         info.children = child_uids;
         info.def_hash = hash;

@@ -20,18 +20,58 @@ pub struct SourceFile {
     /// The full text.
     pub text: Arc<str>,
     line_starts: Vec<usize>,
+    /// For text that is not all ASCII: the number of characters before every
+    /// [`CHAR_MARK_STEP`]-th byte, so that a column is found in constant time however long
+    /// the line (a one-line file of 100k nodes would otherwise cost a scan per node).
+    char_marks: Vec<usize>,
+}
+
+/// The byte distance between two entries of [`SourceFile`]'s character index.
+const CHAR_MARK_STEP: usize = 256;
+
+/// Characters in `bytes`, counted as the bytes that do not continue a UTF-8 sequence.
+fn count_chars(bytes: &[u8]) -> usize {
+    bytes.iter().filter(|b| (**b & 0xC0) != 0x80).count()
 }
 
 impl SourceFile {
     fn new(name: String, dir: Option<PathBuf>, text: Arc<str>) -> Self {
         let mut line_starts = vec![0];
         line_starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        let char_marks = if text.is_ascii() {
+            Vec::new()
+        } else {
+            let mut marks = Vec::with_capacity(text.len() / CHAR_MARK_STEP + 1);
+            let mut total = 0;
+            for chunk in text.as_bytes().chunks(CHAR_MARK_STEP) {
+                marks.push(total);
+                total += count_chars(chunk);
+            }
+            marks.push(total);
+            marks
+        };
         SourceFile {
             name,
             dir,
             text,
             line_starts,
+            char_marks,
         }
+    }
+
+    /// The number of characters before byte `offset` (≤ the text's length).
+    fn chars_before(&self, offset: usize) -> usize {
+        if self.char_marks.is_empty() {
+            return offset;
+        }
+        let k = offset / CHAR_MARK_STEP;
+        let base = self.char_marks.get(k).copied().unwrap_or(0);
+        base + count_chars(
+            self.text
+                .as_bytes()
+                .get(k * CHAR_MARK_STEP..offset)
+                .unwrap_or(&[]),
+        )
     }
 
     /// 1-based line and column (in characters) of a byte offset.
@@ -42,11 +82,7 @@ impl SourceFile {
             Err(i) => i - 1,
         };
         let start = self.line_starts[line];
-        let col = self
-            .text
-            .get(start..offset)
-            .map(|s| s.chars().count())
-            .unwrap_or(offset - start);
+        let col = self.chars_before(offset) - self.chars_before(start);
         (line as u32 + 1, col as u32 + 1)
     }
 

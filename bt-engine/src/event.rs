@@ -114,15 +114,21 @@ pub enum Event<'a> {
         diagnostic: Option<&'a str>,
     },
     /// After a successful reload (its `reload`, `tree` and `status` events): which of the nodes
-    /// that were RUNNING kept running through the swap, and which were halted.
+    /// that were RUNNING kept running through the swap, which were restarted, and which were
+    /// halted.
     ReloadNodes {
         /// Tick number.
         tick: u64,
         /// The file named by the `reload` event.
         file: &'a str,
-        /// Paths of the nodes that kept running (unchanged, or above an unchanged one).
+        /// Paths (in the new tree) of the nodes that kept running: unchanged, or rebuilt
+        /// ancestors that resume the current pass where it was.
         kept: &'a [String],
-        /// Paths (in the old tree) of the running nodes that were halted.
+        /// Paths (in the new tree) of the running leaves whose definition changed: halted,
+        /// and ticked afresh by their resumed parent.
+        restarted: &'a [String],
+        /// Paths (in the old tree) of the running nodes that were halted (removed, or of
+        /// another type now).
         halted: &'a [String],
     },
     /// A message: node errors, caught panics, forced results, breakpoints.
@@ -248,12 +254,14 @@ impl Event<'_> {
                 tick,
                 file,
                 kept,
+                restarted,
                 halted,
             } => json!({
                 "event": "reload_nodes",
                 "tick": tick,
                 "file": file,
                 "kept": kept,
+                "restarted": restarted,
                 "halted": halted,
             }),
             Event::Log {

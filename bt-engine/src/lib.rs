@@ -44,7 +44,10 @@ pub use clock::{Clock, SimClock, Speed};
 pub use def::{NodeDef, SourceMap, Span, TreeDef, TreeSet};
 pub use diagnostic::{Diagnostic, Diagnostics};
 pub use event::{Event, EventSink, NodeInfo, TraceWriter, TreeSnapshot};
-pub use node::{Condition, Control, Decorator, NodeError, NodeResult, StatefulAction, SyncAction};
+pub use node::{
+    ChildState, Condition, Control, Decorator, NodeError, NodeResult, ResumeState, StatefulAction,
+    SyncAction,
+};
 pub use port::{PortDirection, PortSpec, PortType, PortValue};
 pub use registry::{NodeManifest, NodePlugin, Registry, RegistryError};
 pub use resources::Resources;

@@ -6,6 +6,7 @@
 //!   the stop of the node's effect before it returns.
 //! - [`Control`] and [`Decorator`]: tick their children through the [`Ctx`].
 
+pub use crate::reload::{ChildState, ResumeState};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -68,6 +69,14 @@ pub trait Control: Send {
     /// this node: set the internal state so the next tick continues with that child.
     fn resume(&mut self, running_child: usize) {
         let _ = running_child;
+    }
+    /// After a hot reload rebuilt this node (a fresh instance) in the middle of a pass:
+    /// `state` says, per new child, which are running and which already completed in the
+    /// current pass. Set the internal state so that the next tick continues the pass and
+    /// never ticks a completed child again. The default calls
+    /// [`resume`](Control::resume) with [`ResumeState::at`].
+    fn resume_from(&mut self, state: &ResumeState) {
+        self.resume(state.at());
     }
 }
 

@@ -53,6 +53,8 @@ pub(crate) struct Slot {
     pub ports: Box<[PortBinding]>,
     /// `_skipIf`, `_onSuccess`, … scripts, parsed at build time.
     pub conditions: Option<Box<Conditions>>,
+    /// What a hot reload matches this node by.
+    pub reload: crate::reload::ReloadKeys,
 }
 
 /// The pre-condition attributes, in BT.CPP's evaluation order.
@@ -1384,14 +1386,7 @@ impl Tree {
             crate::reload::swap(self, *p);
             return;
         }
-        let running_before: Vec<String> = self
-            .slots
-            .iter()
-            .zip(self.env.infos.iter())
-            .filter(|(s, _)| s.status == Status::Running)
-            .map(|(_, i)| i.path.clone())
-            .collect();
-        match &file {
+        let report = match &file {
             Some(name) => {
                 // The swap names the main file; the sinks hear the changed one instead.
                 let sinks = Arc::new(std::sync::Mutex::new(std::mem::take(&mut self.env.sinks)));
@@ -1399,7 +1394,7 @@ impl Tree {
                     sinks: sinks.clone(),
                     file: name.clone(),
                 }));
-                crate::reload::swap(self, *p);
+                let report = crate::reload::swap(self, *p);
                 self.env.sinks.clear();
                 self.env.sinks = match Arc::try_unwrap(sinks) {
                     Ok(m) => m.into_inner().unwrap_or_else(|e| e.into_inner()),
@@ -1408,19 +1403,10 @@ impl Tree {
                         .map(|mut v| std::mem::take(&mut *v))
                         .unwrap_or_else(|e| std::mem::take(&mut *e.into_inner())),
                 };
+                report
             }
             None => crate::reload::swap(self, *p),
-        }
-        let running_now: std::collections::HashSet<&str> = self
-            .slots
-            .iter()
-            .zip(self.env.infos.iter())
-            .filter(|(s, _)| s.status == Status::Running)
-            .map(|(_, i)| i.path.as_str())
-            .collect();
-        let (kept, halted): (Vec<String>, Vec<String>) = running_before
-            .into_iter()
-            .partition(|p| running_now.contains(p.as_str()));
+        };
         let file = file.unwrap_or_else(|| {
             self.set
                 .main_doc()
@@ -1431,8 +1417,9 @@ impl Tree {
         let ev = Event::ReloadNodes {
             tick: self.env.tick,
             file: &file,
-            kept: &kept,
-            halted: &halted,
+            kept: &report.kept,
+            restarted: &report.restarted,
+            halted: &report.halted,
         };
         self.env.emit(&ev);
     }
@@ -1507,7 +1494,7 @@ mod reload_event_tests {
       </Parallel>"#;
 
     #[test]
-    fn reload_nodes_lists_the_running_nodes_kept_and_halted() {
+    fn reload_nodes_lists_the_running_nodes_kept_restarted_and_halted() {
         let (mut t, log) = tree(&doc(V1));
         assert_eq!(t.tick(TickMode::Once).unwrap(), Status::Running);
         let v2 = doc(&V1.replace(r#"id="b" running="-1""#, r#"id="b" running="5""#));
@@ -1516,23 +1503,27 @@ mod reload_event_tests {
         t.tick(TickMode::Once).unwrap();
         let nodes = of(&log, "reload_nodes");
         assert_eq!(nodes.len(), 1);
-        let strings = |k: &str| -> Vec<String> {
-            nodes[0][k]
+        let strings = |n: usize, k: &str| -> Vec<String> {
+            of(&log, "reload_nodes")[n][k]
                 .as_array()
                 .unwrap()
                 .iter()
                 .map(|v| v.as_str().unwrap().to_string())
                 .collect()
         };
-        let kept = strings("kept");
-        let halted = strings("halted");
+        let kept = strings(0, "kept");
         assert!(kept.iter().any(|p| p.ends_with("/arm")), "{kept:?}");
         assert!(
             kept.iter().any(|p| p.ends_with("/arm/TestAction[0]")),
             "{kept:?}"
         );
-        assert!(halted.iter().any(|p| p.ends_with("/eye")), "{halted:?}");
-        assert!(!kept.iter().any(|p| p.contains("/eye")), "{kept:?}");
+        // `eye` changed below: rebuilt and resumed; its changed action restarts.
+        assert!(kept.iter().any(|p| p.ends_with("/eye")), "{kept:?}");
+        assert_eq!(
+            strings(0, "restarted"),
+            ["Main/Parallel[0]/eye/TestAction[0]"]
+        );
+        assert!(strings(0, "halted").is_empty());
         assert_eq!(nodes[0]["file"], "main.xml");
         // The events come in order: reload, tree, …, reload_nodes.
         let kinds: Vec<String> = log
@@ -1543,6 +1534,18 @@ mod reload_event_tests {
         let r = kinds.iter().position(|k| k == "reload").unwrap();
         let n = kinds.iter().position(|k| k == "reload_nodes").unwrap();
         assert!(r < n);
+        // Removing `eye` halts it and what ran below it (old paths).
+        let v3 = doc(r#"<Parallel success_count="1" failure_count="1">
+        <Sequence name="arm"><TestAction id="a" running="-1"/></Sequence>
+      </Parallel>"#);
+        t.replace(format::load_text("main.xml", None, &v3).unwrap())
+            .unwrap();
+        t.tick(TickMode::Once).unwrap();
+        assert_eq!(
+            strings(1, "halted"),
+            ["Main/Parallel[0]/eye", "Main/Parallel[0]/eye/TestAction[0]"]
+        );
+        assert!(strings(1, "kept").iter().any(|p| p.ends_with("/arm")));
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! The loops `Sequence`/`Fallback` and `ReactiveSequence`/`ReactiveFallback` share: each pair
 //! is one loop with the roles of SUCCESS and FAILURE swapped.
 
-use crate::node::{NodeError, NodeResult};
+use crate::node::{NodeError, NodeResult, ResumeState};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -71,6 +71,13 @@ impl Chain {
     pub fn resume(&mut self, running_child: usize) {
         self.current = running_child;
     }
+
+    /// Continues the pass at the running child (or after a removed one): the children before
+    /// it completed in this pass and are not ticked again.
+    pub fn resume_from(&mut self, state: &ResumeState) {
+        self.current = state.at();
+        self.skipped = 0;
+    }
 }
 
 /// A reactive chain: re-ticks every child from the first each tick; `stop` ends it early
@@ -125,5 +132,11 @@ impl ReactiveChain {
 
     pub fn resume(&mut self, running_child: usize) {
         self.running_child = Some(running_child);
+    }
+
+    /// Reactive chains re-tick every child from the first anyway; only the running child is
+    /// remembered.
+    pub fn resume_from(&mut self, state: &ResumeState) {
+        self.running_child = state.running().next();
     }
 }

@@ -1,7 +1,7 @@
 //! `Fallback` and `AsyncFallback`.
 
 use super::chain::Chain;
-use crate::node::{Control, NodeResult};
+use crate::node::{Control, NodeResult, ResumeState};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -42,5 +42,9 @@ impl Control for Fallback {
 
     fn resume(&mut self, running_child: usize) {
         self.chain.resume(running_child);
+    }
+
+    fn resume_from(&mut self, state: &ResumeState) {
+        self.chain.resume_from(state);
     }
 }

@@ -1,6 +1,6 @@
 //! `IfThenElse`.
 
-use crate::node::{Control, NodeError, NodeResult};
+use crate::node::{ChildState, Control, NodeError, NodeResult, ResumeState};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -61,5 +61,21 @@ impl Control for IfThenElse {
 
     fn resume(&mut self, running_child: usize) {
         self.branch = running_child;
+    }
+
+    /// A running branch continues (the condition is not evaluated again); a running
+    /// condition is ticked on.
+    fn resume_from(&mut self, state: &ResumeState) {
+        self.branch = match state.running().next() {
+            Some(b @ (1 | 2)) => b,
+            Some(_) => 0,
+            // The running branch was removed: the branch the condition chose, if it is
+            // still there, else the condition decides again.
+            None => match state.child(0) {
+                ChildState::Done(Status::Success) if state.children().len() > 1 => 1,
+                ChildState::Done(Status::Failure) if state.children().len() > 2 => 2,
+                _ => 0,
+            },
+        };
     }
 }

@@ -2,7 +2,7 @@
 
 use crate::def::NodeDef;
 use crate::diagnostic::Diagnostic;
-use crate::node::{Control, NodeError, NodeResult};
+use crate::node::{ChildState, Control, NodeError, NodeResult, ResumeState};
 use crate::port::parse_int;
 use crate::registry::is_blackboard_ref;
 use crate::status::Status;
@@ -106,6 +106,17 @@ impl Control for Parallel {
     fn halt(&mut self, ctx: &mut Ctx<'_>) {
         self.clear();
         ctx.reset_children();
+    }
+
+    /// Children that completed in this pass keep their results and are not ticked again.
+    fn resume_from(&mut self, state: &ResumeState) {
+        self.completed = state
+            .children()
+            .iter()
+            .map(|c| matches!(c, ChildState::Done(_)))
+            .collect();
+        self.successes = state.count_done(Status::Success);
+        self.failures = state.count_done(Status::Failure);
     }
 }
 

@@ -1,6 +1,6 @@
 //! `ParallelAll`.
 
-use crate::node::{Control, NodeError, NodeResult};
+use crate::node::{ChildState, Control, NodeError, NodeResult, ResumeState};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -74,5 +74,15 @@ impl Control for ParallelAll {
     fn halt(&mut self, ctx: &mut Ctx<'_>) {
         self.clear();
         ctx.reset_children();
+    }
+
+    /// Children that completed in this pass keep their results and are not ticked again.
+    fn resume_from(&mut self, state: &ResumeState) {
+        self.completed = state
+            .children()
+            .iter()
+            .map(|c| matches!(c, ChildState::Done(_)))
+            .collect();
+        self.failures = state.count_done(Status::Failure);
     }
 }

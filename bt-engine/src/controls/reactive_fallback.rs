@@ -1,7 +1,7 @@
 //! `ReactiveFallback`.
 
 use super::chain::ReactiveChain;
-use crate::node::{Control, NodeResult};
+use crate::node::{Control, NodeResult, ResumeState};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -23,5 +23,9 @@ impl Control for ReactiveFallback {
 
     fn resume(&mut self, running_child: usize) {
         self.chain.resume(running_child);
+    }
+
+    fn resume_from(&mut self, state: &ResumeState) {
+        self.chain.resume_from(state);
     }
 }

@@ -1,7 +1,7 @@
 //! `ReactiveSequence`.
 
 use super::chain::ReactiveChain;
-use crate::node::{Control, NodeResult};
+use crate::node::{Control, NodeResult, ResumeState};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -24,6 +24,10 @@ impl Control for ReactiveSequence {
 
     fn resume(&mut self, running_child: usize) {
         self.chain.resume(running_child);
+    }
+
+    fn resume_from(&mut self, state: &ResumeState) {
+        self.chain.resume_from(state);
     }
 }
 

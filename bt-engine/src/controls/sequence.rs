@@ -1,7 +1,7 @@
 //! `Sequence` and `AsyncSequence`.
 
 use super::chain::Chain;
-use crate::node::{Control, NodeResult};
+use crate::node::{Control, NodeResult, ResumeState};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -43,5 +43,9 @@ impl Control for Sequence {
 
     fn resume(&mut self, running_child: usize) {
         self.chain.resume(running_child);
+    }
+
+    fn resume_from(&mut self, state: &ResumeState) {
+        self.chain.resume_from(state);
     }
 }

@@ -1,6 +1,6 @@
 //! `SequenceWithMemory`.
 
-use crate::node::{Control, NodeError, NodeResult};
+use crate::node::{Control, NodeError, NodeResult, ResumeState};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -68,5 +68,10 @@ impl Control for SequenceWithMemory {
 
     fn resume(&mut self, running_child: usize) {
         self.current = running_child;
+    }
+
+    fn resume_from(&mut self, state: &ResumeState) {
+        self.current = state.at();
+        self.skipped = 0;
     }
 }

@@ -1,6 +1,6 @@
 //! `Switch2` … `Switch6`.
 
-use crate::node::{Control, NodeError, NodeResult};
+use crate::node::{Control, NodeError, NodeResult, ResumeState};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -125,6 +125,10 @@ impl Control for Switch {
 
     fn resume(&mut self, running_child: usize) {
         self.running = Some(running_child);
+    }
+
+    fn resume_from(&mut self, state: &ResumeState) {
+        self.running = state.running().next();
     }
 }
 

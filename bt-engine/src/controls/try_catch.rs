@@ -1,6 +1,6 @@
 //! `TryCatch`.
 
-use crate::node::{Control, NodeError, NodeResult};
+use crate::node::{ChildState, Control, NodeError, NodeResult, ResumeState};
 use crate::status::Status;
 use crate::tree::Ctx;
 
@@ -18,6 +18,8 @@ pub struct TryCatch {
     current: usize,
     skipped: usize,
     in_catch: bool,
+    /// Set by a hot reload that removed the running last try child: the try block is done.
+    try_done: bool,
 }
 
 impl Control for TryCatch {
@@ -32,6 +34,12 @@ impl Control for TryCatch {
         }
         ctx.set_running();
         let tries = n - 1;
+        if std::mem::take(&mut self.try_done) {
+            ctx.reset_children();
+            self.current = 0;
+            self.skipped = 0;
+            return Ok(Status::Success);
+        }
         if !self.in_catch && self.current >= tries {
             // Resumed after a hot reload with the catch child running.
             self.current = 0;
@@ -94,11 +102,26 @@ impl Control for TryCatch {
         self.current = 0;
         self.skipped = 0;
         self.in_catch = false;
+        self.try_done = false;
         ctx.reset_children();
     }
 
     fn resume(&mut self, running_child: usize) {
         // The catch child's index makes the next tick continue in the catch block.
         self.current = running_child;
+    }
+
+    fn resume_from(&mut self, state: &ResumeState) {
+        let n = state.children().len();
+        self.skipped = 0;
+        if n >= 2 && state.child(n - 1) == ChildState::Running {
+            self.current = 0;
+            self.in_catch = true;
+        } else {
+            self.in_catch = false;
+            // Past the last try child (the running one was removed): the try block is done.
+            self.try_done = state.at() >= n.saturating_sub(1);
+            self.current = if self.try_done { 0 } else { state.at() };
+        }
     }
 }

@@ -6,5 +6,7 @@ mod hooks;
 mod includes;
 mod panics;
 mod reload;
+mod reload_pass;
+mod scale;
 mod support;
 mod trace;

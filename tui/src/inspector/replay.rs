@@ -91,6 +91,8 @@ pub enum Record {
         file: String,
         /// Kept running.
         kept: Vec<String>,
+        /// Restarted.
+        restarted: Vec<String>,
         /// Halted.
         halted: Vec<String>,
     },
@@ -346,6 +348,7 @@ impl Trace {
                         tick: field_u64(&o, "tick", "reload_nodes", line)?,
                         file: opt_str(&o, "file").unwrap_or_default(),
                         kept: list("kept")?,
+                        restarted: list("restarted")?,
                         halted: list("halted")?,
                     }
                 }
@@ -515,11 +518,13 @@ impl Rebuilt {
                 tick,
                 file,
                 kept,
+                restarted,
                 halted,
             } => self.feed.record(&Event::ReloadNodes {
                 tick: *tick,
                 file,
                 kept,
+                restarted,
                 halted,
             }),
             Record::Log {

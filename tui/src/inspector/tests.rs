@@ -541,6 +541,7 @@ fn a_reload_names_the_changed_file_and_the_nodes_kept_and_halted() {
         tick: 40,
         file: "trees/inc/grasp.xml",
         kept: &kept,
+        restarted: &[],
         halted: &halted,
     });
     let mut s = state_after(4);
