@@ -50,16 +50,41 @@ fn file_start(set: &TreeSet) -> Span {
     set.sources.span(file, 0, 0)
 }
 
+/// The most nodes a tree may expand to by default, SubTree instances included.
+pub const DEFAULT_MAX_NODES: u64 = 1_000_000;
+
 /// Checks `set` against `registry` without building it. Returns the main tree's ID, or
-/// every problem found.
+/// every problem found. The main tree may expand to at most [`DEFAULT_MAX_NODES`] nodes.
 pub fn validate(
     registry: &Registry,
     set: &TreeSet,
     main_override: Option<&str>,
     resources: Option<&Resources>,
 ) -> Result<String, Diagnostics> {
+    validate_with(registry, set, main_override, resources, DEFAULT_MAX_NODES)
+}
+
+/// [`validate`] with another limit on the number of nodes the main tree expands to (every
+/// SubTree is one copy of its tree): counted before anything is allocated, so a tree of
+/// SubTrees that fan out exponentially is a diagnostic, not an out-of-memory abort.
+pub fn validate_with(
+    registry: &Registry,
+    set: &TreeSet,
+    main_override: Option<&str>,
+    resources: Option<&Resources>,
+    max_nodes: u64,
+) -> Result<String, Diagnostics> {
     let mut diags = Vec::new();
     let main = check(registry, set, main_override, resources, &mut diags);
+    if let Some(m) = &main {
+        // Only when there is no recursion: a cycle is reported on its own.
+        if !diags
+            .iter()
+            .any(|d| d.message.starts_with("recursive SubTree"))
+        {
+            check_expansion(set, &index(set), m, max_nodes, &mut diags);
+        }
+    }
     match main {
         Some(m) if diags.is_empty() => Ok(m),
         _ => Err(Diagnostics {
@@ -387,7 +412,8 @@ fn check_recursion(set: &TreeSet, idx: &Index, diags: &mut Vec<Diagnostic>) {
         reported: &mut HashSet<(u32, u32)>,
         diags: &mut Vec<Diagnostic>,
     ) {
-        if done.contains(id) {
+        // Deeper chains are reported by the expansion check; stopping keeps the stack small.
+        if done.contains(id) || stack.len() > MAX_NESTING as usize {
             return;
         }
         let Some(t) = idx.trees.get(id) else { return };
@@ -426,14 +452,177 @@ fn check_recursion(set: &TreeSet, idx: &Index, diags: &mut Vec<Diagnostic>) {
     }
 }
 
+/// The deepest nesting a tree may expand to, SubTrees included (BehaviorTree.CPP allows 256
+/// per file; a chain of SubTrees multiplies that). Beyond it building would recurse too deep.
+pub const MAX_NESTING: u32 = 512;
+
+struct Expansion<'a> {
+    /// Per tree ID: the nodes one copy expands to (saturating) and its nesting depth.
+    memo: HashMap<&'a str, (u64, u32)>,
+    /// Whether some path nests deeper than [`MAX_NESTING`] (counting stopped there).
+    too_deep: bool,
+}
+
+/// How many instance nodes each tree expands to (SubTrees counted with their trees) and how
+/// deep, memoised per tree ID; a tree on a cycle counts nothing below itself, and counting
+/// stops at [`MAX_NESTING`] levels (so it cannot overflow the stack either).
+fn expansion_counts<'a>(idx: &Index<'a>, main: &'a str) -> Expansion<'a> {
+    fn node<'a>(n: &'a NodeDef, idx: &Index<'a>, e: &mut Expansion<'a>, level: u32) -> (u64, u32) {
+        if level > MAX_NESTING {
+            e.too_deep = true;
+            return (1, 1);
+        }
+        let (mut count, mut height): (u64, u32) = (1, 1);
+        if n.type_name == "SubTree" {
+            if let Some(target) = n.attr("ID").map(|a| a.value.as_str()) {
+                let (c, h) = tree(target, idx, e, level + 1);
+                count = count.saturating_add(c);
+                height = height.max(h.saturating_add(1));
+            }
+        }
+        for c in &n.children {
+            let (c, h) = node(c, idx, e, level + 1);
+            count = count.saturating_add(c);
+            height = height.max(h.saturating_add(1));
+        }
+        (count, height)
+    }
+    fn tree<'a>(id: &'a str, idx: &Index<'a>, e: &mut Expansion<'a>, level: u32) -> (u64, u32) {
+        if let Some(c) = e.memo.get(id) {
+            return *c;
+        }
+        let Some(t) = idx.trees.get(id) else {
+            return (0, 0);
+        };
+        e.memo.insert(id, (0, 0)); // in progress: a cycle counts nothing more
+        let c = node(&t.root, idx, e, level);
+        e.memo.insert(id, c);
+        c
+    }
+    let mut e = Expansion {
+        memo: HashMap::new(),
+        too_deep: false,
+    };
+    tree(main, idx, &mut e, 1);
+    e
+}
+
+/// The diagnostic for a main tree that expands to more than `max_nodes` nodes: where it
+/// explodes, following at each tree the SubTree whose expansion is largest.
+fn check_expansion(
+    set: &TreeSet,
+    idx: &Index,
+    main: &str,
+    max_nodes: u64,
+    diags: &mut Vec<Diagnostic>,
+) {
+    let expansion = expansion_counts(idx, main);
+    let counts: HashMap<&str, u64> = expansion.memo.iter().map(|(k, v)| (*k, v.0)).collect();
+    let total = counts.get(main).copied().unwrap_or(0);
+    if expansion.too_deep {
+        diags.push(
+            Diagnostic::at(
+                idx.trees
+                    .get(main)
+                    .map_or_else(|| file_start(set), |t| t.span),
+                format!(
+                    "the main tree `{main}` nests more than {MAX_NESTING} levels deep through \
+                     its SubTrees"
+                ),
+                "this tree",
+            )
+            .with_help("a chain of SubTrees nests each tree inside the one before; flatten it"),
+        );
+        return;
+    }
+    if total <= max_nodes {
+        return;
+    }
+    fn subtrees<'a>(n: &'a NodeDef, out: &mut Vec<&'a NodeDef>) {
+        if n.type_name == "SubTree" {
+            out.push(n);
+        }
+        for c in &n.children {
+            subtrees(c, out);
+        }
+    }
+    let at = |s: Span| {
+        set.sources
+            .get(s.file)
+            .map(|f| format!("{}:{}:{}", f.name, s.line, s.col))
+            .unwrap_or_default()
+    };
+    let mut links = Vec::new();
+    let mut first_span = None;
+    let mut cur = main;
+    let mut visited = HashSet::new();
+    while visited.insert(cur) {
+        let Some(t) = idx.trees.get(cur) else { break };
+        let mut subs = Vec::new();
+        subtrees(&t.root, &mut subs);
+        // The target whose copies weigh most in this tree.
+        let mut by_target: HashMap<&str, (u64, &NodeDef)> = HashMap::new();
+        for s in subs {
+            if let Some(target) = s.attr("ID").map(|a| a.value.as_str()) {
+                by_target.entry(target).or_insert((0, s)).0 += 1;
+            }
+        }
+        let Some((target, (times, node))) = by_target.into_iter().max_by_key(|(t, (k, _))| {
+            (
+                counts.get(t).copied().unwrap_or(0).saturating_mul(*k),
+                std::cmp::Reverse(*t),
+            )
+        }) else {
+            break;
+        };
+        if first_span.is_none() {
+            first_span = Some(node.span);
+        }
+        links.push(format!(
+            "`{cur}` runs `{target}` ×{times} ({})",
+            at(node.span)
+        ));
+        cur = target;
+    }
+    let span = first_span.unwrap_or_else(|| file_start(set));
+    let shown = 12;
+    let mut chain = links
+        .iter()
+        .take(shown)
+        .cloned()
+        .collect::<Vec<_>>()
+        .join(", ");
+    if links.len() > shown {
+        chain.push_str(&format!(", … ({} more)", links.len() - shown));
+    }
+    let total_text = if total == u64::MAX {
+        "more than 18446744073709551615".to_string()
+    } else {
+        total.to_string()
+    };
+    diags.push(
+        Diagnostic::at(
+            span,
+            format!(
+                "the main tree `{main}` expands to {total_text} nodes through its SubTrees,                  more than the limit of {max_nodes}"
+            ),
+            "the expansion starts here",
+        )
+        .with_help(format!(
+            "every SubTree is a copy of its tree: {chain}; share less, or raise the limit              (--max-nodes, TreeBuilder::max_nodes) if the tree is meant to be this large"
+        )),
+    );
+}
+
 /// Validates and lays out the main tree.
 pub(crate) fn build_layout(
     registry: &Registry,
     set: &TreeSet,
     main_override: Option<&str>,
     resources: &Resources,
+    max_nodes: u64,
 ) -> Result<Layout, Diagnostics> {
-    let main = validate(registry, set, main_override, Some(resources))?;
+    let main = validate_with(registry, set, main_override, Some(resources), max_nodes)?;
     let idx = index(set);
     let mut b = LayoutBuilder {
         registry,

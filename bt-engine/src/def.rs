@@ -86,6 +86,39 @@ impl SourceFile {
         (line as u32 + 1, col as u32 + 1)
     }
 
+    /// The 0-based line holding byte `offset`, and that line's byte range (without its
+    /// line break).
+    pub fn line_bounds(&self, offset: usize) -> (usize, std::ops::Range<usize>) {
+        let offset = offset.min(self.text.len());
+        let line = match self.line_starts.binary_search(&offset) {
+            Ok(i) => i,
+            Err(i) => i - 1,
+        };
+        (line, self.bounds_of_line(line))
+    }
+
+    /// The byte range of 0-based line `line` (without its line break); empty past the end.
+    pub fn bounds_of_line(&self, line: usize) -> std::ops::Range<usize> {
+        let Some(&start) = self.line_starts.get(line) else {
+            return self.text.len()..self.text.len();
+        };
+        let end = self
+            .line_starts
+            .get(line + 1)
+            .map_or(self.text.len(), |next| next - 1);
+        let end = if self.text.as_bytes().get(end.wrapping_sub(1)) == Some(&b'\r') && end > start {
+            end - 1
+        } else {
+            end
+        };
+        start..end.max(start)
+    }
+
+    /// The number of lines.
+    pub fn line_count(&self) -> usize {
+        self.line_starts.len()
+    }
+
     /// The byte offset of a 1-based line and column.
     pub fn offset_of(&self, line: u32, col: u32) -> usize {
         let li = (line.max(1) - 1) as usize;

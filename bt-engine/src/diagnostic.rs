@@ -5,9 +5,18 @@
 
 use std::fmt;
 
-use miette::{LabeledSpan, NamedSource, SourceSpan};
+use miette::{LabeledSpan, MietteError, MietteSpanContents, SourceCode, SourceSpan, SpanContents};
 
-use crate::def::{SourceMap, Span};
+use crate::def::{SourceFile, SourceMap, Span};
+
+/// Lines longer than this (in bytes) are cut to a window around the label.
+const MAX_SNIPPET_LINE: usize = 240;
+/// Bytes kept on each side of the label on a cut line.
+const SNIPPET_MARGIN: usize = 80;
+/// At most this many bytes of a long label are shown.
+const MAX_LABEL: usize = 160;
+/// Context lines shown above and below the label (short lines only).
+const CONTEXT_LINES: usize = 2;
 
 /// One problem in a tree file.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -156,24 +165,142 @@ pub struct RenderedDiagnostic {
     header: String,
     label: String,
     help: Option<String>,
-    source: Option<NamedSource<String>>,
+    source: Option<SnippetSource>,
     span: Option<SourceSpan>,
+}
+
+/// The part of a file a diagnostic shows: a few short lines around the label, or a window of
+/// a long line around the label's column — never the whole file (a one-line file of 100k
+/// nodes would otherwise print its whole line for every diagnostic).
+#[derive(Debug)]
+struct SnippetSource {
+    name: String,
+    /// The window's text.
+    text: String,
+    /// Its byte offset in the file.
+    offset: usize,
+    /// The 0-based line and column (in characters) where it starts.
+    line: usize,
+    column: usize,
+}
+
+impl SnippetSource {
+    /// The window of `file` around the label `start..end`; returns it and the label's span
+    /// (clamped to the window).
+    fn around(file: &SourceFile, start: usize, end: usize) -> (SnippetSource, SourceSpan) {
+        let text: &str = &file.text;
+        let floor = |mut i: usize| {
+            i = i.min(text.len());
+            while !text.is_char_boundary(i) {
+                i -= 1;
+            }
+            i
+        };
+        let ceil = |mut i: usize| {
+            i = i.min(text.len());
+            while !text.is_char_boundary(i) {
+                i += 1;
+            }
+            i
+        };
+        let start = floor(start);
+        let end = ceil(end.max(start)).min(ceil(start + MAX_LABEL));
+        let (line, bounds) = file.line_bounds(start);
+        let (from, to) = if bounds.len() > MAX_SNIPPET_LINE {
+            let from = floor(start.saturating_sub(SNIPPET_MARGIN).max(bounds.start));
+            let to = ceil((end.max(start + 1) + SNIPPET_MARGIN).min(bounds.end.max(end)));
+            (from, to)
+        } else {
+            // Short lines: up to CONTEXT_LINES short lines around the label's lines.
+            let (last_line, last_bounds) = file.line_bounds(end.saturating_sub(1).max(start));
+            let mut first = line;
+            while first > 0
+                && line - first < CONTEXT_LINES
+                && file.bounds_of_line(first - 1).len() <= MAX_SNIPPET_LINE
+            {
+                first -= 1;
+            }
+            let mut last = last_line;
+            let mut to = last_bounds.end.max(end);
+            if last_bounds.len() > MAX_SNIPPET_LINE {
+                to = ceil((end + SNIPPET_MARGIN).min(last_bounds.end));
+            } else {
+                while last + 1 < file.line_count()
+                    && last - last_line < CONTEXT_LINES
+                    && file.bounds_of_line(last + 1).len() <= MAX_SNIPPET_LINE
+                {
+                    last += 1;
+                }
+                to = to.max(file.bounds_of_line(last).end);
+            }
+            (file.bounds_of_line(first).start, to)
+        };
+        let (wline, wcol) = file.line_col(from);
+        let snippet = SnippetSource {
+            name: file.name.clone(),
+            text: text.get(from..to).unwrap_or("").to_string(),
+            offset: from,
+            line: wline as usize - 1,
+            column: wcol as usize - 1,
+        };
+        let span = SourceSpan::new(start.into(), end.min(to).saturating_sub(start));
+        (snippet, span)
+    }
+}
+
+impl SourceCode for SnippetSource {
+    fn read_span<'a>(
+        &'a self,
+        span: &SourceSpan,
+        context_lines_before: usize,
+        context_lines_after: usize,
+    ) -> Result<Box<dyn SpanContents<'a> + 'a>, MietteError> {
+        let rel_start = span
+            .offset()
+            .saturating_sub(self.offset)
+            .min(self.text.len());
+        let rel_len = span.len().min(self.text.len() - rel_start);
+        let inner = self.text.as_str().read_span(
+            &SourceSpan::new(rel_start.into(), rel_len),
+            context_lines_before,
+            context_lines_after,
+        )?;
+        let line = inner.line();
+        Ok(Box::new(MietteSpanContents::new_named(
+            self.name.clone(),
+            inner.data(),
+            SourceSpan::new(
+                (inner.span().offset() + self.offset).into(),
+                inner.span().len(),
+            ),
+            line + self.line,
+            if line == 0 {
+                inner.column() + self.column
+            } else {
+                inner.column()
+            },
+            inner.line_count(),
+        )))
+    }
 }
 
 impl RenderedDiagnostic {
     /// Prepares `d` (from `all`) for rendering.
     pub fn new(all: &Diagnostics, d: &Diagnostic) -> Self {
         let file = d.span.and_then(|s| Some((s, all.sources.get(s.file)?)));
+        let (source, span) = match file {
+            Some((s, f)) => {
+                let (snippet, span) = SnippetSource::around(f, s.start as usize, s.end as usize);
+                (Some(snippet), Some(span))
+            }
+            None => (None, None),
+        };
         RenderedDiagnostic {
             header: d.message.clone(),
             label: d.label.clone(),
             help: d.help.clone(),
-            source: file.map(|(_, f)| NamedSource::new(f.name.clone(), f.text.to_string())),
-            span: file.map(|(s, f)| {
-                let start = (s.start as usize).min(f.text.len());
-                let len = (s.end.saturating_sub(s.start) as usize).min(f.text.len() - start);
-                SourceSpan::new(start.into(), len)
-            }),
+            source,
+            span,
         }
     }
 }
@@ -234,5 +361,64 @@ mod tests {
             "trees/x.xml:2:5: unknown node `Sequenc`"
         );
         assert_eq!(ds.reports().len(), 1);
+    }
+
+    fn render(ds: &Diagnostics) -> String {
+        let handler =
+            miette::GraphicalReportHandler::new_themed(miette::GraphicalTheme::unicode_nocolor())
+                .with_width(200);
+        let mut out = String::new();
+        for r in ds.reports() {
+            handler
+                .render_report(&mut out, r.as_ref())
+                .unwrap_or_default();
+        }
+        out
+    }
+
+    /// A diagnostic on a very long line shows a window around the column, not the line
+    /// (issue 23 #11: a one-line 100k-deep file printed 2.1 MB).
+    #[test]
+    fn a_snippet_on_a_long_line_is_a_window_around_the_column() {
+        let line = format!("{}<Bad/>{}", "<A>".repeat(100_000), "</A>".repeat(100_000));
+        let mut sm = SourceMap::new();
+        let f = sm.add_text("long.xml", None, format!("<root>\n{line}\n</root>"));
+        let at = 7 + 300_000;
+        let span = sm.span(f, at, at + 4);
+        let mut ds = Diagnostics::new(sm);
+        for _ in 0..3 {
+            ds.push(Diagnostic::at(span, "unknown node `Bad`", "here"));
+        }
+        let out = render(&ds);
+        assert!(out.len() < 3 * 1500, "{} bytes:\n{out}", out.len());
+        assert!(out.contains("<Bad/>"), "{out}");
+        assert!(out.contains("long.xml:2:300001"), "{out}");
+        // A label spanning the whole long line is cut too.
+        let mut sm = SourceMap::new();
+        let f = sm.add_text("long.xml", None, line.clone());
+        let span = sm.span(f, 0, line.len());
+        let mut ds = Diagnostics::new(sm);
+        ds.push(Diagnostic::at(span, "too deep", "here"));
+        let out = render(&ds);
+        assert!(out.len() < 1500, "{} bytes", out.len());
+    }
+
+    /// Short lines keep their context, and line and column stay those of the file.
+    #[test]
+    fn a_snippet_on_short_lines_shows_the_context_with_true_positions() {
+        let text: String = (1..=40).map(|i| format!("line {i}\n")).collect();
+        let mut sm = SourceMap::new();
+        let f = sm.add_text("t.txt", None, text.clone());
+        let at = text.find("line 20").unwrap_or(0) + 5;
+        let span = sm.span(f, at, at + 2);
+        let mut ds = Diagnostics::new(sm);
+        ds.push(Diagnostic::at(span, "here it is", "this"));
+        let out = render(&ds);
+        assert!(out.contains("t.txt:20:6"), "{out}");
+        assert!(out.contains("line 19") && out.contains("line 21"), "{out}");
+        assert!(
+            !out.contains("line 10\n") && !out.contains("line 30"),
+            "{out}"
+        );
     }
 }

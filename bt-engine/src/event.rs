@@ -157,6 +157,53 @@ pub enum Event<'a> {
     },
 }
 
+/// How the trace spells a non-finite number (docs/trace.md, "Non-finite numbers"): JSON has
+/// none, so NaN and the infinities are the strings `"NaN"`, `"Infinity"` and `"-Infinity"`;
+/// a finite number is a JSON number.
+pub fn encode_f64(x: f64) -> Json {
+    match serde_json::Number::from_f64(x) {
+        Some(n) => Json::Number(n),
+        None if x.is_nan() => Json::from("NaN"),
+        None if x > 0.0 => Json::from("Infinity"),
+        None => Json::from("-Infinity"),
+    }
+}
+
+/// Reads a number written by [`encode_f64`]: a JSON number, or one of the three strings.
+pub fn decode_f64(v: &Json) -> Option<f64> {
+    match v {
+        Json::Number(n) => n.as_f64(),
+        Json::String(s) => match s.as_str() {
+            "NaN" => Some(f64::NAN),
+            "Infinity" => Some(f64::INFINITY),
+            "-Infinity" => Some(f64::NEG_INFINITY),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// A blackboard value as the trace writes it: [`Value::to_json`], except that a non-finite
+/// `double` is spelled by [`encode_f64`] instead of `null`.
+pub fn trace_value(value: &Value) -> Json {
+    match value {
+        Value::Double(d) => encode_f64(*d),
+        other => other.to_json(),
+    }
+}
+
+/// The inverse of [`trace_value`] for a `blackboard` event: its `value` and `type` fields.
+/// A `double` written as `"NaN"`, `"Infinity"` or `"-Infinity"` reads back as that number.
+pub fn value_from_trace(value: &Json, type_name: &str) -> Value {
+    match (type_name, value) {
+        ("double", Json::String(_)) => match decode_f64(value) {
+            Some(d) => Value::Double(d),
+            None => Value::from_json(value),
+        },
+        _ => Value::from_json(value),
+    }
+}
+
 fn round_time(t: Duration) -> Json {
     // Microsecond resolution keeps traces readable and exact for 1 kHz steps.
     let us = t.as_micros() as f64 / 1e6;
@@ -223,7 +270,7 @@ impl Event<'_> {
                     "tick": tick,
                     "time_s": round_time(*time),
                     "key": key,
-                    "value": value.to_json(),
+                    "value": trace_value(value),
                     "type": type_name,
                     "writer": writer,
                 });

@@ -39,7 +39,7 @@ pub mod tree_test;
 pub mod value;
 
 pub use blackboard::{Blackboard, BlackboardError, Entry, ScopeId};
-pub use build::validate;
+pub use build::{DEFAULT_MAX_NODES, validate, validate_with};
 pub use clock::{Clock, SimClock, Speed};
 pub use def::{NodeDef, SourceMap, Span, TreeDef, TreeSet};
 pub use diagnostic::{Diagnostic, Diagnostics};

@@ -302,7 +302,9 @@ impl Planner<'_> {
                     self.plan.halts.push(c);
                     let halted = self.running_paths(c, old_infos, c);
                     self.plan.report.halted.extend(halted);
-                    gap.get_or_insert(prev_mapped.map_or(0, |p| p + 1));
+                    if gap.is_none() {
+                        gap = Some(prev_mapped.map_or(0, |p| p + 1));
+                    }
                 }
                 (Status::Success | Status::Failure, Some(j)) => {
                     states[j] = ChildState::Done(status);

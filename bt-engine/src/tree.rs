@@ -910,6 +910,8 @@ pub struct Tree {
     pub(crate) main: String,
     /// The main tree the caller asked for (kept for hot reloads), if not the file's own.
     pub(crate) main_override: Option<String>,
+    /// The limit on expanded nodes, kept for hot reloads.
+    pub(crate) max_nodes: u64,
     pub(crate) pending: Option<Box<Pending>>,
     /// The changed file [`Tree::replace_from`] named for the pending replacement.
     pending_file: Option<String>,
@@ -932,6 +934,7 @@ pub struct TreeBuilder {
     resources: Resources,
     main_tree: Option<String>,
     blackboard: Blackboard,
+    max_nodes: u64,
 }
 
 impl TreeBuilder {
@@ -943,6 +946,7 @@ impl TreeBuilder {
             resources: Resources::new(),
             main_tree: None,
             blackboard: Blackboard::new(),
+            max_nodes: crate::build::DEFAULT_MAX_NODES,
         }
     }
 
@@ -964,6 +968,13 @@ impl TreeBuilder {
         self
     }
 
+    /// The most nodes the tree may expand to, SubTree copies included (default
+    /// [`crate::build::DEFAULT_MAX_NODES`], 1,000,000); hot reloads keep the limit.
+    pub fn max_nodes(mut self, max_nodes: u64) -> Self {
+        self.max_nodes = max_nodes;
+        self
+    }
+
     /// Root entries written before the tree is built (`--bb`, tree-test `setup`).
     pub fn entry(mut self, key: &str, value: Value) -> Self {
         // Writes to a fresh root scope cannot fail: untyped entries accept any first value.
@@ -982,6 +993,7 @@ impl TreeBuilder {
             &set,
             self.main_tree.as_deref(),
             &resources,
+            self.max_nodes,
         )?;
         let mut blackboard = self.blackboard;
         if let Err(items) = crate::build::install(&layout, &mut blackboard) {
@@ -1018,6 +1030,7 @@ impl TreeBuilder {
             set,
             main,
             main_override,
+            max_nodes: self.max_nodes,
             pending: None,
             pending_file: None,
         })
@@ -1351,6 +1364,7 @@ impl Tree {
             &set,
             self.main_override.as_deref(),
             &self.env.resources,
+            self.max_nodes,
         )?;
         let mut scratch = self.env.blackboard.clone();
         if let Err(items) = crate::build::install(&layout, &mut scratch) {

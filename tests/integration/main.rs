@@ -5,3 +5,4 @@ mod conformance;
 mod experiment;
 mod plugins;
 mod pour;
+mod reload;

@@ -181,8 +181,10 @@ pub enum ExprKind {
     Name(String),
     /// A prefix operator applied to an operand.
     Unary(UnaryOp, Box<Expr>),
-    /// An infix operator.
-    Binary(BinaryOp, Box<Expr>, Box<Expr>),
+    /// A left-associative chain `first op1 e1 op2 e2 …` of infix operators that share one
+    /// binding power (`1 + 2 - 3` is one chain, evaluated left to right). A chain is one
+    /// node however long, so a long flat sum nests no deeper than `1 + 2`.
+    Binary(Box<Expr>, Vec<(BinaryOp, Expr)>),
     /// A comparison chain `first op1 e1 op2 e2 …` (true when every link holds).
     Compare(Box<Expr>, Vec<(CompareOp, Expr)>),
     /// `condition ? then : otherwise`
@@ -225,7 +227,7 @@ impl Expr {
             | ExprKind::Str(_)
             | ExprKind::Name(_) => u8::MAX,
             ExprKind::Unary(..) => PREFIX_BP,
-            ExprKind::Binary(op, ..) => op.binding_power(),
+            ExprKind::Binary(_, rest) => rest.first().map_or(u8::MAX, |(op, _)| op.binding_power()),
             ExprKind::Compare(..) => COMPARISON_BP,
             ExprKind::Ternary(..) => TERNARY_BP,
             ExprKind::Assign(..) => ASSIGNMENT_BP,
@@ -259,11 +261,14 @@ pub(crate) fn write_expr(out: &mut String, expr: &Expr, min_bp: u8) -> fmt::Resu
             out.push_str(op.symbol());
             write_expr(out, operand, PREFIX_BP)?;
         }
-        ExprKind::Binary(op, lhs, rhs) => {
-            let bp = op.binding_power();
-            write_expr(out, lhs, bp)?;
-            write!(out, " {} ", op.symbol())?;
-            write_expr(out, rhs, bp + 1)?;
+        ExprKind::Binary(first, rest) => {
+            // A first operand of the same binding power reads back as part of this chain,
+            // which is what left associativity means (`(a + b) + c` is `a + b + c`).
+            write_expr(out, first, expr.binding_power())?;
+            for (op, operand) in rest {
+                write!(out, " {} ", op.symbol())?;
+                write_expr(out, operand, op.binding_power() + 1)?;
+            }
         }
         ExprKind::Compare(first, rest) => {
             write_expr(out, first, COMPARISON_BP + 1)?;

@@ -204,10 +204,16 @@ pub(crate) fn evaluate(expr: &Expr, env: &mut dyn ScriptEnv) -> Result<MaybeValu
             let value = evaluate(operand, env)?;
             evaluate_unary(*op, value).map_err(|message| error(range, message))
         }
-        ExprKind::Binary(op, lhs, rhs) => {
-            let left = evaluate(lhs, env)?;
-            let right = evaluate(rhs, env)?;
-            evaluate_binary(*op, left, right).map_err(|message| error(range, message))
+        ExprKind::Binary(first, rest) => {
+            // Left to right, as the left-nested tree BT.CPP builds; a failing link reports
+            // the range of the chain up to it.
+            let mut left = evaluate(first, env)?;
+            for (op, operand) in rest {
+                let right = evaluate(operand, env)?;
+                left = evaluate_binary(*op, left, right)
+                    .map_err(|message| error(first.range.to(operand.range), message))?;
+            }
+            Ok(left)
         }
         ExprKind::Compare(first, rest) => evaluate_comparison(first, rest, env, range),
         ExprKind::Ternary(condition, then, otherwise) => {

@@ -50,8 +50,9 @@
 //!   when evaluated; [`Script::invalid_assignment_targets`] lets a loader reject it early.
 //! - Integer literals beyond `int64` evaluate to 0 (BT.CPP ignores `from_chars`'s error);
 //!   real literals out of `double`'s range are syntax errors (BT.CPP throws from the parser).
-//! - Expressions nested deeper than 512 levels are syntax errors (BT.CPP recurses
-//!   without limit). A non-ASCII character outside a string is one invalid token spanning
+//! - Expressions nested deeper than 512 levels (parentheses, prefix operators, right
+//!   operands, changes of precedence) are syntax errors (BT.CPP recurses without limit); a
+//!   flat left-associative chain (`1 + 1 + …`) is one level however long. A non-ASCII character outside a string is one invalid token spanning
 //!   the whole character (BT.CPP reports its first byte).
 //! - Type names in messages are [`Value::type_name`]'s (`int`, `double`, `string`, `bool`,
 //!   custom names) instead of demangled C++ names.
@@ -251,9 +252,15 @@ fn visit(expr: &Expr, f: &mut dyn FnMut(&Expr)) {
         | ExprKind::Str(_)
         | ExprKind::Name(_) => {}
         ExprKind::Unary(_, operand) => visit(operand, f),
-        ExprKind::Binary(_, lhs, rhs) | ExprKind::Assign(_, lhs, rhs) => {
+        ExprKind::Assign(_, lhs, rhs) => {
             visit(lhs, f);
             visit(rhs, f);
+        }
+        ExprKind::Binary(first, rest) => {
+            visit(first, f);
+            for (_, operand) in rest {
+                visit(operand, f);
+            }
         }
         ExprKind::Compare(first, rest) => {
             visit(first, f);
@@ -278,9 +285,11 @@ fn collect_keys(expr: &Expr, keys: &mut Vec<ReferencedKey>) {
             range: expr.range,
         }),
         ExprKind::Unary(_, operand) => collect_keys(operand, keys),
-        ExprKind::Binary(_, lhs, rhs) => {
-            collect_keys(lhs, keys);
-            collect_keys(rhs, keys);
+        ExprKind::Binary(first, rest) => {
+            collect_keys(first, keys);
+            for (_, operand) in rest {
+                collect_keys(operand, keys);
+            }
         }
         ExprKind::Compare(first, rest) => {
             collect_keys(first, keys);

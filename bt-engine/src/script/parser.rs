@@ -164,15 +164,25 @@ impl<'src> Parser<'src> {
     }
 
     fn parse_expr(&mut self, min_bp: u8) -> Result<Expr, ScriptError> {
-        let mut left = self.parse_prefix()?;
-        // Every operator applied to `left` makes the tree one level deeper; count it in
-        // `depth` too, so that left-deep chains (`1+1+1+…`) are bounded as well.
+        let left = self.parse_prefix()?;
+        // Each node wrapped around `left` below makes the tree one level deeper: count it
+        // in `depth` too, so that the syntax tree's depth (which evaluation and drop recurse
+        // through) stays bounded. A run of operators of one binding power is one chain
+        // node, so a flat `1 + 1 + …` adds one level, not one per term.
         let mut wraps: usize = 0;
+        let result = self.parse_infix(left, min_bp, &mut wraps);
+        self.depth -= wraps.min(self.depth);
+        result
+    }
+
+    fn parse_infix(
+        &mut self,
+        mut left: Expr,
+        min_bp: u8,
+        wraps: &mut usize,
+    ) -> Result<Expr, ScriptError> {
+        let mut first = true;
         loop {
-            if wraps > 0 {
-                self.deeper()?;
-            }
-            wraps += 1;
             let kind = self.peek().kind;
             let Some(lbp) = left_binding_power(kind) else {
                 break;
@@ -180,6 +190,12 @@ impl<'src> Parser<'src> {
             if lbp < min_bp {
                 break;
             }
+            // The first node around `left` is this level's; each later one is a level more.
+            if !first {
+                self.deeper()?;
+                *wraps += 1;
+            }
+            first = false;
             if let Some(op) = assignment_op(kind) {
                 // Non-associative: parse once, then stop.
                 self.advance();
@@ -221,25 +237,38 @@ impl<'src> Parser<'src> {
                 };
                 continue;
             }
-            let Some(op) = binary_op(kind) else {
+            if binary_op(kind).is_none() {
                 break;
+            }
+            // The whole run of operators of this binding power, as one chain; a
+            // parenthesised chain of the same power on the left is continued
+            // (`(a + b) + c` is `a + b + c`, as left associativity has it).
+            let range = left.range;
+            let (left_first, mut rest) = match left.kind {
+                ExprKind::Binary(f, r)
+                    if r.first().is_some_and(|(op, _)| op.binding_power() == lbp) =>
+                {
+                    (f, r)
+                }
+                kind => (Box::new(Expr { kind, range }), Vec::new()),
             };
-            self.advance();
-            let right = self.nested(|parser| parser.parse_expr(lbp + 1))?;
-            let range = left.range.to(right.range);
+            while let Some(op) = binary_op(self.peek().kind).filter(|op| op.binding_power() == lbp)
+            {
+                self.advance();
+                rest.push((op, self.nested(|parser| parser.parse_expr(lbp + 1))?));
+            }
+            let range = rest.last().map_or(range, |(_, last)| range.to(last.range));
             left = Expr {
-                kind: ExprKind::Binary(op, Box::new(left), Box::new(right)),
+                kind: ExprKind::Binary(left_first, rest),
                 range,
             };
         }
-        self.depth -= wraps.saturating_sub(1).min(self.depth);
         Ok(left)
     }
 
     /// Counts one more level of tree depth, failing beyond [`MAX_DEPTH`].
     fn deeper(&mut self) -> Result<(), ScriptError> {
-        self.depth += 1;
-        if self.depth > MAX_DEPTH {
+        if self.depth >= MAX_DEPTH {
             let token = self.peek();
             return Err(error_at(
                 &token,
@@ -249,6 +278,7 @@ impl<'src> Parser<'src> {
                 ),
             ));
         }
+        self.depth += 1;
         Ok(())
     }
 }

@@ -96,8 +96,34 @@ fn expr() -> impl Strategy<Value = Expr> {
         let boxed = inner.clone().prop_map(Box::new);
         prop_oneof![
             (unary_op(), boxed.clone()).prop_map(|(op, e)| ExprKind::Unary(op, e)),
-            (binary_op(), boxed.clone(), boxed.clone())
-                .prop_map(|(op, l, r)| ExprKind::Binary(op, l, r)),
+            (
+                boxed.clone(),
+                binary_op(),
+                prop::collection::vec((any::<bool>(), inner.clone()), 1..4)
+            )
+                .prop_map(|(first, op, rest)| {
+                    // One chain shares one binding power: `+ -` or `* /`, or one operator.
+                    let twin = match op {
+                        BinaryOp::Plus => BinaryOp::Minus,
+                        BinaryOp::Times => BinaryOp::Divide,
+                        other => other,
+                    };
+                    let rest: Vec<(BinaryOp, Expr)> = rest
+                        .into_iter()
+                        .map(|(flip, e)| (if flip { twin } else { op }, e))
+                        .collect();
+                    // A same-power chain on the left is this chain (left associativity).
+                    match first.kind {
+                        ExprKind::Binary(f, mut r)
+                            if r.first()
+                                .is_some_and(|(o, _)| o.binding_power() == op.binding_power()) =>
+                        {
+                            r.extend(rest);
+                            ExprKind::Binary(f, r)
+                        }
+                        kind => ExprKind::Binary(Box::new(Expr::new(kind)), rest),
+                    }
+                }),
             (
                 boxed.clone(),
                 prop::collection::vec((compare_op(), inner.clone()), 1..4)

@@ -205,8 +205,9 @@ fn syntax_error_messages_and_ranges() {
     // Nesting is bounded instead of overflowing the stack.
     assert!(Script::parse(&"(".repeat(100_000)).is_err());
     assert!(Script::parse(&"-".repeat(100_000)).is_err());
-    assert!(Script::parse(&"1+".repeat(100_000).add_one()).is_err());
-    assert!(Script::parse(&"1+".repeat(300).add_one()).is_ok());
+    // A flat chain is not nesting (issue 23 #11): any length parses.
+    assert!(Script::parse(&"1+".repeat(100_000).add_one()).is_ok());
+    assert!(Script::parse(&"1+(".repeat(100_000).add_one()).is_err());
 }
 
 trait AddOne {
@@ -1061,4 +1062,52 @@ fn tokenizer_edge_cases() {
     // Operators need no spaces: `a:=-1`, `a<=-b`, `!a==b`.
     assert!(is_double(&ok(&mut env, "c:=-1;c<=-1"), 1.0));
     assert!(is_double(&ok(&mut env, "c:=1;c+=-2;c==-1"), 1.0));
+}
+
+/// A flat left-associative chain is one level, however long (issue 23 #11): 513 terms and
+/// 100k terms parse and evaluate; mixed precedences stay shallow too.
+#[test]
+fn long_flat_chains_are_not_nesting() {
+    let mut env = MapEnv::default();
+    let sum = format!("{}1", "1+".repeat(512));
+    assert!(is_double(&ok(&mut env, &sum), 513.0));
+    let long = format!("{}1", "1+".repeat(100_000));
+    assert!(is_double(&ok(&mut env, &long), 100_001.0));
+    // 6 - 2*3 - 2*3 - …: 50,000 products, each a chain inside one chain of differences.
+    let mixed = format!("6{}", "-2*3".repeat(50_000));
+    assert!(is_double(&ok(&mut env, &mixed), 6.0 - 300_000.0));
+    let logic = format!("{}true", "true && false || ".repeat(20_000));
+    assert!(is_double(&ok(&mut env, &logic), 1.0));
+    // Printing keeps it flat and reads back as the same tree.
+    let script = Script::parse(&long).unwrap();
+    assert_eq!(Script::parse(&script.to_source()).unwrap(), script);
+    // `(a + b) + c` is the same left-associative chain.
+    let nested = Script::parse("(a + b) + c").unwrap();
+    assert_eq!(nested.to_source(), "a + b + c");
+    assert_eq!(nested, Script::parse("a + b + c").unwrap());
+}
+
+/// Real nesting keeps its limit, and deep input is an error, not a stack overflow.
+#[test]
+fn deep_nesting_is_an_error_not_a_stack_overflow() {
+    for deep in [
+        format!("{}1{}", "(".repeat(100_000), ")".repeat(100_000)),
+        format!("{}1", "-".repeat(100_000)),
+        format!("{}1", "!".repeat(100_000)),
+        format!("{}1", "v := ".repeat(100_000)),
+        format!("{}3", "0 ? 1 : ".repeat(100_000)),
+        format!("{}1", "1+(".repeat(100_000)),
+        format!("{}1", "1*2+".repeat(100_000)),
+    ] {
+        match Script::parse(&deep) {
+            Err(e) => assert!(
+                e.message.contains("nested deeper than 512 levels"),
+                "{}",
+                e.message
+            ),
+            // Only the flat ones parse.
+            Ok(s) => assert!(deep.starts_with("1*2+"), "{}", &s.source()[..20]),
+        }
+    }
+    assert!(Script::parse(&format!("{}1{}", "(".repeat(513), ")".repeat(513))).is_err());
 }

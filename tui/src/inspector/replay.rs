@@ -493,7 +493,7 @@ impl Rebuilt {
                         scope: scope.clone(),
                         key: key.clone(),
                         type_name: type_name.clone(),
-                        value: Some(Value::from_json(value)),
+                        value: Some(bt_engine::event::value_from_trace(value, type_name)),
                         writer: writer.clone(),
                         tick: *tick,
                     },
