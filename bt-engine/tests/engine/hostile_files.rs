@@ -77,14 +77,12 @@ fn devices_fifos_and_directories_are_refused_without_reading() {
             "{text}"
         );
         // The same for the main file.
-        let err = format::load_file(
-            Path::new(target)
-                .is_absolute()
-                .then(|| Path::new(target).to_path_buf())
-                .unwrap_or_else(|| dir.0.join(target))
-                .as_path(),
-        )
-        .unwrap_err();
+        let main = if Path::new(target).is_absolute() {
+            PathBuf::from(target)
+        } else {
+            dir.0.join(target)
+        };
+        let err = format::load_file(&main).unwrap_err();
         assert!(
             err.to_plain().contains("is not a regular file"),
             "{}",
