@@ -114,15 +114,21 @@ pub enum Event<'a> {
         diagnostic: Option<&'a str>,
     },
     /// After a successful reload (its `reload`, `tree` and `status` events): which of the nodes
-    /// that were RUNNING kept running through the swap, and which were halted.
+    /// that were RUNNING kept running through the swap, which were restarted, and which were
+    /// halted.
     ReloadNodes {
         /// Tick number.
         tick: u64,
         /// The file named by the `reload` event.
         file: &'a str,
-        /// Paths of the nodes that kept running (unchanged, or above an unchanged one).
+        /// Paths (in the new tree) of the nodes that kept running: unchanged, or rebuilt
+        /// ancestors that resume the current pass where it was.
         kept: &'a [String],
-        /// Paths (in the old tree) of the running nodes that were halted.
+        /// Paths (in the new tree) of the running leaves whose definition changed: halted,
+        /// and ticked afresh by their resumed parent.
+        restarted: &'a [String],
+        /// Paths (in the old tree) of the running nodes that were halted (removed, or of
+        /// another type now).
         halted: &'a [String],
     },
     /// A message: node errors, caught panics, forced results, breakpoints.
@@ -149,6 +155,53 @@ pub enum Event<'a> {
         /// The remaining fields.
         fields: &'a Map<String, Json>,
     },
+}
+
+/// How the trace spells a non-finite number (docs/trace.md, "Non-finite numbers"): JSON has
+/// none, so NaN and the infinities are the strings `"NaN"`, `"Infinity"` and `"-Infinity"`;
+/// a finite number is a JSON number.
+pub fn encode_f64(x: f64) -> Json {
+    match serde_json::Number::from_f64(x) {
+        Some(n) => Json::Number(n),
+        None if x.is_nan() => Json::from("NaN"),
+        None if x > 0.0 => Json::from("Infinity"),
+        None => Json::from("-Infinity"),
+    }
+}
+
+/// Reads a number written by [`encode_f64`]: a JSON number, or one of the three strings.
+pub fn decode_f64(v: &Json) -> Option<f64> {
+    match v {
+        Json::Number(n) => n.as_f64(),
+        Json::String(s) => match s.as_str() {
+            "NaN" => Some(f64::NAN),
+            "Infinity" => Some(f64::INFINITY),
+            "-Infinity" => Some(f64::NEG_INFINITY),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// A blackboard value as the trace writes it: [`Value::to_json`], except that a non-finite
+/// `double` is spelled by [`encode_f64`] instead of `null`.
+pub fn trace_value(value: &Value) -> Json {
+    match value {
+        Value::Double(d) => encode_f64(*d),
+        other => other.to_json(),
+    }
+}
+
+/// The inverse of [`trace_value`] for a `blackboard` event: its `value` and `type` fields.
+/// A `double` written as `"NaN"`, `"Infinity"` or `"-Infinity"` reads back as that number.
+pub fn value_from_trace(value: &Json, type_name: &str) -> Value {
+    match (type_name, value) {
+        ("double", Json::String(_)) => match decode_f64(value) {
+            Some(d) => Value::Double(d),
+            None => Value::from_json(value),
+        },
+        _ => Value::from_json(value),
+    }
 }
 
 fn round_time(t: Duration) -> Json {
@@ -217,7 +270,7 @@ impl Event<'_> {
                     "tick": tick,
                     "time_s": round_time(*time),
                     "key": key,
-                    "value": value.to_json(),
+                    "value": trace_value(value),
                     "type": type_name,
                     "writer": writer,
                 });
@@ -248,12 +301,14 @@ impl Event<'_> {
                 tick,
                 file,
                 kept,
+                restarted,
                 halted,
             } => json!({
                 "event": "reload_nodes",
                 "tick": tick,
                 "file": file,
                 "kept": kept,
+                "restarted": restarted,
                 "halted": halted,
             }),
             Event::Log {

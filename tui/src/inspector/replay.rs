@@ -80,7 +80,7 @@ impl Rebuilt {
                         scope: scope.clone(),
                         key: key.clone(),
                         type_name: type_name.clone(),
-                        value: Some(Value::from_json(value)),
+                        value: Some(bt_engine::event::value_from_trace(value, type_name)),
                         writer: writer.clone(),
                         tick: *tick,
                     },
@@ -105,11 +105,13 @@ impl Rebuilt {
                 tick,
                 file,
                 kept,
+                restarted,
                 halted,
             } => self.feed.record(&Event::ReloadNodes {
                 tick: *tick,
                 file,
                 kept,
+                restarted,
                 halted,
             }),
             Record::Log {

@@ -77,6 +77,8 @@ pub enum Record {
         file: String,
         /// Kept running.
         kept: Vec<String>,
+        /// Restarted.
+        restarted: Vec<String>,
         /// Halted.
         halted: Vec<String>,
     },
@@ -332,6 +334,7 @@ impl Trace {
                         tick: field_u64(&o, "tick", "reload_nodes", line)?,
                         file: opt_str(&o, "file").unwrap_or_default(),
                         kept: list("kept")?,
+                        restarted: list("restarted")?,
                         halted: list("halted")?,
                     }
                 }
