@@ -10,9 +10,10 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use bt_engine::event::EventLog;
-use bt_engine::{ScopeId, SimClock, Speed, Tree, Value, format};
+use bt_engine::{ScopeId, SimClock, Tree, Value, format};
 use hoi_bt::App;
-use hoi_bt::episode::{Episode, EpisodeConfig, with_liquid};
+use hoi_bt::episode::scenario::with_liquid;
+use hoi_bt::episode::{EpisodeConfig, SimEpisode};
 use hoi_bt::run_loop::{Control, RunConfig, RunLoop};
 use serde_json::Value as Json;
 
@@ -40,7 +41,7 @@ fn renaming_idle_with_the_bottle_grasped_keeps_the_bottle() {
     let scenario = hoi_sim::scenario::Scenario::approach_grab().unwrap();
     let mut config = EpisodeConfig::new(with_liquid(scenario, 30));
     config.skills = root().join("skills");
-    let episode = Episode::new(&config).unwrap();
+    let episode = SimEpisode::new(&config).unwrap();
     let registry = App::new().registry().unwrap();
     let clock = SimClock::new();
     let mut tree = Tree::builder(registry)
@@ -50,14 +51,7 @@ fn renaming_idle_with_the_bottle_grasped_keeps_the_bottle() {
         .unwrap();
     let log = EventLog::default();
     tree.add_sink(Box::new(log.clone()));
-    let run_config = RunConfig {
-        tick: Duration::from_millis(20),
-        speed: Speed::Max,
-        max_ticks: None,
-        max_time: Some(Duration::from_secs(60)),
-        start_paused: false,
-        stay_after_finish: false,
-    };
+    let run_config = RunConfig::headless(Duration::from_millis(20), Some(Duration::from_secs(60)));
     let mut run_loop = RunLoop::new(tree, clock, run_config)
         .with_reload(tree_file.clone(), false)
         .unwrap()

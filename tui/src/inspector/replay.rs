@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
 use bt_engine::event::{EntrySnapshot, NodeStats};
-use bt_engine::{Event, NodeInfo, Speed, Status, TreeSnapshot, Value};
+use bt_engine::{Event, NodeInfo, Speed, Status, TreeSnapshot};
 
 use ratatui::crossterm::event::{self, Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
 use std::io::IsTerminal;
