@@ -1,12 +1,12 @@
 # The pour goal is out of the arm's reach: the cup stands at the island's far corner, about
-# 1 m from the robot's base axis (the Panda reaches about 0.85 m), and the human holds it
+# 0.96 m from the robot's base axis (the Panda reaches about 0.85 m), and the human holds it
 # there. The robot may grab the bottle, but it can never tilt it over that cup: the tree must
 # put the bottle back, try once more, give the cup up (`goal unreachable`) and end in FAILURE.
 name: unreachable-cup
 duration_s: 70
 objects:
   - { name: bottle, kind: liquid_bottle, at: [0.45, 0.15], liquid: 400 }
-  - { name: "cup#1", kind: cup, at: [0.87, -0.48] }
+  - { name: "cup#1", kind: cup, at: [0.85, -0.45], jitter: [0.0, 0.0] }
 humans:
   - id: 1
     start: [3.6, -1.8]

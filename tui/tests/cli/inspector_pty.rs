@@ -305,8 +305,8 @@ fn pour_in_a_pty_pauses_steps_breaks_reloads_while_the_arm_moves_and_quits_clean
         tcp(s).is_some_and(|t| t != tcp_before)
     });
     let edited = original.replace(
-        r#"<AlwaysSuccess name="wait"/>"#,
-        r#"<AlwaysSuccess name="wait_edited"/>"#,
+        r#"<AlwaysSuccess name="try_again"/>"#,
+        r#"<AlwaysSuccess name="try_again_edited"/>"#,
     );
     assert_ne!(edited, original, "the edit must change the file");
     save(&file, &edited);
@@ -342,8 +342,8 @@ fn pour_in_a_pty_pauses_steps_breaks_reloads_while_the_arm_moves_and_quits_clean
 
     // An invalid edit: the diagnostic, with its file:line:col, stays while the ticks go on.
     let broken = edited.replace(
-        r#"<AlwaysSuccess name="wait_edited"/>"#,
-        r#"<AlwaysSucces name="wait_edited"/>"#,
+        r#"<AlwaysSuccess name="try_again_edited"/>"#,
+        r#"<AlwaysSucces name="try_again_edited"/>"#,
     );
     save(&file, &broken);
     let bad = pty.wait("the diagnostic", |s| s.contains("the old tree runs on"));

@@ -49,7 +49,10 @@ pub(super) struct ArrangementWorld {
 struct WatchedNodes {
     grasp: u32,
     pour: u32,
-    hold: u32,
+    /// The node that holds the tilt (a `Sleep` after the pour in older trees); `None` when the
+    /// pour skill holds its goal itself (`DmpSkill hold=`): the pour node's last ticks are then
+    /// the hold, and the measurements below keep their last values from them.
+    hold: Option<u32>,
     tilt_back: u32,
 }
 
@@ -65,7 +68,7 @@ impl WatchedNodes {
         Ok(WatchedNodes {
             grasp: uid(GRASP_NODE)?,
             pour: uid(POUR_NODE)?,
-            hold: uid(HOLD_NODE)?,
+            hold: uid(HOLD_NODE).ok(),
             tilt_back: uid(TILT_BACK_NODE)?,
         })
     }
@@ -136,7 +139,8 @@ impl ArrangementWorld {
             self.grasped = true;
         }
         let running = |uid: u32| last_status_is(tree, uid, Status::Running);
-        let pouring = running(nodes.pour) || running(nodes.hold);
+        let holding = running(nodes.hold.unwrap_or(nodes.pour));
+        let pouring = running(nodes.pour) || holding;
         if self.cup_pose_error_m.is_none()
             && running(nodes.pour)
             && let Some((seen, truth)) = self.last_seen_cup
@@ -172,8 +176,8 @@ impl ArrangementWorld {
             self.pour_max_orientation_error_rad =
                 self.pour_max_orientation_error_rad.max(angle_err);
         }
-        if running(nodes.hold) {
-            // The pour holds its goal as a direct setpoint while the hold sleeps.
+        if holding {
+            // The pour holds its goal as a direct setpoint while the hold runs.
             self.pour_goal_error_m = Some((tcp.position - commanded.position).norm());
             if let (Some(b), Some(c)) = (w.object_pose("bottle"), w.object_pose("cup#1")) {
                 let spec_b = CylinderSpec::liquid_bottle();
