@@ -363,12 +363,24 @@ pub trait EventSink: Send {
 pub struct TraceWriter<W: Write + Send> {
     out: W,
     error: Option<String>,
+    on_error: Option<Box<dyn FnMut(&str) + Send>>,
 }
 
 impl<W: Write + Send> TraceWriter<W> {
     /// A writer over `out` (a `BufWriter<File>`, stdout, …).
     pub fn new(out: W) -> Self {
-        TraceWriter { out, error: None }
+        TraceWriter {
+            out,
+            error: None,
+            on_error: None,
+        }
+    }
+
+    /// Calls `f` once, with the error, when a write first fails (the run can then stop
+    /// instead of going on with a trace that is lost).
+    pub fn on_error(mut self, f: impl FnMut(&str) + Send + 'static) -> Self {
+        self.on_error = Some(Box::new(f));
+        self
     }
 }
 
@@ -389,6 +401,9 @@ impl<W: Write + Send> EventSink for TraceWriter<W> {
                 }
             });
         if let Err(e) = result {
+            if let Some(f) = &mut self.on_error {
+                f(&e);
+            }
             self.error = Some(e);
         }
     }

@@ -20,5 +20,5 @@ pub mod trace;
 
 pub use builder::{Episode, EpisodeBuilder, ServeNodes};
 pub use perception::PerceptionSpec;
-pub use run_loop::{Control, End, Gate, LoopState, RunConfig, RunLoop, WorldStepper};
+pub use run_loop::{Control, End, Gate, LoopState, RunConfig, RunLoop, StopSignal, WorldStepper};
 pub use sim::{EpisodeConfig, EpisodeError, EpisodeReport, PourResult, SimEpisode};

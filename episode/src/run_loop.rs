@@ -12,6 +12,7 @@
 //! clock with it), and once at the end (bring the robot to a safe hold).
 
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, Sender, TryRecvError, channel};
 use std::time::{Duration, Instant};
 
@@ -23,6 +24,48 @@ use crate::reload::{ReloadOutcome, Reloader};
 
 /// The line the loop logs when it halts a tree that was still running at the end of the run.
 pub const RUN_ENDED_LOG: &str = "run ended; halting the tree";
+
+/// A signal that stops a run: the tree is halted, the robot decelerates and is held, the trace
+/// and the summary are flushed, and the process exits 130 (SIGINT) or 143 (SIGTERM).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopSignal {
+    /// SIGINT (Ctrl-C, in a terminal or in the inspector).
+    Interrupt,
+    /// SIGTERM.
+    Terminate,
+}
+
+impl StopSignal {
+    /// The signal's name, as the log and stderr say it (`SIGINT`).
+    pub fn name(self) -> &'static str {
+        match self {
+            StopSignal::Interrupt => "SIGINT",
+            StopSignal::Terminate => "SIGTERM",
+        }
+    }
+
+    /// The exit status after it: 128 + the signal's number, as shells report it.
+    pub fn exit_code(self) -> u8 {
+        match self {
+            StopSignal::Interrupt => 130,
+            StopSignal::Terminate => 143,
+        }
+    }
+}
+
+/// Set by a second stop signal while the first one's deceleration runs: the world ends its
+/// settling at once (holding the robot where it is) so the process can flush and exit.
+static HURRY: AtomicBool = AtomicBool::new(false);
+
+/// Asks every running world to end its post-halt settling now (a second stop signal).
+pub fn request_hurry() {
+    HURRY.store(true, Ordering::SeqCst);
+}
+
+/// Whether a second stop signal asked the settling to end now.
+pub fn hurry_requested() -> bool {
+    HURRY.load(Ordering::SeqCst)
+}
 
 /// A request to the run loop, sent over its control channel.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,6 +92,11 @@ pub enum Control {
     ForceNext(u32, Status),
     /// Stop: halt the tree safely and return [`End::Quit`].
     Quit,
+    /// A stop signal arrived: halt the tree safely and return [`End::Signal`].
+    Signal(StopSignal),
+    /// An output the run must keep (the trace) can no longer be written: halt the tree
+    /// safely and return [`End::OutputLost`].
+    OutputLost(String),
 }
 
 /// Why a run stopped.
@@ -64,14 +112,21 @@ pub enum End {
     NodeError(String),
     /// The user quit (or the control channel closed).
     Quit,
+    /// A stop signal (SIGINT, SIGTERM) stopped the run.
+    Signal(StopSignal),
+    /// The trace could not be written (exit 2: the run's record is lost).
+    OutputLost(String),
 }
 
 impl End {
-    /// `run`'s exit status: 0 for SUCCESS, a limit or quit; 1 for FAILURE or a node error.
+    /// `run`'s exit status: 0 for SUCCESS, a limit or quit; 1 for FAILURE or a node error; 2
+    /// when the trace was lost; 130/143 after SIGINT/SIGTERM.
     pub fn exit_code(&self) -> u8 {
         match self {
             End::Finished(Status::Success) | End::TickLimit | End::TimeLimit | End::Quit => 0,
             End::Finished(_) | End::NodeError(_) => 1,
+            End::OutputLost(_) => 2,
+            End::Signal(s) => s.exit_code(),
         }
     }
 
@@ -83,6 +138,8 @@ impl End {
             End::TimeLimit => "reached the time limit".to_string(),
             End::NodeError(e) => format!("stopped on a node error: {e}"),
             End::Quit => "was quit by the user".to_string(),
+            End::Signal(s) => format!("was stopped by {}", s.name()),
+            End::OutputLost(e) => format!("was stopped: {e}"),
         }
     }
 }
@@ -485,6 +542,8 @@ impl RunLoop {
                 );
             }
             Control::Quit => return Some(End::Quit),
+            Control::Signal(s) => return Some(End::Signal(s)),
+            Control::OutputLost(e) => return Some(End::OutputLost(e)),
         }
         None
     }

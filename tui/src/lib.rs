@@ -12,9 +12,11 @@
 pub mod app;
 pub mod commands;
 pub mod diagnostics;
+pub mod flags;
 pub mod inspector;
 pub mod prelude;
 pub mod progress;
+pub mod signals;
 
 pub use hoi_episode as episode;
 pub use hoi_episode::{reload, run_loop};

@@ -666,13 +666,20 @@ impl WorldStepper for SimEpisode {
 
     fn on_end(&mut self, tree: &mut Tree, clock: &SimClock, end: &End) {
         let now = clock.now_duration();
-        self.start_hold(tree, now, format!("the tree {}", end.describe()));
+        let reason = match end {
+            End::Signal(s) => s.name().to_string(),
+            _ => format!("the tree {}", end.describe()),
+        };
+        self.start_hold(tree, now, reason);
         let settle = HALT_DECELERATION_S + SETTLE_S;
         let ms = (settle * 1000.0).round() as u64;
-        for _ in 0..ms {
+        let mut stepped = 0;
+        // A second stop signal ends the settling here: the arm is held where it is.
+        while stepped < ms && !crate::run_loop::hurry_requested() {
             self.step_ms(tree, clock);
+            stepped += 1;
         }
-        self.report.settle_s += ms as f64 / 1000.0;
+        self.report.settle_s += stepped as f64 / 1000.0;
         if self.hold.take_pending() {
             self.apply_hold();
         }

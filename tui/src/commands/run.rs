@@ -19,7 +19,7 @@
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use bt_engine::{Speed, TickMode, TraceWriter, Value};
 use hoi_episode::builder::take_sim_report;
@@ -33,7 +33,9 @@ use serde_json::json;
 
 use crate::app::App;
 use crate::diagnostics::eprint_diagnostics;
-use crate::run_loop::End;
+use crate::flags;
+use crate::run_loop::{Control, End};
+use crate::signals::StopSignals;
 
 /// Arguments of `hoi-bt run`.
 #[derive(Debug, clap::Args)]
@@ -60,8 +62,13 @@ pub struct Args {
     #[arg(long = "bb", value_name = "KEY=VALUE")]
     pub bb: Vec<String>,
     /// Write the JSON-lines trace to this file, or `-` for stdout (the summary then goes to stderr).
+    /// A trace that can no longer be written stops the run (the robot held, exit 2).
     #[arg(long)]
     pub trace: Option<PathBuf>,
+    /// Keep running when the trace can no longer be written (the run's record is then
+    /// incomplete; the summary says so).
+    #[arg(long)]
+    pub trace_best_effort: bool,
     /// Print the end-of-run summary on stderr, keeping stdout for machine-readable output.
     #[arg(long)]
     pub summary_stderr: bool,
@@ -156,33 +163,41 @@ fn parse_bb(item: &str) -> miette::Result<(String, Value)> {
 }
 
 /// Runs the tree, headless or in the inspector, and prints a summary. Exit 0 on SUCCESS, a
-/// limit or quit, 1 on FAILURE or a node error, 2 on invalid input.
+/// limit or quit, 1 on FAILURE or a node error, 2 on invalid input or a lost trace, 130/143
+/// after SIGINT/SIGTERM (the robot held, trace and summary flushed first).
 pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
     execute(args, app).map(|o| ExitCode::from(o.exit_code))
 }
 
 /// [`run`], returning the outcome instead of an exit code (the integration tests use it).
 pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
-    if !(args.tick_ms.is_finite() && args.tick_ms > 0.0) {
-        return Err(miette::miette!(
-            "--tick-ms must be a positive number of milliseconds"
-        ));
-    }
-    if let Some(s) = args.seconds {
-        if !(s.is_finite() && s >= 0.0) {
-            return Err(miette::miette!("--seconds must be a non-negative number"));
-        }
-    }
+    // Every number a user gives is checked before anything is built (no panic in Duration).
+    let tick = flags::positive_seconds("--tick-ms", args.tick_ms, 1e-3)?;
+    let seconds = args
+        .seconds
+        .map(|s| flags::seconds("--seconds", s))
+        .transpose()?;
     for (flag, value) in [
         ("--oracle-latency", args.oracle_latency),
         ("--model-latency", args.model_latency),
     ] {
-        if value.is_some_and(|l| !(l.is_finite() && l >= 0.0)) {
-            return Err(miette::miette!(
-                "{flag} must be a non-negative number of seconds"
-            ));
+        if let Some(l) = value {
+            flags::seconds(flag, l)?;
         }
     }
+    flags::rate_hz("--perception-hz", args.perception_hz)?;
+    flags::rate_hz("--scene-hz", args.scene_hz)?;
+    // Outputs are checked writable before the run, not found unwritable after it.
+    let summary_file = match &args.summary_json {
+        Some(p) => Some(std::fs::File::create(p).map_err(|e| {
+            miette::miette!(
+                help = "give a path in an existing, writable directory",
+                "cannot write the summary `{}`: {e}",
+                p.display()
+            )
+        })?),
+        None => None,
+    };
     let entries = args
         .bb
         .iter()
@@ -212,20 +227,24 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         None
     };
     let paced = args.watch || !args.headless;
-    let max_time = args.seconds.or(if args.ticks.is_none() {
-        world.as_ref().map(|(_, duration)| *duration)
-    } else {
-        None
-    });
+    let max_time = match seconds {
+        Some(s) => Some(s),
+        None if args.ticks.is_none() => world
+            .as_ref()
+            .map(|(_, duration)| flags::seconds("the scenario's duration_s", *duration))
+            .transpose()?,
+        None => None,
+    };
+    let has_world = world.is_some();
     let config = RunConfig {
-        tick: Duration::from_secs_f64(args.tick_ms / 1000.0),
+        tick,
         speed: args.speed.unwrap_or(if paced {
             Speed::Factor(1.0)
         } else {
             Speed::Max
         }),
         max_ticks: args.ticks,
-        max_time: max_time.map(Duration::from_secs_f64),
+        max_time,
         start_paused: false,
         stay_after_finish: !args.headless,
         tick_mode: TickMode::Once,
@@ -247,21 +266,35 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
             return Ok(RunOutcome::invalid());
         }
     };
+    // A trace that cannot be written stops the run (its record would be lost) unless the
+    // user said it may be incomplete.
+    let stop_on_lost_trace =
+        |w: Box<dyn Write + Send>, controls: std::sync::mpsc::Sender<Control>| {
+            let writer = TraceWriter::new(w);
+            if args.trace_best_effort {
+                writer
+            } else {
+                writer.on_error(move |e| {
+                    let _ = controls.send(Control::OutputLost(format!(
+                        "writing the trace failed: {e}"
+                    )));
+                })
+            }
+        };
     match &args.trace {
         Some(_) if trace_to_stdout => {
-            run_loop
-                .tree_mut()
-                .add_sink(Box::new(TraceWriter::new(
-                    BufWriter::new(std::io::stdout()),
-                )));
+            let sink = stop_on_lost_trace(
+                Box::new(BufWriter::new(std::io::stdout())),
+                run_loop.controls(),
+            );
+            run_loop.tree_mut().add_sink(Box::new(sink));
         }
         Some(p) => {
             let f = std::fs::File::create(p).map_err(|e| {
                 miette::miette!("cannot create the trace file `{}`: {e}", p.display())
             })?;
-            run_loop
-                .tree_mut()
-                .add_sink(Box::new(TraceWriter::new(BufWriter::new(f))));
+            let sink = stop_on_lost_trace(Box::new(BufWriter::new(f)), run_loop.controls());
+            run_loop.tree_mut().add_sink(Box::new(sink));
         }
         None => {}
     }
@@ -269,6 +302,9 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         .with_reload(args.file.clone(), args.watch || !args.headless)
         .map_err(|e| miette::miette!("{e}"))?;
 
+    // SIGINT/SIGTERM halt the tree and hold the robot through the loop's control channel.
+    let signals = StopSignals::forward_to(run_loop.controls())
+        .map_err(|e| miette::miette!("cannot listen for SIGINT/SIGTERM: {e}"))?;
     let wall = Instant::now();
     let (end, mut run_loop) = if args.headless {
         let mut run_loop = run_loop;
@@ -282,6 +318,14 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         crate::inspector::run(run_loop, &log).map_err(|e| miette::miette!("{e}"))?
     };
     let wall_s = wall.elapsed().as_secs_f64();
+    drop(signals);
+    if let End::Signal(s) = &end {
+        if has_world {
+            eprintln!("hoi-bt: robot brought to a safe hold: {}", s.name());
+        } else {
+            eprintln!("hoi-bt: tree halted: {}", s.name());
+        }
+    }
     let report = take_sim_report(&mut run_loop);
     let tree = run_loop.tree_mut();
     let errors = tree.finish_sinks();
@@ -304,19 +348,26 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         lines.extend(summary_lines(r));
     }
     let summary_text = lines.join("\n");
-    if trace_to_stdout || args.summary_stderr {
-        eprintln!("{summary_text}");
+    let printed = if trace_to_stdout || args.summary_stderr {
+        writeln!(std::io::stderr(), "{summary_text}")
     } else {
-        println!("{summary_text}");
-        let _ = std::io::stdout().flush();
-    }
-    for e in errors {
+        let mut out = std::io::stdout().lock();
+        writeln!(out, "{summary_text}").and_then(|_| out.flush())
+    };
+    let trace_lost = !errors.is_empty() && !args.trace_best_effort;
+    // A trace whose last lines were lost at the final flush is still a lost trace.
+    let exit_code = match &end {
+        End::Signal(_) | End::OutputLost(_) => end.exit_code(),
+        _ if trace_lost => 2,
+        _ => end.exit_code(),
+    };
+    for e in &errors {
         eprintln!("hoi-bt: {e}");
     }
     let summary = json!({
         "tree": run_loop.tree().main_tree(),
         "end": end.describe(),
-        "exit_code": end.exit_code(),
+        "exit_code": exit_code,
         "ticks": ticks,
         "sim_s": sim_s,
         "settle_s": settle_s,
@@ -324,13 +375,15 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         "serving_time_s": report.as_ref().and_then(|r| r.serving_times_s.first().copied()),
         "episode": report,
     });
-    if let Some(p) = &args.summary_json {
+    if let (Some(p), Some(mut f)) = (&args.summary_json, summary_file) {
         let text = serde_json::to_string_pretty(&summary).map_err(|e| miette::miette!("{e}"))?;
-        std::fs::write(p, text + "\n")
+        f.write_all((text + "\n").as_bytes())
             .map_err(|e| miette::miette!("cannot write `{}`: {e}", p.display()))?;
     }
+    // The summary is the run's result: an unwritable stdout is an error, not a panic.
+    printed.map_err(|e| miette::miette!("cannot print the run's summary: {e}"))?;
     Ok(RunOutcome {
-        exit_code: end.exit_code(),
+        exit_code,
         end: Some(end),
         summary,
         episode: report,

@@ -24,7 +24,7 @@ use bt_engine::hooks::{BreakHandler, Resume};
 use bt_engine::{Event, EventSink, Speed, Status, Tree, TreeSnapshot};
 use ratatui::crossterm::event::{self, Event as TermEvent, KeyCode, KeyEventKind, KeyModifiers};
 
-use crate::run_loop::{Control, End, LoopState, RunLoop};
+use crate::run_loop::{Control, End, LoopState, RunLoop, StopSignal};
 use state::{Feed, FeedSink, InspectorState, RunView, should_record};
 
 /// How often the inspector redraws.
@@ -255,6 +255,10 @@ fn ui_loop(
     // paused or finished, the inspector costs next to nothing.
     let mut dirty = true;
     loop {
+        // SIGINT/SIGTERM reached the run loop (the signal thread sent it): leave the terminal.
+        if crate::signals::received().is_some() {
+            return Ok(());
+        }
         if let Ok(mut s) = shared.lock() {
             if let Some(snap) = s.snapshot.take() {
                 ui.set_snapshot(snap);
@@ -307,6 +311,10 @@ fn ui_loop(
             let ctrl_c =
                 key.modifiers.contains(KeyModifiers::CONTROL) && key.code == KeyCode::Char('c');
             if ctrl_c {
+                // Ctrl-C stops the run as SIGINT does (exit 130), not as `q` (exit 0).
+                if crate::signals::note(StopSignal::Interrupt) {
+                    let _ = controls.send(Control::Signal(StopSignal::Interrupt));
+                }
                 return Ok(());
             }
             if handle_key(ui, key.code, controls, resume) == KeyResult::Quit {

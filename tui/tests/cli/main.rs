@@ -15,6 +15,7 @@ mod inspector_pty;
 mod metrics;
 mod reload;
 mod replay;
+mod safety;
 mod scenario;
 mod sim;
 mod skill;
