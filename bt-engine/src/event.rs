@@ -359,11 +359,14 @@ pub trait EventSink: Send {
     }
 }
 
+/// Called once when a trace write first fails, with the error.
+pub type WriteErrorFn = Box<dyn FnMut(&str) + Send>;
+
 /// Writes every event as one JSON line, flushing at every `tick_end`.
 pub struct TraceWriter<W: Write + Send> {
     out: W,
     error: Option<String>,
-    on_error: Option<Box<dyn FnMut(&str) + Send>>,
+    on_error: Option<WriteErrorFn>,
 }
 
 impl<W: Write + Send> TraceWriter<W> {

@@ -226,6 +226,7 @@ pub struct RunLoop {
     sender: Sender<Control>,
     breakpoints: Vec<HookId>,
     world: Option<Box<dyn WorldStepper>>,
+    after_tick: Vec<AfterTick>,
 }
 
 impl std::fmt::Debug for RunLoop {
@@ -236,6 +237,9 @@ impl std::fmt::Debug for RunLoop {
             .finish_non_exhaustive()
     }
 }
+
+/// A callback after every tick, with the tree (a transport publishing statuses, say).
+pub type AfterTick = Box<dyn FnMut(&mut Tree) + Send>;
 
 /// Anchors simulated time to the wall clock; re-anchored on pause, resume and speed changes.
 struct Pacer {
@@ -279,11 +283,20 @@ impl RunLoop {
             sender,
             breakpoints: Vec::new(),
             world: None,
+            after_tick: Vec::new(),
         }
     }
 
     /// Steps `world` between ticks: it collects the tree's inputs before each tick and owns
     /// the passing of simulated time (see [`WorldStepper`]).
+    /// Calls `f` after every tick (and the world's step after it), with the tree: how a
+    /// transport beside the loop (the Groot2 server) publishes the tree's state and applies
+    /// what it was asked.
+    pub fn with_after_tick(mut self, f: impl FnMut(&mut Tree) + Send + 'static) -> Self {
+        self.after_tick.push(Box::new(f));
+        self
+    }
+
     pub fn with_world(mut self, world: Box<dyn WorldStepper>) -> Self {
         self.world = Some(world);
         self
@@ -421,6 +434,9 @@ impl RunLoop {
             match &mut self.world {
                 Some(w) => w.advance(&mut self.tree, &self.clock, self.config.tick),
                 None => self.clock.advance(self.config.tick),
+            }
+            for f in &mut self.after_tick {
+                f(&mut self.tree);
             }
             observe(&self.tree, self.state(paused, &pacer, finished));
             // Pace: sleep until the next tick is due, waking for controls.

@@ -49,6 +49,132 @@ pub struct PourResult {
     pub success: bool,
 }
 
+/// The root blackboard entry a tree lists the cups it served in (an `InstanceList`, as
+/// `trees/pour.xml` keeps it), and the one of the cups it gave up on, each with its reason.
+pub const SERVED_KEY: &str = "served";
+/// See [`SERVED_KEY`].
+pub const FAILED_KEY: &str = "failed";
+
+/// What the tree itself says it did: the cups it served and the cups it gave up on (with the
+/// reason), read from [`SERVED_KEY`] and [`FAILED_KEY`] at the end; `None` for a tree that
+/// keeps no such list (then the particles alone say whether a cup was served).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct TreeClaims {
+    /// The cups the tree lists as served, in order.
+    pub served: Option<Vec<String>>,
+    /// The cups the tree gave up on, with its reason (`goal unreachable`).
+    pub failed: Vec<(String, String)>,
+}
+
+impl TreeClaims {
+    /// Reads the lists from the tree's root blackboard.
+    pub fn read(tree: &Tree) -> Self {
+        let list = |key: &str| -> Option<Vec<(String, Option<String>)>> {
+            let v = tree.blackboard().get(bt_engine::ScopeId::ROOT, key)?;
+            Some(parse_instance_list(&v.to_json()))
+        };
+        TreeClaims {
+            served: list(SERVED_KEY).map(|l| l.into_iter().map(|(c, _)| c).collect()),
+            failed: list(FAILED_KEY)
+                .unwrap_or_default()
+                .into_iter()
+                .map(|(c, r)| (c, r.unwrap_or_else(|| "gave up".into())))
+                .collect(),
+        }
+    }
+}
+
+/// An instance list as the trace writes it: a JSON array of `{"instance", "reason"?}`, or the
+/// literal form `cup#1;cup#3:goal unreachable` (the empty string is the empty list).
+fn parse_instance_list(v: &serde_json::Value) -> Vec<(String, Option<String>)> {
+    match v {
+        serde_json::Value::Array(items) => items
+            .iter()
+            .filter_map(|e| {
+                let i = e.get("instance")?.as_str()?.to_string();
+                let r = e.get("reason").and_then(|r| r.as_str()).map(str::to_string);
+                Some((i, r))
+            })
+            .collect(),
+        serde_json::Value::String(s) => s
+            .split(';')
+            .map(str::trim)
+            .filter(|e| !e.is_empty())
+            .map(|e| match e.split_once(':') {
+                Some((i, r)) => (i.trim().to_string(), Some(r.trim().to_string())),
+                None => (e.to_string(), None),
+            })
+            .collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// One human who held a cup, and whether the robot served them.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HumanService {
+    /// The human's track id.
+    pub human: u32,
+    /// The cup they took first (`cup#2`).
+    pub cup: String,
+    /// The tree served that cup (listed it as served, or keeps no list) and balls are in it.
+    pub served: bool,
+    /// Balls in that cup at the end.
+    pub particles: usize,
+    /// From their hold to the start of the pour that served them (s).
+    pub serving_time_s: Option<f64>,
+    /// Why not, when not served (`goal unreachable`, `never poured`).
+    pub reason: Option<String>,
+}
+
+/// Each human who took a cup, in hold order, matched with the pours in the order they started
+/// (the tree serves holds in the order they were detected).
+pub fn human_services(
+    hold_onsets: &[(u32, String, f64)],
+    pour_starts_s: &[f64],
+    pour: &PourResult,
+    claims: &TreeClaims,
+) -> Vec<HumanService> {
+    let mut seen: Vec<u32> = Vec::new();
+    let mut pours = pour_starts_s.iter().copied().peekable();
+    let mut out = Vec::new();
+    for (human, cup, onset) in hold_onsets {
+        if seen.contains(human) {
+            continue;
+        }
+        seen.push(*human);
+        let particles = pour
+            .in_cups
+            .iter()
+            .find(|(c, _)| c == cup)
+            .map_or(0, |(_, n)| *n);
+        let listed = claims.served.as_ref().is_none_or(|s| s.contains(cup));
+        // The first pour that started after this hold serves it.
+        while pours.peek().is_some_and(|t| *t + 1e-9 < *onset) {
+            pours.next();
+        }
+        let pour_start = if listed { pours.next() } else { None };
+        let served = listed && particles > 0;
+        let reason = if served {
+            None
+        } else if let Some((_, r)) = claims.failed.iter().find(|(c, _)| c == cup) {
+            Some(r.clone())
+        } else if listed {
+            Some("no particle in the cup".into())
+        } else {
+            Some("never poured".into())
+        };
+        out.push(HumanService {
+            human: *human,
+            cup: cup.clone(),
+            served,
+            particles,
+            serving_time_s: pour_start.map(|t| t - onset),
+            reason,
+        });
+    }
+    out
+}
+
 /// Whether a node of this name has this status (`last`: its last completed result).
 pub fn node_status_is(tree: &Tree, name: &str, status: Status, last: bool) -> bool {
     tree.nodes()

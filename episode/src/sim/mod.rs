@@ -402,6 +402,7 @@ impl SimEpisode {
             r.model_compute_ms_max = c.max.as_secs_f64() * 1000.0;
         }
         r.pour = self.pour_result();
+        r.humans = judge::human_services(&r.hold_onsets, &r.pour_starts_s, &r.pour, &r.tree_claims);
         r
     }
 
@@ -680,6 +681,7 @@ impl WorldStepper for SimEpisode {
             stepped += 1;
         }
         self.report.settle_s += stepped as f64 / 1000.0;
+        self.report.tree_claims = judge::TreeClaims::read(tree);
         if self.hold.take_pending() {
             self.apply_hold();
         }

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 
-use super::judge::PourResult;
+use super::judge::{HumanService, PourResult, TreeClaims};
 
 /// What the episode recorded, for the summary.
 #[derive(Debug, Clone, Default, Serialize)]
@@ -43,6 +43,11 @@ pub struct EpisodeReport {
     pub perception_losses: u32,
     /// Why the robot was last brought to a safe hold.
     pub safe_hold: Option<String>,
+    /// What the tree says it served and gave up on (its `served`/`failed` lists at the end).
+    pub tree_claims: TreeClaims,
+    /// Every human who took a cup, in hold order: served or not, which cup, the particles in
+    /// it, the serving time.
+    pub humans: Vec<HumanService>,
     /// Simulated seconds stepped after the tree ended: the halted motions' deceleration and
     /// the liquid's settling before the pour is judged (the summary's own `settle_s`).
     #[serde(skip)]
@@ -78,15 +83,20 @@ pub fn summary_lines(r: &EpisodeReport) -> Vec<String> {
         )),
     }
     let p = &r.pour;
-    let verdict = if r.pour_starts_s.is_empty() {
-        "not poured".to_string()
-    } else if p.success {
-        "success".to_string()
-    } else {
-        "failed".to_string()
-    };
-    out.push(format!(
-        "pour result: {verdict} ({} of {} particles left the bottle{})",
+    let mut why: Vec<String> = r
+        .tree_claims
+        .failed
+        .iter()
+        .map(|(c, reason)| format!("{c}: {reason}"))
+        .collect();
+    for h in r.humans.iter().filter(|h| !h.served) {
+        if !r.tree_claims.failed.iter().any(|(c, _)| c == &h.cup) {
+            let reason = h.reason.as_deref().unwrap_or("not served");
+            why.push(format!("human {} not served: {reason}", h.human));
+        }
+    }
+    let detail = format!(
+        "{} of {} particles left the bottle{}",
         p.poured,
         p.total,
         if p.cup_hit {
@@ -94,7 +104,18 @@ pub fn summary_lines(r: &EpisodeReport) -> Vec<String> {
         } else {
             ""
         }
-    ));
+    );
+    // `success` only when every human who held a cup was served and the §5 rule holds.
+    let line = if r.pour_starts_s.is_empty() && why.is_empty() {
+        format!("pour result: not poured ({detail})")
+    } else if p.success && why.is_empty() {
+        format!("pour result: success ({detail})")
+    } else if why.is_empty() {
+        format!("pour result: failed ({detail})")
+    } else {
+        format!("pour result: failed ({}; {detail})", why.join("; "))
+    };
+    out.push(line);
     out.push(format!(
         "particles in the cup: {} ({})",
         p.in_cup,
@@ -104,6 +125,26 @@ pub fn summary_lines(r: &EpisodeReport) -> Vec<String> {
             .collect::<Vec<_>>()
             .join(", ")
     ));
+    for h in &r.humans {
+        let time = h.serving_time_s.map_or_else(
+            || "serving time n/a".to_string(),
+            |t| format!("serving time {t:.2} s"),
+        );
+        out.push(if h.served {
+            format!(
+                "human {}: served ({}: {} particles, {time})",
+                h.human, h.cup, h.particles
+            )
+        } else {
+            format!(
+                "human {}: not served ({}: {} particles; {})",
+                h.human,
+                h.cup,
+                h.particles,
+                h.reason.as_deref().unwrap_or("not served")
+            )
+        });
+    }
     if let Some(n) = p.in_cup_after_pour {
         out.push(format!(
             "particles in the cup after the pour (bottle tilted back): {n}"

@@ -126,6 +126,17 @@ pub struct Args {
     /// succeeds (the bottle upright again).
     #[arg(long, value_name = "NAME", default_value = "tilt_back")]
     pub upright_node: String,
+    /// Serve the running tree over Groot2's monitor protocol (Groot2, btview): REP on PORT,
+    /// PUB on PORT+1, on 127.0.0.1 unless a host is written (`0.0.0.0:1667` for all
+    /// interfaces). docs/groot2.md.
+    #[cfg(feature = "groot2")]
+    #[arg(long, value_name = "[HOST:]PORT")]
+    pub groot: Option<String>,
+    /// Let Groot2 clients force node results (fault injection); off by default, since the
+    /// protocol has no authentication. Every hook change is a `log` event in the trace.
+    #[cfg(feature = "groot2")]
+    #[arg(long, requires = "groot")]
+    pub groot_hooks: bool,
 }
 
 /// What a run gave: its exit status and, over the simulated world, the episode's report.
@@ -302,6 +313,8 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         .with_reload(args.file.clone(), args.watch || !args.headless)
         .map_err(|e| miette::miette!("{e}"))?;
 
+    #[cfg(feature = "groot2")]
+    let run_loop = serve_groot2(&args, run_loop)?;
     // SIGINT/SIGTERM halt the tree and hold the robot through the loop's control channel.
     let signals = StopSignals::forward_to(run_loop.controls())
         .map_err(|e| miette::miette!("cannot listen for SIGINT/SIGTERM: {e}"))?;
@@ -448,4 +461,44 @@ fn sim_episode(args: &Args, app: &App) -> miette::Result<Option<(SimEpisode, f64
         .customize_episode(episode, &config)
         .map_err(|e| miette::miette!("{e}"))?;
     Ok(Some((episode, duration)))
+}
+
+/// `--groot`: serves the tree over the Groot2 monitor protocol, publishing after every tick.
+#[cfg(feature = "groot2")]
+fn serve_groot2(
+    args: &Args,
+    run_loop: hoi_episode::RunLoop,
+) -> miette::Result<hoi_episode::RunLoop> {
+    let Some(addr) = &args.groot else {
+        return Ok(run_loop);
+    };
+    let mut run_loop = run_loop;
+    let options = hoi_groot2::ServerOptions {
+        allow_result_hooks: args.groot_hooks,
+        ..Default::default()
+    };
+    let mut handle = hoi_groot2::Groot2Server::start(addr, options).map_err(|e| {
+        miette::miette!(
+            help = "give a free port, e.g. --groot 1667 (the server also takes PORT+1)",
+            "--groot {addr}: {e}"
+        )
+    })?;
+    handle
+        .attach(run_loop.tree_mut())
+        .map_err(|e| miette::miette!("--groot: {e}"))?;
+    eprintln!(
+        "hoi-bt: Groot2 monitor on {}:{} (publisher on {}){}",
+        handle.host(),
+        handle.port(),
+        u32::from(handle.port()) + 1,
+        if args.groot_hooks {
+            "; result-changing hooks allowed"
+        } else {
+            ""
+        }
+    );
+    Ok(run_loop.with_after_tick(move |tree| {
+        // The hook changes are written to the trace by `publish` itself.
+        let _ = handle.publish(tree);
+    }))
 }

@@ -10,6 +10,7 @@ mod util;
 mod bench_inspector;
 mod engine;
 mod formats;
+mod groot;
 mod harness;
 mod inspector_pty;
 mod metrics;
