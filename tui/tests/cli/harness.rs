@@ -163,7 +163,7 @@ fn replay_of_a_run_trace_rebuilds_every_view() {
         assert!(text.contains(view), "no {view} view:\n{text}");
     }
     insta::with_settings!({
-        snapshot_path => "../src/inspector/snapshots",
+        snapshot_path => "../../src/inspector/snapshots",
         prepend_module_to_snapshot => false,
     }, {
         insta::assert_snapshot!("replay_of_a_run_trace", text);
