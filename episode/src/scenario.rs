@@ -30,11 +30,11 @@ pub enum ScenarioError {
         source: std::io::Error,
     },
     /// The text is not a valid scenario.
-    #[error("{origin}: {message}")]
+    #[error("{message}")]
     Invalid {
         /// Where it came from (a file, `built-in NAME`).
         origin: String,
-        /// The parser's message (with line and column).
+        /// `origin:line:column: invalid scenario: …`, what was expected and a suggestion.
         message: String,
     },
     /// Neither a file nor a built-in name.
@@ -96,8 +96,8 @@ fn parse(text: &str, origin: String) -> Result<(Scenario, String), ScenarioError
     match Scenario::from_yaml(text) {
         Ok(s) => Ok((s, origin)),
         Err(e) => Err(ScenarioError::Invalid {
+            message: e.located(&origin),
             origin,
-            message: e.to_string(),
         }),
     }
 }

@@ -312,6 +312,7 @@ fn run_rejects_a_bad_scenario_with_its_line_and_column() {
     ]);
     let err = stderr(&output);
     assert_eq!(output.status.code(), Some(2), "{err}");
-    assert!(err.contains("at line 4 column 38"), "{err}");
+    assert!(err.contains("nan.yaml:4:38: invalid scenario"), "{err}");
     assert!(err.contains("not a finite number"), "{err}");
+    assert!(err.contains("help:"), "{err}");
 }
