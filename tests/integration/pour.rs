@@ -451,6 +451,20 @@ fn a_broken_stream_never_pours_on_stale_evidence_and_the_run_goes_on() {
     );
     assert!(r.malformed >= 6, "{r:?}");
     assert!(r.disconnects >= 1, "{r:?}");
+    // Each malformed line's reason reaches the trace as a `log` event, rate-limited.
+    let problems: Vec<&str> = ep
+        .events
+        .iter()
+        .filter(|e| e["event"] == "log")
+        .filter_map(|e| e["message"].as_str())
+        .filter(|m| m.starts_with("perception `stream:"))
+        .collect();
+    assert!(!problems.is_empty(), "the reasons are logged");
+    assert!(
+        problems.iter().any(|m| m.contains("line")),
+        "a reason names its line: {problems:?}"
+    );
+    assert!(problems.len() <= 3 * 9 + 8, "rate-limited: {problems:?}");
     assert!(
         ep.starts("pour").is_empty(),
         "never pours on stale evidence"

@@ -170,6 +170,58 @@ pub struct PerceptionFeed {
     /// The source was fresh at least once (a source never fresh is not "lost").
     pub(crate) ever_fresh: bool,
     last_labels: Vec<HoiLabel>,
+    problems: ProblemLog,
+}
+
+/// Logs the source's problems (malformed stream lines, connection errors) as they come, at
+/// most [`ProblemLog::BURST`] lines per simulated second; the rest are counted and said in
+/// the next burst, so a flood of bad lines cannot flood the trace or stderr.
+#[derive(Debug, Default)]
+struct ProblemLog {
+    /// Malformed lines and disconnects already accounted for.
+    seen: u64,
+    /// Problems not logged since the last burst.
+    suppressed: u64,
+    /// The simulated time of the last burst.
+    last_burst: Option<Duration>,
+}
+
+impl ProblemLog {
+    /// Lines per burst.
+    const BURST: usize = 3;
+
+    /// The lines to log at `now` for the source's `stats`.
+    fn lines(&mut self, stats: &SourceStats, source: &str, now: Duration) -> Vec<String> {
+        let total = stats.malformed + stats.disconnects;
+        let new = total.saturating_sub(self.seen);
+        self.seen = total;
+        if new == 0 && self.suppressed == 0 {
+            return Vec::new();
+        }
+        let due = self
+            .last_burst
+            .is_none_or(|t| now.saturating_sub(t) >= Duration::from_secs(1));
+        if !due {
+            self.suppressed += new;
+            return Vec::new();
+        }
+        self.last_burst = Some(now);
+        let shown = (new as usize)
+            .min(Self::BURST)
+            .min(stats.recent_problems.len());
+        let mut out: Vec<String> = stats.recent_problems[stats.recent_problems.len() - shown..]
+            .iter()
+            .map(|p| format!("perception `{source}`: {p}"))
+            .collect();
+        let hidden = self.suppressed + new - shown as u64;
+        if hidden > 0 {
+            out.push(format!(
+                "perception `{source}`: {hidden} more problems since the last report"
+            ));
+        }
+        self.suppressed = 0;
+        out
+    }
 }
 
 /// Where the scene is: the table's centre and the objects in track order.
@@ -192,6 +244,7 @@ impl PerceptionFeed {
             horizons_max_s,
             ever_fresh: false,
             last_labels: Vec::new(),
+            problems: ProblemLog::default(),
         }
     }
 
@@ -327,10 +380,13 @@ impl PerceptionFeed {
         }
         let frame = self.source.step(now);
         let health = self.source.health(now);
+        let name = self.source.name();
+        for line in self.problems.lines(&self.source.stats(), &name, now) {
+            tree.log(LogLevel::Warn, &line);
+        }
         if health == Health::Fresh {
             self.ever_fresh = true;
         }
-        let name = self.source.name();
         let event = PredictionEvent {
             source: name.split(':').next().unwrap_or(&name).to_string(),
             health: health.as_str().to_string(),
@@ -341,5 +397,43 @@ impl PerceptionFeed {
             state.update(frame, health);
             objects.merge_into(state, now);
         }
+    }
+}
+
+#[cfg(test)]
+mod problem_log_tests {
+    use super::*;
+
+    fn stats(malformed: u64, problems: &[&str]) -> SourceStats {
+        SourceStats {
+            malformed,
+            recent_problems: problems.iter().map(|p| p.to_string()).collect(),
+            ..SourceStats::default()
+        }
+    }
+
+    #[test]
+    fn each_problem_is_said_and_a_flood_is_counted_not_repeated() {
+        let mut log = ProblemLog::default();
+        let t = Duration::from_millis;
+        let one = log.lines(
+            &stats(1, &["line 3: expected a JSON object"]),
+            "stream:x",
+            t(0),
+        );
+        assert_eq!(
+            one,
+            vec!["perception `stream:x`: line 3: expected a JSON object"]
+        );
+        // Within the same second: counted, not logged.
+        assert!(
+            log.lines(&stats(5, &["a", "b", "c", "d", "e"]), "s", t(100))
+                .is_empty()
+        );
+        // The next burst says the newest three and how many more.
+        let later = log.lines(&stats(9, &["f", "g", "h", "i"]), "s", t(1200));
+        assert_eq!(later.len(), 4, "{later:?}");
+        assert!(later[3].contains("5 more problems"), "{later:?}");
+        assert!(log.lines(&stats(9, &[]), "s", t(3000)).is_empty());
     }
 }

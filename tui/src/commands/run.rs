@@ -309,6 +309,12 @@ pub fn execute(args: Args, app: &App) -> miette::Result<RunOutcome> {
         }
         None => {}
     }
+    if args.headless {
+        // Perception problems (malformed stream lines, rate-limited by the feed) on stderr too.
+        run_loop
+            .tree_mut()
+            .add_sink(Box::new(PerceptionProblemsOnStderr));
+    }
     let run_loop = run_loop
         .with_reload(args.file.clone(), args.watch || !args.headless)
         .map_err(|e| miette::miette!("{e}"))?;
@@ -501,4 +507,17 @@ fn serve_groot2(
         // The hook changes are written to the trace by `publish` itself.
         let _ = handle.publish(tree);
     }))
+}
+
+/// Prints the perception feed's `log` events about its source's problems on stderr.
+struct PerceptionProblemsOnStderr;
+
+impl bt_engine::EventSink for PerceptionProblemsOnStderr {
+    fn event(&mut self, event: &bt_engine::Event<'_>) {
+        if let bt_engine::Event::Log { message, time, .. } = event
+            && message.starts_with("perception `")
+        {
+            eprintln!("hoi-bt: {:.2} s: {message}", time.as_secs_f64());
+        }
+    }
 }
