@@ -273,7 +273,15 @@ fn pyzmq_drives_a_breakpoint() {
             .contains("--groot-hooks"),
         "{refused}"
     );
-    let log = served.log.lock().unwrap_or_else(|e| e.into_inner()).clone();
+    // Hook changes reach the log at the tick after them (`publish`): wait for the refusal's.
+    let deadline = std::time::Instant::now() + Duration::from_secs(10);
+    let log = loop {
+        let log = served.log.lock().unwrap_or_else(|e| e.into_inner()).clone();
+        if log.iter().any(|l| l.contains("refused")) || std::time::Instant::now() > deadline {
+            break log;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
     assert!(
         log.iter()
             .any(|l| l.contains("breakpoint reached on uid 6")),

@@ -69,10 +69,16 @@ fn a_groot2_client_sees_every_node_its_status_and_the_blackboard() {
             .await
             .unwrap();
         let t = ask(&mut req, vec![header(b'T', 1)]).await;
-        // Let a few ticks pass so statuses are not all idle.
-        tokio::time::sleep(Duration::from_millis(500)).await;
-        let s = ask(&mut req, vec![header(b'S', 2)]).await;
-        let b = ask(&mut req, vec![header(b'B', 3), b"Pour".to_vec()]).await;
+        // Poll until the tree has ticked (something RUNNING), as a monitor polls.
+        let mut s = Vec::new();
+        for id in 2..200 {
+            s = ask(&mut req, vec![header(b'S', id)]).await;
+            if s[1].chunks(3).any(|r| r[2] == 1) {
+                break;
+            }
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+        let b = ask(&mut req, vec![header(b'B', 300), b"Pour".to_vec()]).await;
         (t, s, b)
     });
     assert_eq!(xml[0].len(), 22, "header echoed with the tree's UUID");
