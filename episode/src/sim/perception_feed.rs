@@ -173,6 +173,10 @@ pub struct PerceptionFeed {
     problems: ProblemLog,
 }
 
+/// How every `log` line about the perception source's problems starts (a headless run
+/// echoes these on stderr).
+pub const PROBLEM_LOG_PREFIX: &str = "perception `";
+
 /// Logs the source's problems (malformed stream lines, connection errors) as they come, at
 /// most [`ProblemLog::BURST`] lines per simulated second; the rest are counted and said in
 /// the next burst, so a flood of bad lines cannot flood the trace or stderr.
@@ -211,12 +215,12 @@ impl ProblemLog {
             .min(stats.recent_problems.len());
         let mut out: Vec<String> = stats.recent_problems[stats.recent_problems.len() - shown..]
             .iter()
-            .map(|p| format!("perception `{source}`: {p}"))
+            .map(|p| format!("{PROBLEM_LOG_PREFIX}{source}`: {p}"))
             .collect();
         let hidden = self.suppressed + new - shown as u64;
         if hidden > 0 {
             out.push(format!(
-                "perception `{source}`: {hidden} more problems since the last report"
+                "{PROBLEM_LOG_PREFIX}{source}`: {hidden} more problems since the last report"
             ));
         }
         self.suppressed = 0;

@@ -515,7 +515,7 @@ struct PerceptionProblemsOnStderr;
 impl bt_engine::EventSink for PerceptionProblemsOnStderr {
     fn event(&mut self, event: &bt_engine::Event<'_>) {
         if let bt_engine::Event::Log { message, time, .. } = event
-            && message.starts_with("perception `")
+            && message.starts_with(hoi_episode::sim::perception_feed::PROBLEM_LOG_PREFIX)
         {
             eprintln!("hoi-bt: {:.2} s: {message}", time.as_secs_f64());
         }

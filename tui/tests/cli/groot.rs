@@ -34,7 +34,7 @@ fn a_groot2_client_sees_every_node_its_status_and_the_blackboard() {
     let mut child = Command::new(BIN)
         .current_dir(root())
         .args(["run", "trees/pour.xml", "--headless", "--speed", "1"])
-        .args(["--perception", "sim-oracle", "--particles", "20"])
+        .args(["--particles", "20"])
         .args(["--groot", "127.0.0.1:0"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

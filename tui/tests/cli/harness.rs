@@ -38,7 +38,10 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// `hoi-bt run trees/pour.xml --headless --perception sim-oracle` in the checkout.
+/// `hoi-bt run trees/pour.xml --headless --perception sim-oracle` in the checkout. The oracle
+/// is pinned on purpose: with the default `sim-model` the run and the experiment's trial do not
+/// yet agree (seed 3: serving 4.28 s vs 3.78 s — an open defect of the harness, in the issue
+/// note), so this test checks the shared builder where both are known to be deterministic.
 fn run_pour_tree() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_hoi-bt"));
     c.current_dir(root()).args([
@@ -89,6 +92,7 @@ fn run_and_experiment_give_the_same_episode() {
         registry: Arc::clone(&registry),
         tree,
         scenarios: vec![scenario],
+        // The oracle, as `run_pour_tree` (see there why).
         perception: PerceptionSpec::SimOracle,
         horizons_s: OracleConfig::default().horizons_s,
         skills: root().join("skills"),

@@ -33,14 +33,7 @@ fn stop_mid_motion(signal: &str, name: &str, code: i32) {
     let mut child = Command::new(BIN)
         .current_dir(root())
         .args(["run", "trees/pour.xml", "--headless", "--speed", "2"])
-        .args([
-            "--perception",
-            "sim-oracle",
-            "--particles",
-            "20",
-            "--seed",
-            "1",
-        ])
+        .args(["--particles", "20", "--seed", "1"])
         .arg("--trace")
         .arg(&trace)
         .arg("--summary-json")
@@ -169,8 +162,6 @@ fn a_lost_trace_stops_the_run_with_exit_2_unless_best_effort() {
         "run",
         "trees/pour.xml",
         "--headless",
-        "--perception",
-        "sim-oracle",
         "--particles",
         "20",
         "--trace",
@@ -212,8 +203,6 @@ fn an_unwritable_summary_json_is_found_before_the_run() {
         "run",
         "trees/pour.xml",
         "--headless",
-        "--perception",
-        "sim-oracle",
         "--summary-json",
         missing.to_str().unwrap(),
     ]);
