@@ -7,6 +7,7 @@ use std::process::Command;
 use std::sync::Arc;
 
 use hoi_bt::commands::experiment::trial::{DEFAULT_GRAB_NODE, TrialSetup, TrialSpec, run_trial};
+use hoi_episode::perception::DEFAULT_WEIGHTS_PATH;
 use hoi_episode::scenario::with_liquid;
 use hoi_episode::{PerceptionSpec, ServeNodes};
 use hoi_perception::OracleConfig;
@@ -38,19 +39,12 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// `hoi-bt run trees/pour.xml --headless --perception sim-oracle` in the checkout. The oracle
-/// is pinned on purpose: with the default `sim-model` the run and the experiment's trial do not
-/// yet agree (seed 3: serving 4.28 s vs 3.78 s — an open defect of the harness, in the issue
-/// note), so this test checks the shared builder where both are known to be deterministic.
+/// `hoi-bt run trees/pour.xml --headless` in the checkout, with the default perception (the
+/// shipped model).
 fn run_pour_tree() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_hoi-bt"));
-    c.current_dir(root()).args([
-        "run",
-        "trees/pour.xml",
-        "--headless",
-        "--perception",
-        "sim-oracle",
-    ]);
+    c.current_dir(root())
+        .args(["run", "trees/pour.xml", "--headless"]);
     c
 }
 
@@ -92,8 +86,8 @@ fn run_and_experiment_give_the_same_episode() {
         registry: Arc::clone(&registry),
         tree,
         scenarios: vec![scenario],
-        // The oracle, as `run_pour_tree` (see there why).
-        perception: PerceptionSpec::SimOracle,
+        // The shipped model, as `run` picks it by default.
+        perception: PerceptionSpec::SimModel(Some(root().join(DEFAULT_WEIGHTS_PATH))),
         horizons_s: OracleConfig::default().horizons_s,
         skills: root().join("skills"),
         liquid: true,
