@@ -1,4 +1,4 @@
-//! # hoi-groot2 — the Groot2 monitor protocol, served from a bt-engine tree
+//! # hoi-groot2 — the Groot2 monitor protocol, both ways
 //! [`Groot2Server::start`] binds a ZeroMQ REP socket on PORT and a PUB socket on PORT+1
 //! (127.0.0.1 unless another host is written) and answers as BehaviorTree.CPP 4.10's
 //! `Groot2Publisher` does, byte for byte: the tree XML (`T`), statuses (`S`), blackboards
@@ -7,13 +7,19 @@
 //! [`Groot2Handle::publish`] after every tick applies hook changes, snapshots the blackboard
 //! when asked, and puts every hook change in the trace. Hooks that change results are refused
 //! unless [`ServerOptions::allow_result_hooks`]; the protocol has no authentication.
-//! Protocol uids are the engine's plus one (BehaviorTree.CPP counts from 1).
+//! Protocol uids are the engine's plus one (BehaviorTree.CPP counts from 1). The other way,
+//! [`Groot2Client`] asks any publisher (hoi-bt's or BehaviorTree.CPP's) for `T`, `S` and `B`,
+//! and [`RemoteTree`] turns its XML and statuses into an engine snapshot (`hoi-bt monitor`).
 
+pub mod client;
 pub mod hooks;
 pub mod model;
+pub mod remote;
 mod server;
 pub mod wire;
 
+pub use client::Groot2Client;
+pub use remote::RemoteTree;
 pub use server::{Groot2Handle, Groot2Server, ServerOptions, parse_address};
 
 /// What can go wrong starting or feeding a server.
@@ -44,4 +50,16 @@ pub enum Groot2Error {
     /// The tree cannot be described as BehaviorTree.CPP would.
     #[error("cannot serve this tree over Groot2: {0}")]
     Model(String),
+    /// A client could not reach the publisher, or no reply came in time.
+    #[error("{0}")]
+    Connect(String),
+    /// The publisher answered something that is not a Groot2 reply.
+    #[error("not a Groot2 reply: {0}")]
+    Reply(String),
+    /// The publisher answered with an error frame (`["error", text]`).
+    #[error("the publisher refused the request: {0}")]
+    Refused(String),
+    /// The tree XML a publisher sent cannot be read.
+    #[error("cannot read the publisher's tree XML: {0}")]
+    TreeXml(String),
 }

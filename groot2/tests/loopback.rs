@@ -53,6 +53,10 @@ impl Drop for Running {
 }
 
 fn run(options: ServerOptions) -> Running {
+    run_at("127.0.0.1:0", options)
+}
+
+fn run_at(address: &str, options: ServerOptions) -> Running {
     let set = format::load_text("loopback.xml", None, XML).unwrap();
     let clock = Arc::new(SimClock::new());
     let mut tree = Tree::builder(Arc::new(Registry::with_builtins()))
@@ -60,7 +64,7 @@ fn run(options: ServerOptions) -> Running {
         .entry("counter", Value::Int(0))
         .build(set)
         .unwrap();
-    let mut server = Groot2Server::start("127.0.0.1:0", options).unwrap();
+    let mut server = Groot2Server::start(address, options).unwrap();
     server.attach(&mut tree).unwrap();
     let port = server.port();
     let ticks = Arc::new(AtomicU64::new(0));
@@ -456,4 +460,66 @@ fn root_is_reserved_as_btcpp_rules() {
     let mut req = rt.block_on(client(server.port()));
     let e = rt.block_on(ask(&mut req, vec![header(b'B', 3), b"ROOT".to_vec()]));
     assert_eq!(e[1], errors::RESERVED_ROOT.as_bytes());
+}
+
+/// `hoi_groot2::Groot2Client` (what `hoi-bt monitor` uses) against the server: the tree reads
+/// back as `RemoteTree`, statuses and blackboards arrive, and when the server goes away and a
+/// new one comes up on the same port the client picks it up, with a new UUID.
+#[test]
+fn the_client_reads_the_tree_and_survives_a_server_restart() {
+    use hoi_groot2::{Groot2Client, RemoteTree};
+    let first = run(ServerOptions::default());
+    let port = first.port;
+    let mut c = Groot2Client::new(&port.to_string(), Duration::from_secs(2)).unwrap();
+    let tree = c.tree().unwrap();
+    let mut remote = RemoteTree::parse(&tree.payload).unwrap();
+    let names: Vec<&str> = remote.nodes.iter().map(|n| n.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "main",
+            "count",
+            "grasp",
+            "grasp_seq",
+            "aim",
+            "close",
+            "pour"
+        ]
+    );
+    assert_eq!(remote.blackboards, ["MainTree", "grasp"]);
+    wait_for("a tick", || first.ticks.load(Ordering::Acquire) > 2);
+    let statuses = c.statuses().unwrap();
+    assert_eq!(statuses.uuid, tree.uuid);
+    remote.apply_statuses(&statuses.payload);
+    assert_eq!(remote.unknown_uids, 0);
+    assert!(
+        remote.stats.iter().any(|s| s.last_status != Status::Idle),
+        "{:?}",
+        remote.stats
+    );
+    let bb = c.blackboards(&remote.blackboards).unwrap();
+    let entries = remote.entries(&bb.payload);
+    assert!(
+        entries
+            .iter()
+            .any(|e| e.scope.is_empty() && e.key == "counter"),
+        "{entries:?}"
+    );
+    drop(first);
+    let mut c_fast = Groot2Client::new(&port.to_string(), Duration::from_millis(300)).unwrap();
+    assert!(c_fast.statuses().is_err(), "nothing serves the port now");
+    let second = run_at(&format!("127.0.0.1:{port}"), ServerOptions::default());
+    let start = Instant::now();
+    let again = loop {
+        match c.statuses() {
+            Ok(r) => break r,
+            Err(e) if start.elapsed() < Duration::from_secs(10) => {
+                let _ = e;
+                std::thread::sleep(Duration::from_millis(100));
+            }
+            Err(e) => panic!("the client did not reconnect: {e}"),
+        }
+    };
+    assert_ne!(again.uuid, tree.uuid, "a new server has a new tree UUID");
+    drop(second);
 }
