@@ -28,6 +28,8 @@ pub struct RemoteTree {
     pub nodes: Vec<NodeInfo>,
     /// Per-node state, by index.
     pub stats: Vec<NodeStats>,
+    /// Each node's protocol uid (`_uid`), by index.
+    pub uids: Vec<Option<u16>>,
     /// The blackboard names a BLACKBOARD request can ask for: the main tree's ID, then every
     /// SubTree instance's name.
     pub blackboards: Vec<String>,
@@ -155,6 +157,7 @@ impl RemoteTree {
                 main_tree: main_id.clone(),
                 nodes: Vec::new(),
                 stats: Vec::new(),
+                uids: Vec::new(),
                 blackboards,
                 unmodelled: Vec::new(),
                 without_uid: 0,
@@ -299,6 +302,7 @@ impl<'a, 'input> Reader<'a, 'input> {
             .filter(|n| !n.is_empty());
         let name = el
             .attribute("name")
+            .filter(|n| !n.is_empty())
             .or(instance)
             .or(el.attribute("ID").filter(|_| kind == NodeKind::SubTree))
             .unwrap_or(&type_name)
@@ -306,12 +310,14 @@ impl<'a, 'input> Reader<'a, 'input> {
         let index = u32::try_from(self.tree.nodes.len())
             .map_err(|_| Groot2Error::TreeXml("too many nodes".to_string()))?;
         let path = format!("{parent_path}/{name}");
-        match el.attribute("_uid").and_then(|u| u.parse::<u16>().ok()) {
+        let uid = el.attribute("_uid").and_then(|u| u.parse::<u16>().ok());
+        match uid {
             Some(uid) => {
                 self.tree.by_uid.insert(uid, index);
             }
             None => self.tree.without_uid += 1,
         }
+        self.tree.uids.push(uid);
         if let Some(p) = parent
             && let Some(info) = self.tree.nodes.get_mut(p as usize)
         {

@@ -9,6 +9,8 @@ pub mod convert;
 pub mod eval;
 pub mod experiment;
 pub mod fluency;
+#[cfg(feature = "groot2")]
+pub mod monitor;
 pub mod nodes;
 pub mod replay;
 pub mod run;
@@ -67,6 +69,9 @@ pub enum Command {
     Scenario(scenario::Args),
     /// Open the inspector over a recorded trace (`run --trace FILE`): play, pause, seek, step.
     Replay(replay::Args),
+    /// Watch a remote tree over the Groot2 protocol (`hoi-bt run --groot`, BehaviorTree.CPP).
+    #[cfg(feature = "groot2")]
+    Monitor(monitor::Args),
     /// Make the simulated HOI data set (`--generate`) or train the HOI4ABOT model on it.
     Train(train::Args),
     /// Kinesthetic teaching in the simulator: guide the arm through waypoints, record the TCP.
@@ -90,6 +95,8 @@ impl Command {
             Command::Sim(args) => sim::run(args),
             Command::Scenario(args) => scenario::run(args),
             Command::Replay(args) => replay::run(args),
+            #[cfg(feature = "groot2")]
+            Command::Monitor(args) => monitor::run(args),
             Command::Train(args) => train::run(args),
             Command::Teach(args) => teach::run(&args),
         }

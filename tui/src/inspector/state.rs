@@ -384,6 +384,19 @@ pub struct InspectorState {
     pub tick_counts: bool,
     /// Where playback stands, when replaying a trace.
     pub replay: Option<super::replay::ReplayView>,
+    /// The publisher being watched, in `hoi-bt monitor`.
+    pub remote: Option<RemoteView>,
+}
+
+/// The connection of `hoi-bt monitor` as the header shows it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RemoteView {
+    /// `tcp://HOST:PORT`.
+    pub endpoint: String,
+    /// The last request was answered.
+    pub connected: bool,
+    /// Why the last request failed, or what could not be read.
+    pub error: Option<String>,
 }
 
 impl InspectorState {
@@ -473,6 +486,7 @@ impl InspectorState {
             world: WorldState::default(),
             tick_counts: true,
             replay: None,
+            remote: None,
         }
     }
 

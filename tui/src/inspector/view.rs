@@ -40,6 +40,21 @@ pub const KEYS: &[(&str, &str)] = &[
     ("q", "quit (halts the tree safely)"),
 ];
 
+/// The keys of `hoi-bt monitor` (a remote tree: nothing to pause or step from here).
+pub const MONITOR_KEYS: &[(&str, &str)] = &[
+    ("r", "fetch the tree again"),
+    ("/ , n", "search by name / next match"),
+    ("↑ ↓ / j k", "select"),
+    ("h / l", "collapse / expand"),
+    ("a", "follow the running node"),
+    (
+        "tab / 1…5",
+        "switch the side view (80×24: board, events, robot, HOI, scene)",
+    ),
+    ("?", "show / hide these keys"),
+    ("q / Ctrl-C", "quit (the remote tree runs on)"),
+];
+
 /// The keys of `hoi-bt replay`, as `?` shows them there.
 pub const REPLAY_KEYS: &[(&str, &str)] = &[
     ("space / p", "play / pause"),
@@ -246,6 +261,24 @@ fn draw_header(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
             ),
             Style::default().add_modifier(Modifier::BOLD | Modifier::REVERSED),
         )
+    } else if let Some(r) = &state.remote {
+        match (&r.error, r.connected) {
+            (None, true) => Span::styled(
+                " MONITOR ● connected ",
+                fg(state, Color::Green).add_modifier(Modifier::BOLD),
+            ),
+            (Some(e), true) => Span::styled(
+                format!(" MONITOR ● connected ({e}) "),
+                fg(state, Color::Yellow).add_modifier(Modifier::BOLD),
+            ),
+            (e, false) => Span::styled(
+                format!(
+                    " MONITOR ✗ not connected: {} ",
+                    e.as_deref().unwrap_or("waiting for the publisher")
+                ),
+                fg(state, Color::Red).add_modifier(Modifier::BOLD | Modifier::REVERSED),
+            ),
+        }
     } else if let Some((path, _)) = &state.run.at_breakpoint {
         Span::styled(
             format!(" BREAK before {path} "),
@@ -274,10 +307,15 @@ fn draw_header(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
         Span::raw(format!("{} ", state.file)),
         Span::raw("root "),
         Span::styled(root_shown.as_str(), status_style(state, root_shown)),
-        Span::raw(format!(
-            "  tick {tick}  t {time:.3} s  {}",
-            speed_text(state.run.speed)
-        )),
+        Span::raw(if state.remote.is_some() {
+            // A remote tree's tick and clock are not on the wire: polls and wall time.
+            format!("  poll {tick}  watched {time:.1} s ")
+        } else {
+            format!(
+                "  tick {tick}  t {time:.3} s  {}",
+                speed_text(state.run.speed)
+            )
+        }),
         mode,
     ];
     match state.last_reload {
@@ -714,6 +752,8 @@ fn draw_footer(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
         Line::from(format!(" {m}"))
     } else if state.replay.is_some() {
         Line::from(" ? keys  space play  s/S step  ←/→ seek  Home/End  +/- speed  / search  q quit")
+    } else if state.remote.is_some() {
+        Line::from(" ? keys  r fetch the tree again  / search  a follow  tab views  q quit")
     } else {
         Line::from(
             " ? keys  space pause  s step  +/- speed  r reload  b break  f force  / search  q quit",
@@ -728,6 +768,8 @@ fn draw_footer(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
 fn draw_help(frame: &mut Frame<'_>, area: Rect, state: &InspectorState) {
     let keys = if state.replay.is_some() {
         REPLAY_KEYS
+    } else if state.remote.is_some() {
+        MONITOR_KEYS
     } else {
         KEYS
     };

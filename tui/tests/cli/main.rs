@@ -14,6 +14,8 @@ mod groot;
 mod harness;
 mod inspector_pty;
 mod metrics;
+#[cfg(feature = "groot2")]
+mod monitor;
 mod reload;
 mod replay;
 mod safety;
