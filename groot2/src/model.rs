@@ -322,14 +322,15 @@ fn esc_text(s: &str) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use std::sync::Arc;
 
     use bt_engine::{Registry, Tree, format};
 
     use super::*;
 
-    const XML: &str = r#"<root BTCPP_format="4" main_tree_to_execute="MainTree">
+    /// A main tree calling one SubTree twice (also the client's test tree).
+    pub(crate) const XML: &str = r#"<root BTCPP_format="4" main_tree_to_execute="MainTree">
       <BehaviorTree ID="MainTree">
         <Sequence name="main">
           <Script code="counter := 5567"/>

@@ -87,17 +87,6 @@ struct Reader<'a, 'input> {
     tree: RemoteTree,
 }
 
-fn kind_of_model_tag(tag: &str) -> Option<NodeKind> {
-    Some(match tag {
-        "Action" => NodeKind::Action,
-        "Condition" => NodeKind::Condition,
-        "Control" => NodeKind::Control,
-        "Decorator" => NodeKind::Decorator,
-        "SubTree" => NodeKind::SubTree,
-        _ => return None,
-    })
-}
-
 fn elements<'a, 'input>(n: Node<'a, 'input>) -> impl Iterator<Item = Node<'a, 'input>> {
     n.children().filter(Node::is_element)
 }
@@ -126,7 +115,7 @@ impl RemoteTree {
                 "TreeNodesModel" => {
                     for m in elements(el) {
                         if let (Some(kind), Some(id)) =
-                            (kind_of_model_tag(m.tag_name().name()), m.attribute("ID"))
+                            (NodeKind::from_element(m.tag_name().name()), m.attribute("ID"))
                         {
                             models.insert(id.to_string(), kind);
                         }
@@ -289,7 +278,7 @@ impl<'a, 'input> Reader<'a, 'input> {
         }
         let tag = el.tag_name().name();
         // BehaviorTree.CPP 3's generic tags (`<Action ID="…">`) name the type in `ID`.
-        let type_name = match (kind_of_model_tag(tag), el.attribute("ID")) {
+        let type_name = match (NodeKind::from_element(tag), el.attribute("ID")) {
             (Some(k), Some(id)) if k != NodeKind::SubTree => id.to_string(),
             _ => tag.to_string(),
         };
@@ -378,27 +367,9 @@ mod tests {
     use super::*;
     use crate::model::TreeModel;
 
-    const XML: &str = r#"<root BTCPP_format="4" main_tree_to_execute="MainTree">
-      <BehaviorTree ID="MainTree">
-        <Sequence name="main">
-          <Script code="counter := 5567"/>
-          <SubTree ID="Grasp" name="grasp" target="{target}"/>
-          <Fallback>
-            <SubTree ID="Grasp"/>
-            <AlwaysSuccess name="done"/>
-          </Fallback>
-        </Sequence>
-      </BehaviorTree>
-      <BehaviorTree ID="Grasp">
-        <Sequence name="grasp_seq">
-          <Sleep msec="10"/>
-          <AlwaysSuccess name="close"/>
-        </Sequence>
-      </BehaviorTree>
-    </root>"#;
 
     fn tree() -> Tree {
-        let set = format::load_text("main.xml", None, XML).unwrap();
+        let set = format::load_text("main.xml", None, crate::model::tests::XML).unwrap();
         Tree::builder(Arc::new(Registry::with_builtins()))
             .build(set)
             .unwrap()

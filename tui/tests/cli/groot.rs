@@ -9,7 +9,7 @@ use std::time::Duration;
 
 use zeromq::{ReqSocket, Socket, SocketRecv, SocketSend, ZmqMessage};
 
-use crate::util::{BIN, root};
+use crate::util::{BIN, groot_port, root};
 
 fn header(kind: u8, id: u32) -> Vec<u8> {
     let mut h = vec![2, kind];
@@ -42,23 +42,7 @@ fn a_groot2_client_sees_every_node_its_status_and_the_blackboard() {
         .unwrap();
     // The server says where it listens (port 0: a free pair).
     let mut stderr = BufReader::new(child.stderr.take().unwrap());
-    let mut port = None;
-    let mut seen = String::new();
-    for _ in 0..20 {
-        let mut line = String::new();
-        if stderr.read_line(&mut line).unwrap() == 0 {
-            break;
-        }
-        seen.push_str(&line);
-        if let Some(rest) = line.split("Groot2 monitor on 127.0.0.1:").nth(1) {
-            port = rest
-                .split(|c: char| !c.is_ascii_digit())
-                .next()
-                .and_then(|p| p.parse::<u16>().ok());
-            break;
-        }
-    }
-    let port = port.unwrap_or_else(|| panic!("no Groot2 line on stderr: {seen}"));
+    let port = groot_port(&mut stderr);
     let rt = tokio::runtime::Builder::new_current_thread()
         .enable_all()
         .build()

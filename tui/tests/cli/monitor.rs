@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use crate::util::{BIN, root};
+use crate::util::{BIN, groot_port, root};
 
 struct Killed(Child);
 
@@ -61,21 +61,7 @@ fn monitor_shows_every_node_of_a_served_run() {
         .unwrap();
     let mut stderr = BufReader::new(child.stderr.take().unwrap());
     let child = Killed(child);
-    let mut port = None;
-    for _ in 0..20 {
-        let mut line = String::new();
-        if stderr.read_line(&mut line).unwrap() == 0 {
-            break;
-        }
-        if let Some(rest) = line.split("Groot2 monitor on 127.0.0.1:").nth(1) {
-            port = rest
-                .split(|c: char| !c.is_ascii_digit())
-                .next()
-                .and_then(|p| p.parse::<u16>().ok());
-            break;
-        }
-    }
-    let port = port.expect("the run says where it serves");
+    let port = groot_port(&mut stderr);
     let text = monitor_dump(port, 10, "220x200");
     assert!(text.contains("MONITOR ● connected"), "{text}");
     assert!(text.contains("root RUNNING"), "{text}");
@@ -341,13 +327,7 @@ fn monitor_reads_behaviortree_cpp_and_hoi_bt_numbers_nodes_as_it_does() {
         .unwrap();
     let mut err = BufReader::new(run.stderr.take().unwrap());
     let run = Killed(run);
-    let line = wait_for_line(&mut err, "Groot2 monitor on 127.0.0.1:");
-    let ours_port: u16 = line
-        .split("Groot2 monitor on 127.0.0.1:")
-        .nth(1)
-        .and_then(|r| r.split(|c: char| !c.is_ascii_digit()).next())
-        .and_then(|p| p.parse().ok())
-        .unwrap();
+    let ours_port = groot_port(&mut err);
     let ours = served_tree(ours_port);
     drop(run);
     let describe = |t: &hoi_groot2::RemoteTree| -> Vec<(Option<u16>, String, String, Option<u32>)> {

@@ -54,3 +54,25 @@ pub fn save(path: &Path, text: &str) {
 pub fn toy_tree() -> String {
     data_text("toy_reactive.xml")
 }
+
+/// The port a `hoi-bt run --groot 127.0.0.1:0` child serves on, read from its stderr's
+/// `Groot2 monitor on 127.0.0.1:PORT` line (port 0 picks a free pair).
+pub fn groot_port(stderr: &mut impl std::io::BufRead) -> u16 {
+    let mut seen = String::new();
+    for _ in 0..20 {
+        let mut line = String::new();
+        if stderr.read_line(&mut line).unwrap() == 0 {
+            break;
+        }
+        if let Some(port) = line
+            .split("Groot2 monitor on 127.0.0.1:")
+            .nth(1)
+            .and_then(|rest| rest.split(|c: char| !c.is_ascii_digit()).next())
+            .and_then(|p| p.parse::<u16>().ok())
+        {
+            return port;
+        }
+        seen.push_str(&line);
+    }
+    panic!("no Groot2 line on stderr: {seen}");
+}
