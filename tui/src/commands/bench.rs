@@ -30,6 +30,10 @@ pub enum Bench {
     Inspector(super::bench_inspector::InspectorArgs),
     /// Speed of the simulated world: `{"arm_rtf","scene_rtf","scene_rtf_idle_arm","pour_s",…}`.
     Sim(super::bench_sim::SimArgs),
+    /// What a Groot2 monitor polling STATUS costs a run, and its round trips:
+    /// `{"plain_median_s","polled_median_s","overhead_pct","status_rtt_p50_ms","status_rtt_p99_ms",…}`.
+    #[cfg(feature = "groot2")]
+    Groot(super::bench_groot::GrootArgs),
     /// HOI4ABOT forward-pass speed (candle, CPU), median ms per call for each pair count:
     /// `{"config","variant","frames","threads","results":[{"pairs","median_ms",…}]}`.
     Model(super::bench_model::ModelArgs),
@@ -53,6 +57,8 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
         Bench::Sim(a) => super::bench_sim::run(a, app),
         Bench::Inspector(a) => super::bench_inspector::run(a),
         Bench::Model(a) => super::bench_model::run(a),
+        #[cfg(feature = "groot2")]
+        Bench::Groot(a) => super::bench_groot::run(a),
     }
 }
 

@@ -1,6 +1,8 @@
 //! One module per `hoi-bt` subcommand; each has an `Args` (clap) and a `run`.
 
 pub mod bench;
+#[cfg(feature = "groot2")]
+pub mod bench_groot;
 pub mod bench_inspector;
 pub mod bench_model;
 pub mod bench_reload;

@@ -341,3 +341,28 @@ fn monitor_reads_behaviortree_cpp_and_hoi_bt_numbers_nodes_as_it_does() {
     assert_eq!(ours.blackboards, theirs.blackboards);
     assert!(theirs.unmodelled.is_empty(), "{:?}", theirs.unmodelled);
 }
+
+/// `hoi-bt bench groot` runs both sides and polls the served one (a short run: the figures
+/// themselves are the benchmark's, not this test's).
+#[test]
+fn bench_groot_polls_the_served_side() {
+    let out = Command::new(BIN)
+        .current_dir(root())
+        .args(["bench", "groot", "--runs", "1", "--"])
+        .args(["--seconds", "3", "--particles", "20"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let line: serde_json::Value =
+        serde_json::from_slice(out.stdout.trim_ascii()).unwrap_or_else(|e| {
+            panic!("{e}: {}", String::from_utf8_lossy(&out.stdout));
+        });
+    assert!(line["polls"].as_u64().unwrap() > 0, "{line}");
+    assert!(line["status_rtt_p99_ms"].as_f64().unwrap() > 0.0, "{line}");
+    assert!(line["plain_median_s"].as_f64().unwrap() > 0.0, "{line}");
+    assert!(line["overhead_pct"].is_number(), "{line}");
+}
