@@ -487,3 +487,37 @@ fn toy_tree_no_color_help_and_search() {
     pty.keys("q");
     assert_eq!(pty.exit_code(), 0, "q exits 0");
 }
+
+/// `hoi-bt monitor` in a terminal over a served run (issue 21's client): the remote tree
+/// appears with its statuses, the header says connected; when the run goes away it says so
+/// and keeps the last view; `q` exits 0.
+#[cfg(feature = "groot2")]
+#[test]
+fn monitor_in_a_pty_follows_a_served_run_and_its_end() {
+    use std::io::BufReader;
+    use std::process::{Command, Stdio};
+    let mut run = Command::new(BIN)
+        .current_dir(root())
+        .args(["run", "trees/pour.xml", "--headless", "--speed", "1"])
+        .args(["--particles", "20", "--seconds", "120"])
+        .args(["--groot", "127.0.0.1:0"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stderr = BufReader::new(run.stderr.take().unwrap());
+    let port = super::util::groot_port(&mut stderr);
+    let mut pty = Pty::spawn(&["monitor", &port.to_string()], 120, 40, &[]);
+    pty.wait("the remote tree, running", |s| {
+        s.contains("MONITOR ● connected") && s.contains("▶ ▾ → Sequence bartender")
+    });
+    pty.wait("status changes in the events", |s| {
+        s.contains("IDLE → RUNNING")
+    });
+    let _ = run.kill();
+    let _ = run.wait();
+    pty.wait("the lost publisher", |s| s.contains("not connected"));
+    assert!(pty.screen().contains("bartender"), "the last view stays");
+    pty.keys("q");
+    assert_eq!(pty.exit_code(), 0);
+}
