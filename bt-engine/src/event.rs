@@ -10,6 +10,12 @@ use crate::def::NodeKind;
 use crate::status::Status;
 use crate::value::Value;
 
+/// A node's uid as traces (and Groot2) number it: BehaviorTree.CPP's creation order from 1,
+/// which is the engine's pre-order index plus one.
+pub fn trace_uid(engine_uid: u32) -> u64 {
+    u64::from(engine_uid) + 1
+}
+
 /// Static facts about one node of a built tree.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NodeInfo {
@@ -225,17 +231,18 @@ impl Event<'_> {
         }
     }
 
-    /// The event as the JSON object a trace line holds.
+    /// The event as the JSON object a trace line holds. Node uids are written in
+    /// BehaviorTree.CPP's numbering ([`trace_uid`]: from 1, the `_uid` Groot2 shows).
     pub fn to_json(&self) -> Json {
         match self {
             Event::Tree { nodes } => json!({
                 "event": "tree",
                 "nodes": nodes.iter().map(|n| json!({
-                    "uid": n.uid,
+                    "uid": trace_uid(n.uid),
                     "path": n.path,
                     "type": n.type_name,
                     "name": n.name,
-                    "parent": n.parent,
+                    "parent": n.parent.map(trace_uid),
                     "kind": n.kind.as_str(),
                 })).collect::<Vec<_>>(),
             }),
@@ -249,7 +256,7 @@ impl Event<'_> {
                 "event": "status",
                 "tick": tick,
                 "time_s": round_time(*time),
-                "uid": node.uid,
+                "uid": trace_uid(node.uid),
                 "path": node.path,
                 "type": node.type_name,
                 "name": node.name,

@@ -58,7 +58,7 @@ pub fn pose7(p: &hoi_robot::Pose) -> Pose7 {
 /// The command the arm or gripper is executing, and who owns it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RobotCommand {
-    /// The owning node's uid.
+    /// The owning node's uid, numbered as the trace's `tree` event numbers it (from 1).
     #[serde(default)]
     pub owner: Option<u32>,
     /// The owning node's path.

@@ -7,9 +7,9 @@
 //! [`Groot2Handle::publish`] after every tick applies hook changes, snapshots the blackboard
 //! when asked, and puts every hook change in the trace. Hooks that change results are refused
 //! unless [`ServerOptions::allow_result_hooks`]; the protocol has no authentication.
-//! Protocol uids are the engine's plus one (BehaviorTree.CPP counts from 1). The other way,
-//! [`Groot2Client`] asks any publisher (hoi-bt's or BehaviorTree.CPP's) for `T`, `S` and `B`,
-//! and [`RemoteTree`] turns its XML and statuses into an engine snapshot (`hoi-bt monitor`).
+//! Protocol uids are the engine's plus one (BehaviorTree.CPP counts from 1), as traces write
+//! them. The other way, [`Groot2Client`] asks any publisher (hoi-bt's or BehaviorTree.CPP's)
+//! for `T`, `S` and `B`, and [`RemoteTree`] makes its XML and statuses an engine snapshot.
 
 pub mod client;
 pub mod hooks;

@@ -114,9 +114,10 @@ impl RemoteTree {
                 }),
                 "TreeNodesModel" => {
                     for m in elements(el) {
-                        if let (Some(kind), Some(id)) =
-                            (NodeKind::from_element(m.tag_name().name()), m.attribute("ID"))
-                        {
+                        if let (Some(kind), Some(id)) = (
+                            NodeKind::from_element(m.tag_name().name()),
+                            m.attribute("ID"),
+                        ) {
                             models.insert(id.to_string(), kind);
                         }
                     }
@@ -366,7 +367,6 @@ mod tests {
 
     use super::*;
     use crate::model::TreeModel;
-
 
     fn tree() -> Tree {
         let set = format::load_text("main.xml", None, crate::model::tests::XML).unwrap();

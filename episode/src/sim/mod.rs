@@ -449,7 +449,7 @@ impl SimEpisode {
                 .find(|(t, _)| Some(t.as_str()) == type_name)
                 .map_or("hold", |(_, k)| k.as_str());
             RobotCommand {
-                owner: Some(uid),
+                owner: Some(uid.saturating_add(1)),
                 node: node.map(|n| n.path.clone()).unwrap_or_default(),
                 kind: kind.to_string(),
                 progress: None,

@@ -395,16 +395,16 @@ pub fn run_terminal(mut player: Player, name: &str) -> Result<(), InspectorError
 mod tests {
     use super::*;
 
-    const TRACE: &str = r#"{"event":"tree","nodes":[{"uid":0,"path":"Main/Sequence[0]","type":"Sequence","name":"job","parent":null,"kind":"Control"},{"uid":1,"path":"Main/job/work","type":"TestAction","name":"work","parent":0,"kind":"Action"}]}
+    const TRACE: &str = r#"{"event":"tree","nodes":[{"uid":1,"path":"Main/Sequence[0]","type":"Sequence","name":"job","parent":null,"kind":"Control"},{"uid":2,"path":"Main/job/work","type":"TestAction","name":"work","parent":1,"kind":"Action"}]}
 {"event":"blackboard","tick":0,"time_s":0.0,"key":"threshold","value":0.6,"type":"double","writer":null}
-{"event":"status","tick":1,"time_s":0.0,"uid":0,"path":"Main/job","type":"Sequence","name":"job","status":"RUNNING","prev":"IDLE"}
-{"event":"status","tick":1,"time_s":0.0,"uid":1,"path":"Main/job/work","type":"TestAction","name":"work","status":"RUNNING","prev":"IDLE"}
+{"event":"status","tick":1,"time_s":0.0,"uid":1,"path":"Main/job","type":"Sequence","name":"job","status":"RUNNING","prev":"IDLE"}
+{"event":"status","tick":1,"time_s":0.0,"uid":2,"path":"Main/job/work","type":"TestAction","name":"work","status":"RUNNING","prev":"IDLE"}
 {"event":"tick_end","tick":1,"time_s":0.0,"status":"RUNNING"}
 
 {"event":"robot","tick":2,"time_s":0.02,"tcp":[0.4,0,0.3,1,0,0,0],"gripper_width":0.08,"grasped":null,"command":null,"safety":"ok","q":[]}
 {"event":"tick_end","tick":2,"time_s":0.02,"status":"RUNNING"}
-{"event":"status","tick":3,"time_s":0.04,"uid":1,"path":"Main/job/work","type":"TestAction","name":"work","status":"SUCCESS","prev":"RUNNING"}
-{"event":"status","tick":3,"time_s":0.04,"uid":0,"path":"Main/job","type":"Sequence","name":"job","status":"SUCCESS","prev":"RUNNING"}
+{"event":"status","tick":3,"time_s":0.04,"uid":2,"path":"Main/job/work","type":"TestAction","name":"work","status":"SUCCESS","prev":"RUNNING"}
+{"event":"status","tick":3,"time_s":0.04,"uid":1,"path":"Main/job","type":"Sequence","name":"job","status":"SUCCESS","prev":"RUNNING"}
 {"event":"tick_end","tick":3,"time_s":1.04,"status":"SUCCESS"}
 "#;
 
@@ -464,12 +464,12 @@ mod tests {
                 "before the `tree`",
             ),
             (
-                "{\"event\":\"tree\",\"nodes\":[{\"uid\":0,\"path\":\"M/a\",\"type\":\"A\",\"parent\":null}]}\n\n{\"event\":\"status\",\"tick\":1,\"uid\":4,\"status\":\"RUNNING\"}",
+                "{\"event\":\"tree\",\"nodes\":[{\"uid\":1,\"path\":\"M/a\",\"type\":\"A\",\"parent\":null}]}\n\n{\"event\":\"status\",\"tick\":1,\"uid\":4,\"status\":\"RUNNING\"}",
                 3,
                 "the tree has 1 nodes",
             ),
             (
-                "{\"event\":\"tree\",\"nodes\":[{\"uid\":0,\"path\":\"M/a\",\"type\":\"A\",\"parent\":null}]}\n{\"event\":\"status\",\"tick\":1,\"uid\":0,\"status\":\"RUNING\"}",
+                "{\"event\":\"tree\",\"nodes\":[{\"uid\":1,\"path\":\"M/a\",\"type\":\"A\",\"parent\":null}]}\n{\"event\":\"status\",\"tick\":1,\"uid\":1,\"status\":\"RUNING\"}",
                 2,
                 "not a node status",
             ),
@@ -479,7 +479,7 @@ mod tests {
                 "non-negative integer",
             ),
             (
-                "{\"event\":\"tree\",\"nodes\":[{\"uid\":0,\"path\":\"M/a\",\"type\":\"A\",\"parent\":3}]}",
+                "{\"event\":\"tree\",\"nodes\":[{\"uid\":1,\"path\":\"M/a\",\"type\":\"A\",\"parent\":3}]}",
                 1,
                 "not before it",
             ),

@@ -192,21 +192,27 @@ fn parse_tree(o: &Map<String, Json>, line: usize) -> Result<Vec<NodeInfo>, Trace
                 format!("`tree` event: node {i} is not an object"),
             ));
         };
-        let uid = field_u64(n, "uid", "tree", line)?;
-        if uid != i as u64 {
+        // Traces number nodes from 1 (BehaviorTree.CPP's and Groot2's uids); the index is one less.
+        let written = field_u64(n, "uid", "tree", line)?;
+        if written != i as u64 + 1 {
             return Err(err(
                 line,
-                format!("`tree` event: node {i} has uid {uid} (nodes must be in uid order)"),
+                format!(
+                    "`tree` event: node {i} has uid {written} (nodes must be in uid order, from 1)"
+                ),
             ));
         }
+        let uid = written - 1;
         let parent = match n.get("parent") {
             None | Some(Json::Null) => None,
             Some(p) => match p.as_u64() {
-                Some(p) if p < uid => Some(p as u32),
+                Some(p) if p >= 1 && p < written => Some((p - 1) as u32),
                 _ => {
                     return Err(err(
                         line,
-                        format!("`tree` event: node {uid} has parent {p}, which is not before it"),
+                        format!(
+                            "`tree` event: node {written} has parent {p}, which is not before it"
+                        ),
                     ));
                 }
             },
@@ -261,19 +267,23 @@ impl Trace {
                     Record::Tree(nodes)
                 }
                 "status" => {
-                    let uid = field_u64(&o, "uid", "status", line)?;
+                    let written = field_u64(&o, "uid", "status", line)?;
                     match nodes_now {
                         None => {
                             return Err(err(line, "a `status` event before the `tree` event"));
                         }
-                        Some(n) if uid >= n as u64 => {
+                        Some(n) if written == 0 || written > n as u64 => {
                             return Err(err(
                                 line,
-                                format!("`status` event for node {uid}; the tree has {n} nodes"),
+                                format!(
+                                    "`status` event for node {written}; the tree has {n} nodes \
+                                     (uids 1 to {n})"
+                                ),
                             ));
                         }
                         Some(_) => {}
                     }
+                    let uid = written - 1;
                     Record::Status {
                         tick: field_u64(&o, "tick", "status", line)?,
                         time: field_time(&o, "status", line)?,
