@@ -7,9 +7,11 @@
 //! overhead in percent of the plain median, and the STATUS round trips' p50 / p99 / max over
 //! every poll of every polled run.
 //!
-//! The two sides run the same seeded episode, so they do the same work; only the monitor
-//! differs. On a loaded machine both sides are slowed alike, and the overhead is the figure
-//! to quote, not the absolute seconds.
+//! Each run's CPU seconds (user + system, every thread, the whole process: Linux's `/proc`
+//! accounting of a waited-for child) are reported too: on a loaded machine the wall clock also
+//! measures the other processes, CPU time only the run, so `cpu_overhead_pct` is the figure
+//! to quote there. The two sides run the same seeded episode, so they do the same work; only
+//! the monitor differs.
 
 use std::io::{BufRead, BufReader};
 use std::path::PathBuf;
@@ -56,8 +58,16 @@ fn quantile(v: &[f64], q: f64) -> f64 {
     v[rank - 1]
 }
 
-/// One run; with `poll`, the round trips (ms) of the STATUS polls made during it.
-fn one_run(args: &GrootArgs, poll: bool, dir: &std::path::Path) -> miette::Result<(f64, Vec<f64>)> {
+/// What one run measured.
+struct RunFigures {
+    wall_s: f64,
+    cpu_s: Option<f64>,
+    /// The round trips (ms) of the STATUS polls made during it.
+    round_trips: Vec<f64>,
+}
+
+/// One run, polled or not.
+fn one_run(args: &GrootArgs, poll: bool, dir: &std::path::Path) -> miette::Result<RunFigures> {
     let exe = std::env::current_exe().map_err(|e| miette::miette!("cannot find hoi-bt: {e}"))?;
     let summary = dir.join(if poll { "polled.json" } else { "plain.json" });
     let mut cmd = Command::new(exe);
@@ -73,6 +83,7 @@ fn one_run(args: &GrootArgs, poll: bool, dir: &std::path::Path) -> miette::Resul
     if poll {
         cmd.args(["--groot", "127.0.0.1:0"]);
     }
+    let cpu_before = super::bench_inspector::children_cpu_s();
     let mut child = cmd
         .spawn()
         .map_err(|e| miette::miette!("cannot start hoi-bt run: {e}"))?;
@@ -132,6 +143,9 @@ fn one_run(args: &GrootArgs, poll: bool, dir: &std::path::Path) -> miette::Resul
     let status = child
         .wait()
         .map_err(|e| miette::miette!("hoi-bt run did not finish: {e}"))?;
+    let cpu_s = cpu_before
+        .zip(super::bench_inspector::children_cpu_s())
+        .map(|(a, b)| b - a);
     let text = std::fs::read_to_string(&summary).map_err(|e| {
         miette::miette!(
             "the run ({status}) wrote no summary ({e}):\n{}",
@@ -142,7 +156,11 @@ fn one_run(args: &GrootArgs, poll: bool, dir: &std::path::Path) -> miette::Resul
         .ok()
         .and_then(|v| v["wall_s"].as_f64())
         .ok_or_else(|| miette::miette!("the run's summary has no wall_s"))?;
-    Ok((wall, round_trips))
+    Ok(RunFigures {
+        wall_s: wall,
+        cpu_s,
+        round_trips,
+    })
 }
 
 /// Measures and prints the JSON line.
@@ -167,6 +185,8 @@ pub fn run(args: GrootArgs) -> miette::Result<ExitCode> {
 fn measure(args: &GrootArgs, dir: &std::path::Path) -> miette::Result<ExitCode> {
     let mut plain = Vec::new();
     let mut polled = Vec::new();
+    let mut plain_cpu = Vec::new();
+    let mut polled_cpu = Vec::new();
     let mut rtts = Vec::new();
     for i in 0..args.runs {
         eprintln!(
@@ -174,13 +194,18 @@ fn measure(args: &GrootArgs, dir: &std::path::Path) -> miette::Result<ExitCode> 
             i + 1,
             args.runs
         );
-        plain.push(one_run(args, false, dir)?.0);
-        let (wall, r) = one_run(args, true, dir)?;
-        polled.push(wall);
-        rtts.extend(r);
+        let a = one_run(args, false, dir)?;
+        plain.push(a.wall_s);
+        plain_cpu.push(a.cpu_s);
+        let b = one_run(args, true, dir)?;
+        polled.push(b.wall_s);
+        polled_cpu.push(b.cpu_s);
+        rtts.extend(b.round_trips);
     }
     rtts.sort_by(f64::total_cmp);
     let (p, q) = (median(plain.clone()), median(polled.clone()));
+    let cpu = |v: &[Option<f64>]| v.iter().copied().collect::<Option<Vec<f64>>>().map(median);
+    let (pc, qc) = (cpu(&plain_cpu), cpu(&polled_cpu));
     println!(
         "{}",
         json!({
@@ -192,6 +217,9 @@ fn measure(args: &GrootArgs, dir: &std::path::Path) -> miette::Result<ExitCode> 
             "plain_median_s": p,
             "polled_median_s": q,
             "overhead_pct": (q - p) / p * 100.0,
+            "plain_cpu_s": plain_cpu,
+            "polled_cpu_s": polled_cpu,
+            "cpu_overhead_pct": pc.zip(qc).map(|(a, b)| (b - a) / a * 100.0),
             "polls": rtts.len(),
             "status_rtt_p50_ms": quantile(&rtts, 0.5),
             "status_rtt_p99_ms": quantile(&rtts, 0.99),

@@ -255,7 +255,7 @@ fn process_cpu_s(pid: u32) -> Option<f64> {
 }
 
 /// CPU seconds of this process's waited-for children (cutime + cstime).
-fn children_cpu_s() -> Option<f64> {
+pub(crate) fn children_cpu_s() -> Option<f64> {
     stat_cpu_s(&std::fs::read_to_string("/proc/self/stat").ok()?, 16)
 }
 
