@@ -2,8 +2,9 @@
 //! hand (a sensor ball: it never pushes objects), following a list of [`HumanAction`]s one after
 //! the other.
 //!
-//! The torso walks at the scripted speed, facing where it goes; the hand rests 0.25 m in front
-//! of the torso at 1.0 m height and moves at 0.5 m/s when reaching. A grabbed object becomes
+//! The torso walks at the scripted speed, turning to face where it goes at most [`TURN_RATE`]
+//! (it keeps walking while it turns, so the walk takes as long as without turning); the hand
+//! rests 0.25 m in front of the torso at 1.0 m height and moves at 0.5 m/s when reaching. A grabbed object becomes
 //! kinematic and follows the hand rigidly until released (or put back where it was taken).
 
 use nalgebra::{Isometry3, Vector2, Vector3};
@@ -23,6 +24,21 @@ pub const HAND_REST_FORWARD: f64 = 0.25;
 pub const HAND_REST_HEIGHT: f64 = 1.0;
 /// A hand farther than this from an object's grasp point cannot grab it (m).
 pub const GRAB_REACH: f64 = 0.03;
+/// Fastest turn of the torso about the vertical (rad/s): 120°/s, a brisk turn (people walking
+/// turn at about 90–180°/s). A held object turns with the hand frame, so this also bounds how
+/// fast it swings: a 180° turn takes 1.5 s, not one step.
+pub const TURN_RATE: f64 = 2.0 * std::f64::consts::PI / 3.0;
+
+/// `angle` wrapped into (−π, π].
+fn wrap_angle(angle: f64) -> f64 {
+    let wrapped = (angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+        - std::f64::consts::PI;
+    if wrapped <= -std::f64::consts::PI {
+        wrapped + std::f64::consts::TAU
+    } else {
+        wrapped
+    }
+}
 
 /// One step of a human's script.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -253,7 +269,21 @@ impl Human {
         self.script.get(self.step)
     }
 
-    /// Walks toward `target`; true once there.
+    /// Turns toward `heading` (rad) by at most [`TURN_RATE`] × `dt`, the shorter way; true
+    /// once facing it.
+    pub fn turn_toward(&mut self, heading: f64, dt: f64) -> bool {
+        let error = wrap_angle(heading - self.heading);
+        let most = TURN_RATE * dt.max(0.0);
+        if error.abs() <= most {
+            self.heading = wrap_angle(heading);
+            true
+        } else {
+            self.heading = wrap_angle(self.heading + most.copysign(error));
+            false
+        }
+    }
+
+    /// Walks toward `target`, turning toward it at most [`TURN_RATE`]; true once there.
     pub fn walk_toward(&mut self, target: &Vector2<f64>, speed: f64, dt: f64) -> bool {
         let d = target - self.position;
         let dist = d.norm();
@@ -263,7 +293,7 @@ impl Human {
         if arrived {
             self.position = *target;
         } else {
-            self.heading = d.y.atan2(d.x);
+            self.turn_toward(d.y.atan2(d.x), dt);
             self.position += d / dist * step;
         }
         // Walking carries the hand (and what it holds) along with the torso.
@@ -355,5 +385,56 @@ mod tests {
             "{}",
             h.hand
         );
+    }
+
+    #[test]
+    fn turning_to_walk_back_takes_its_time_and_a_held_object_swings_gently() {
+        // Facing +x with a cup held 10 cm in front of the hand, the human turns to walk to −x.
+        let mut h = Human::new(1, Vector2::new(1.0, 0.0), 0.0, vec![]);
+        let in_hand = Isometry3::translation(0.10, 0.0, 0.0);
+        h.take_hold(0, in_hand);
+        let dt = 1e-3;
+        let frame_ticks = 100; // 0.1 s camera frames
+        let mut cup = (h.hand_pose() * in_hand).translation.vector;
+        let mut heading = h.heading;
+        let mut turned_after = None;
+        for tick in 1..=4000 {
+            h.walk_toward(&Vector2::new(-1.0, 0.0), 0.5, dt);
+            if turned_after.is_none() && (h.heading.abs() - std::f64::consts::PI).abs() < 1e-12 {
+                turned_after = Some(f64::from(tick) * dt);
+            }
+            if tick % frame_ticks == 0 {
+                let now = (h.hand_pose() * in_hand).translation.vector;
+                let turned = wrap_angle(h.heading - heading).abs();
+                assert!(
+                    turned <= TURN_RATE * 0.1 + 1e-9,
+                    "{:.1}° in one frame at tick {tick}",
+                    turned.to_degrees()
+                );
+                // The walk carries it 5 cm per frame; the turn adds at most ω·r·Δt = 2.1 cm.
+                let swing = (now - cup).norm();
+                assert!(swing <= 0.05 + TURN_RATE * 0.1 * 0.10 + 1e-9, "{swing} m");
+                cup = now;
+                heading = h.heading;
+            }
+        }
+        // 180° at 120°/s: 1.5 s, while walking on.
+        let t = turned_after.unwrap();
+        assert!((t - 1.5).abs() < 2e-3, "{t}");
+    }
+
+    #[test]
+    fn a_turn_goes_the_shorter_way_across_the_wrap() {
+        let mut h = Human::new(1, Vector2::zeros(), 170f64.to_radians(), vec![]);
+        assert!(!h.turn_toward(-170f64.to_radians(), 0.01));
+        // 1.2° on toward 180° (20° to go), not back the long way (340°).
+        assert!((h.heading - 171.2f64.to_radians()).abs() < 1e-9, "{}", h.heading);
+        let mut ticks = 1;
+        while !h.turn_toward(-170f64.to_radians(), 0.01) {
+            ticks += 1;
+        }
+        assert_eq!(ticks, 17);
+        assert!((h.heading - (-170f64).to_radians()).abs() < 1e-12);
+        assert!((wrap_angle(3.0 * std::f64::consts::PI).abs() - std::f64::consts::PI).abs() < 1e-12);
     }
 }

@@ -254,10 +254,9 @@ fn step_human(h: &mut Human, objects: &mut [ForecastObject], now: f64, dt: f64) 
                 Some(i) => {
                     let c = objects[i].pose.translation.vector;
                     let target = side.stand_point(Vector2::new(c.x, c.y), *distance);
-                    let done = h.walk_toward(&target, *speed, dt);
-                    if done {
-                        h.heading = (c.y - h.position.y).atan2(c.x - h.position.x);
-                    }
+                    // Arrived: turn to face the object, as the world's human does.
+                    let done = h.walk_toward(&target, *speed, dt)
+                        && h.turn_toward((c.y - h.position.y).atan2(c.x - h.position.x), dt);
                     (done, false)
                 }
                 None => (true, false),

@@ -1012,12 +1012,10 @@ impl SimWorld {
                 };
                 let c = pose.translation.vector;
                 let target = side.stand_point(nalgebra::Vector2::new(c.x, c.y), *distance);
-                let done = self.humans[h].walk_toward(&target, *speed, dt);
-                if done {
-                    // Arrived: face the object.
-                    let human = &mut self.humans[h];
-                    human.heading = (c.y - human.position.y).atan2(c.x - human.position.x);
-                }
+                let human = &mut self.humans[h];
+                // Arrived: turn to face the object (at the human's turn rate).
+                let done = human.walk_toward(&target, *speed, dt)
+                    && human.turn_toward((c.y - human.position.y).atan2(c.x - human.position.x), dt);
                 (done, Activity::Walking)
             }
             HumanAction::Wait { seconds } => (elapsed + dt > *seconds, Activity::Idle),

@@ -360,6 +360,16 @@ impl SimEpisode {
         self
     }
 
+    /// Puts the perception source behind `wrap`: the camera, the oracle's ground truth and the
+    /// model keep feeding it (`hoi-bt soak` schedules perception dropouts this way).
+    pub fn wrap_perception(
+        mut self,
+        wrap: impl FnOnce(Box<dyn Perception>) -> Box<dyn Perception>,
+    ) -> Self {
+        self.perception.wrap_source(wrap);
+        self
+    }
+
     /// Replaces the robot the nodes command (an `App`'s driver); the `robot` trace events and
     /// the safe hold then use it. The simulated scene keeps stepping.
     pub fn with_robot(mut self, robot: SharedRobot) -> Self {

@@ -228,6 +228,27 @@ impl ProblemLog {
     }
 }
 
+/// No source: what the feed holds for the moment [`PerceptionFeed::wrap_source`] takes the
+/// source out; it is never stepped.
+struct Unplugged;
+
+impl Perception for Unplugged {
+    fn name(&self) -> String {
+        "unplugged".into()
+    }
+
+    fn step(&mut self, now: Duration) -> hoi_perception::PerceptionFrame {
+        hoi_perception::PerceptionFrame {
+            time: now,
+            ..Default::default()
+        }
+    }
+
+    fn health(&self, _now: Duration) -> Health {
+        Health::Lost
+    }
+}
+
 /// Where the scene is: the table's centre and the objects in track order.
 pub(crate) struct SceneLayout<'a> {
     pub(crate) centre: [f64; 3],
@@ -250,6 +271,16 @@ impl PerceptionFeed {
             last_labels: Vec::new(),
             problems: ProblemLog::default(),
         }
+    }
+
+    /// Puts the source behind `wrap` (the camera and the ground-truth feed stay, feeding the
+    /// wrapped source as before): `hoi-bt soak`'s scheduled dropouts.
+    pub(crate) fn wrap_source(
+        &mut self,
+        wrap: impl FnOnce(Box<dyn Perception>) -> Box<dyn Perception>,
+    ) {
+        let source = std::mem::replace(&mut self.source, Box::new(Unplugged));
+        self.source = wrap(source);
     }
 
     /// Replaces the source (an `App`'s): the oracle's ground-truth feed and the camera go.

@@ -16,6 +16,11 @@
 //! already has (resume, or extend with more trials or cells); `experiment.json` records the
 //! settings that change a trial's result, and a run with other settings is refused.
 //!
+//! SIGINT or SIGTERM stops the sweep: no new trial starts, the running ones are halted (each
+//! robot brought to a safe hold) and left out, `trials.csv` keeps every finished trial (whole
+//! rows, sorted), no summary is written, and the exit status is 130 or 143; the same command
+//! resumes. A second signal ends the robots' settling at once.
+//!
 //! `--liquid off` (the default) empties the bottle: the run measures fluency and serving time,
 //! not the pour (`hoi-bt skill eval` does); since an empty cup never fills, each human's
 //! `wait_until_filled` becomes a wait of its timeout. `--liquid on` keeps the scenarios' liquid
@@ -126,6 +131,8 @@ pub struct Outcome {
     pub skipped: usize,
     /// The perception source used.
     pub perception: String,
+    /// The stop signal that ended the sweep early (no summary was written then).
+    pub stopped: Option<hoi_episode::run_loop::StopSignal>,
 }
 
 /// Loads a scenario by built-in name, or from a file when the name is a path that exists.
@@ -207,7 +214,23 @@ fn settings_json(
 
 /// Runs `hoi-bt experiment`. Exit 0 when every trial ran; `Err` for invalid input (exit 2).
 pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
+    let signals = crate::signals::StopSignals::listen(crate::signals::SecondSignal::Hurry)
+        .map_err(|e| miette!("cannot listen for SIGINT/SIGTERM: {e}"))?;
     let outcome = execute(&args, app)?;
+    drop(signals);
+    if let Some(signal) = outcome.stopped {
+        crate::signals::eprint_stopped(
+            signal,
+            &format!(
+                "{} trials run now, {} already there, all in {} (partial: no summary written; \
+                 the same command resumes)",
+                outcome.ran,
+                outcome.skipped,
+                args.out.join("trials.csv").display()
+            ),
+        );
+        return Ok(ExitCode::from(signal.exit_code()));
+    }
     println!(
         "experiment: {} trials run, {} already in {}; perception {}; summary in {}",
         outcome.ran,
@@ -369,12 +392,14 @@ pub fn execute(args: &Args, app: &App) -> miette::Result<Outcome> {
         .append(true)
         .open(&trials_path)
         .map_err(|e| miette!("cannot open {}: {e}", trials_path.display()))?;
+    let mut ran = 0;
     let failure = run_all(&setup, &todo, jobs, |row| {
         let line = row.to_line() + "\n";
         file.write_all(line.as_bytes())
             .and_then(|()| file.flush())
             .map_err(|e| format!("cannot append to {}: {e}", trials_path.display()))?;
         rows.insert(row.key(), row);
+        ran += 1;
         Ok(())
     });
     drop(file);
@@ -383,6 +408,16 @@ pub fn execute(args: &Args, app: &App) -> miette::Result<Outcome> {
     }
     // Sorted, so the file does not depend on the order the threads finished in.
     write_atomically(&trials_path, &table::trials_text(rows.values()))?;
+    if let Some(signal) = crate::signals::received() {
+        // Stopped: the summaries of a partial sweep would read as the sweep's.
+        return Ok(Outcome {
+            cells: Vec::new(),
+            ran,
+            skipped,
+            perception: perception_name(&perception).into(),
+            stopped: Some(signal),
+        });
+    }
 
     // Summaries from the file as written (the same numbers a resumed run reads back).
     let text = std::fs::read_to_string(&trials_path)
@@ -400,9 +435,10 @@ pub fn execute(args: &Args, app: &App) -> miette::Result<Outcome> {
     }
     Ok(Outcome {
         cells,
-        ran: todo.len(),
+        ran,
         skipped,
         perception: perception_name(&perception).into(),
+        stopped: None,
     })
 }
 
@@ -411,7 +447,8 @@ fn perception_name(p: &PerceptionSpec) -> &'static str {
 }
 
 /// Runs `todo` on `jobs` threads, handing each finished row to `sink` on this thread; the
-/// first error (a trial that cannot be set up or panicked, or the sink's) stops the rest.
+/// first error (a trial that cannot be set up or panicked, or the sink's) stops the rest. After
+/// a stop signal no trial starts, and the trials it cut short are left out.
 fn run_all(
     setup: &trial::TrialSetup,
     todo: &[TrialSpec],
@@ -428,7 +465,7 @@ fn run_all(
             let tx = tx.clone();
             let (next, stop) = (&next, &stop);
             scope.spawn(move || {
-                while !stop.load(Ordering::Relaxed) {
+                while !stop.load(Ordering::Relaxed) && crate::signals::received().is_none() {
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(spec) = todo.get(i) else { return };
                     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
@@ -455,6 +492,10 @@ fn run_all(
         for result in rx {
             match result.and_then(&mut sink) {
                 Ok(()) => progress.inc(),
+                // A trial the signal halted: not a result, and not a failure.
+                Err(e) if crate::signals::received().is_some() => {
+                    progress.println(&format!("experiment: {e}; robot brought to a safe hold, trial left out"));
+                }
                 Err(e) => {
                     stop.store(true, Ordering::Relaxed);
                     failure.get_or_insert(e);

@@ -16,6 +16,7 @@ pub mod scenario;
 pub mod sim;
 pub mod skill;
 pub mod skill_eval;
+pub mod soak;
 pub mod teach;
 pub mod test;
 pub mod train;
@@ -71,6 +72,8 @@ pub enum Command {
     Train(train::Args),
     /// Kinesthetic teaching in the simulator: guide the arm through waypoints, record the TCP.
     Teach(teach::Args),
+    /// Serve the `stream` scene for hours under reloads and perception dropouts; one JSON result.
+    Soak(soak::Args),
 }
 
 impl Command {
@@ -92,6 +95,7 @@ impl Command {
             Command::Replay(args) => replay::run(args),
             Command::Train(args) => train::run(args),
             Command::Teach(args) => teach::run(&args),
+            Command::Soak(args) => soak::run(args, app),
         }
     }
 }

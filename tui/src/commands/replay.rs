@@ -1,6 +1,7 @@
 //! `hoi-bt replay TRACE`: the terminal inspector over a recorded JSON-lines trace (`hoi-bt run
 //! --trace FILE`): play/pause, speed, seek and step, every view rebuilt from the trace.
 //! `--dump-at SECONDS` prints the views at that time as text instead (no terminal needed).
+//! SIGINT, SIGTERM or Ctrl-C leave the inspector, restore the terminal and exit 130 or 143.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -114,6 +115,13 @@ pub fn run(args: Args) -> miette::Result<ExitCode> {
     if !args.paused {
         player.toggle();
     }
+    let signals = crate::signals::StopSignals::listen(crate::signals::SecondSignal::Hurry)
+        .map_err(|e| miette::miette!("cannot listen for SIGINT/SIGTERM: {e}"))?;
     crate::inspector::replay::run_terminal(player, &name).map_err(|e| miette::miette!("{e}"))?;
+    drop(signals);
+    if let Some(signal) = crate::signals::received() {
+        crate::signals::eprint_stopped(signal, "the replay was left");
+        return Ok(ExitCode::from(signal.exit_code()));
+    }
     Ok(ExitCode::SUCCESS)
 }

@@ -6,6 +6,10 @@
 //! JSON summary: the scenario, the seed, the objects' placements, the frames and labels written,
 //! and every activity interval of the humans and the robot.
 //!
+//! SIGINT or SIGTERM stops the recording at the next frame: the frames written so far are
+//! flushed (complete lines only), the summary says `"partial": true` and `"stopped_by"`, and the
+//! exit status is 130 or 143.
+//!
 //! A scenario file that cannot be read or used is invalid input: the first line of the message
 //! is `file:line:column: message` (serde_yaml's position) and the exit status is 2.
 
@@ -14,6 +18,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use hoi_episode::run_loop::StopSignal;
 use hoi_sim::SimWorld;
 use hoi_sim::camera::PinholeCamera;
 use hoi_sim::labels::FrameRecord;
@@ -21,6 +26,8 @@ use hoi_sim::scenario::{DEFAULT_SCENARIO_PATH, Scenario, ScenarioError};
 use hoi_sim::world::{SIM_DT, SimConfig, human_track_id};
 use miette::miette;
 use serde_json::json;
+
+use crate::signals::{SecondSignal, StopSignals};
 
 /// Arguments of `hoi-bt sim`.
 #[derive(Debug, clap::Args)]
@@ -110,6 +117,9 @@ pub fn run(args: Args) -> miette::Result<ExitCode> {
         Box::new(BufWriter::new(file))
     };
     let write_error = |e: std::io::Error| miette!("cannot write `{}`: {e}", args.record.display());
+    // A stop signal ends the recording at the next frame, with what was written flushed.
+    let signals = StopSignals::listen(SecondSignal::Hurry)
+        .map_err(|e| miette!("cannot listen for SIGINT/SIGTERM: {e}"))?;
 
     let recorded = record_frames(&mut world, seconds, args.fps, &mut out).map_err(|e| match e {
         RecordError::Encode(frame, e) => miette!("cannot encode frame {frame}: {e}"),
@@ -118,6 +128,7 @@ pub fn run(args: Args) -> miette::Result<ExitCode> {
     let (frames, labels, interactions) = (recorded.frames, recorded.labels, recorded.interactions);
     out.flush().map_err(write_error)?;
     drop(out);
+    drop(signals);
 
     let (humans, robot) = world.activity_intervals();
     let humans: Vec<serde_json::Value> = humans
@@ -143,11 +154,20 @@ pub fn run(args: Args) -> miette::Result<ExitCode> {
         "objects": objects,
         "humans": humans,
         "robot": { "intervals": robot },
+        "partial": recorded.stopped.is_some(),
+        "stopped_by": recorded.stopped.map(StopSignal::name),
     });
     if to_stdout {
         eprintln!("{summary}");
     } else {
         println!("{summary}");
+    }
+    if let Some(signal) = recorded.stopped {
+        crate::signals::eprint_stopped(
+            signal,
+            &format!("{frames} frames recorded (a partial record)"),
+        );
+        return Ok(ExitCode::from(signal.exit_code()));
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -161,6 +181,8 @@ pub struct Recorded {
     pub labels: usize,
     /// Labels per predicate, in order of first appearance.
     pub interactions: Vec<(String, usize)>,
+    /// The stop signal that ended the recording early (`None`: it ran for all its seconds).
+    pub stopped: Option<StopSignal>,
 }
 
 /// Why [`record_frames`] stopped.
@@ -175,7 +197,8 @@ pub enum RecordError {
 /// Runs `world` for `seconds` simulated seconds with the robot's default camera and writes one
 /// JSON line ([`FrameRecord`]) per camera frame, `fps` frames per second, the first at the
 /// world's current tick when it falls on a frame. `hoi-bt sim --record` and the data generator
-/// of `hoi-bt train --generate` both record through this.
+/// of `hoi-bt train --generate` both record through this. A stop signal
+/// ([`crate::signals::received`]) ends it after the frame being written.
 pub fn record_frames(
     world: &mut SimWorld,
     seconds: f64,
@@ -188,6 +211,7 @@ pub fn record_frames(
     let mut frames = 0u64;
     let mut labels = 0usize;
     let mut interactions: Vec<(String, usize)> = Vec::new();
+    let mut stopped = None;
     loop {
         if world.tick() % ticks_per_frame == 0 {
             let record = FrameRecord {
@@ -207,6 +231,10 @@ pub fn record_frames(
                 .map_err(|e| RecordError::Encode(frames, e))?;
             writeln!(out, "{line}").map_err(RecordError::Write)?;
             frames += 1;
+            stopped = crate::signals::received();
+            if stopped.is_some() {
+                break;
+            }
         }
         if world.tick() >= total_ticks {
             break;
@@ -217,6 +245,7 @@ pub fn record_frames(
         frames,
         labels,
         interactions,
+        stopped,
     })
 }
 

@@ -16,6 +16,10 @@
 //! no bottle–cup collision: neither a point of the bottle's surface inside the cup's outer
 //! cylinder at any tick (as `sim/src/pour.rs` checks) nor any contact between the two that the
 //! physics reports (a contact impulse on the cup from the bottle).
+//!
+//! SIGINT or SIGTERM stops the evaluation: no arrangement starts, the running ones are halted
+//! (each robot brought to a safe hold) and left out, the summary covers the finished ones with
+//! `"partial": true` and `"stopped_by"`, and the exit status is 130 or 143.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -194,6 +198,12 @@ pub struct EvalSummary {
     pub pour_rate: f64,
     /// Per arrangement.
     pub results: Vec<ArrangementResult>,
+    /// Whether a stop signal cut the evaluation short (the rates are then over the finished
+    /// arrangements, `results`).
+    pub partial: bool,
+    /// The stop signal that did (`SIGINT`, `SIGTERM`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped_by: Option<&'static str>,
 }
 
 /// Collects the nodes' log messages.
@@ -307,9 +317,15 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
     run_loop
         .tree_mut()
         .add_sink(Box::new(WarningSink(Arc::clone(&warnings))));
+    // A stop signal halts the arrangement (the robot held); cut short, it is no result.
+    let subscription = crate::signals::subscribe(run_loop.controls());
     let end = run_loop.run(&mut |_, _| {});
+    drop(subscription);
     if let End::NodeError(e) = &end {
         return Err(e.clone());
+    }
+    if let End::Signal(signal) = &end {
+        return Err(format!("arrangement {index}: stopped by {}", signal.name()));
     }
     let tree = run_loop.tree();
     let failed_node = tree
@@ -385,7 +401,7 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
                 loop {
                     let index = {
                         let Ok(mut n) = next.lock() else { return };
-                        if *n >= args.arrangements {
+                        if *n >= args.arrangements || crate::signals::received().is_some() {
                             return;
                         }
                         *n += 1;
@@ -417,6 +433,11 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
                                 v.push(r);
                             }
                         }
+                        // Halted by a stop signal: left out, not a failure.
+                        Err(e) if crate::signals::received().is_some() => {
+                            progress.println(&format!("{e}; robot brought to a safe hold, left out"));
+                            return;
+                        }
                         Err(e) => {
                             if let Ok(mut f) = failure.lock() {
                                 *f = Some(e);
@@ -436,9 +457,10 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
     results.sort_by_key(|r| r.index);
     let grasp_successes = results.iter().filter(|r| r.grasped).count() as u32;
     let pour_successes = results.iter().filter(|r| r.pour_success).count() as u32;
-    let n = f64::from(args.arrangements.max(1));
+    let stopped = crate::signals::received();
+    let n = (results.len().max(1)) as f64;
     Ok(EvalSummary {
-        arrangements: args.arrangements,
+        arrangements: results.len() as u32,
         seed: args.seed,
         noise_m: args.noise,
         particles: args.particles,
@@ -447,6 +469,8 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
         grasp_rate: f64::from(grasp_successes) / n,
         pour_rate: f64::from(pour_successes) / n,
         results,
+        partial: stopped.is_some(),
+        stopped_by: stopped.map(hoi_episode::run_loop::StopSignal::name),
     })
 }
 
@@ -458,8 +482,21 @@ pub fn run_eval(args: &EvalArgs) -> miette::Result<ExitCode> {
             args.noise
         ));
     }
+    let signals = crate::signals::StopSignals::listen(crate::signals::SecondSignal::Hurry)
+        .map_err(|e| miette!("cannot listen for SIGINT/SIGTERM: {e}"))?;
     let summary = evaluate(args).map_err(|e| miette!("{e}"))?;
+    drop(signals);
     let text = serde_json::to_string_pretty(&summary).map_err(|e| miette!("{e}"))?;
     println!("{text}");
+    if let Some(signal) = crate::signals::received() {
+        crate::signals::eprint_stopped(
+            signal,
+            &format!(
+                "{} of {} arrangements evaluated (a partial summary)",
+                summary.arrangements, args.arrangements
+            ),
+        );
+        return Ok(ExitCode::from(signal.exit_code()));
+    }
     Ok(ExitCode::SUCCESS)
 }

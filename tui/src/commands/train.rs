@@ -15,6 +15,13 @@
 //! table at 0.7–1.6 m, never next to anything), which cup, the start point and the walking
 //! speed. The held-out split draws its walking speeds and start points from bands the training
 //! split never uses ([`Band`]), and its seeds differ: unseen seeds, speeds and paths.
+//!
+//! # Stop signals
+//!
+//! SIGINT or SIGTERM exits 130 or 143 with nothing half-written. Generating, the episode being
+//! recorded is removed and `episodes.json` lists the episodes finished so far (the summary says
+//! `"partial": true`). Training stops after the batch that runs, before any weights are written
+//! (a second signal exits at once).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -244,7 +251,10 @@ pub fn variation(seed: u64, split: Split) -> (Scenario, Variation) {
 /// Writes the data set of `args` (`--generate`).
 fn generate(dir: &Path, args: &Args) -> miette::Result<ExitCode> {
     std::fs::create_dir_all(dir).map_err(|e| miette!("cannot create `{}`: {e}", dir.display()))?;
+    let signals = crate::signals::StopSignals::listen(crate::signals::SecondSignal::Hurry)
+        .map_err(|e| miette!("cannot listen for SIGINT/SIGTERM: {e}"))?;
     let mut listed = Vec::with_capacity(args.episodes);
+    let mut stopped = None;
     for i in 0..args.episodes {
         let seed = args.seed + i as u64;
         let (scenario, description) = variation(seed, args.split);
@@ -260,6 +270,14 @@ fn generate(dir: &Path, args: &Args) -> miette::Result<ExitCode> {
                 RecordError::Write(e) => miette!("cannot write `{}`: {e}", path.display()),
             })?;
         out.flush().into_diagnostic()?;
+        drop(out);
+        if let Some(signal) = recorded.stopped {
+            // A cut-off episode is not data: remove it.
+            std::fs::remove_file(&path)
+                .map_err(|e| miette!("cannot remove the partial `{}`: {e}", path.display()))?;
+            stopped = Some(signal);
+            break;
+        }
         eprintln!(
             "[{}/{}] {} {} ({} frames, {} labels)",
             i + 1,
@@ -271,12 +289,30 @@ fn generate(dir: &Path, args: &Args) -> miette::Result<ExitCode> {
         );
         listed.push(description);
     }
+    drop(signals);
     let manifest = serde_json::to_string_pretty(&listed).into_diagnostic()?;
     std::fs::write(dir.join("episodes.json"), manifest).into_diagnostic()?;
     println!(
         "{}",
-        serde_json::json!({ "generated": listed.len(), "dir": dir.display().to_string(), "split": args.split })
+        serde_json::json!({
+            "generated": listed.len(),
+            "dir": dir.display().to_string(),
+            "split": args.split,
+            "partial": stopped.is_some(),
+            "stopped_by": stopped.map(hoi_episode::run_loop::StopSignal::name),
+        })
     );
+    if let Some(signal) = stopped {
+        crate::signals::eprint_stopped(
+            signal,
+            &format!(
+                "{} of {} episodes generated (episodes.json lists them)",
+                listed.len(),
+                args.episodes
+            ),
+        );
+        return Ok(ExitCode::from(signal.exit_code()));
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -329,6 +365,10 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
 
     let s = &args.settings;
     let started = std::time::Instant::now();
+    // The trainer runs to its end once started: a stop signal ends the process between two
+    // batches (the weights are written only at the end, so nothing is half-written).
+    let signals = crate::signals::StopSignals::listen(crate::signals::SecondSignal::Exit)
+        .map_err(|e| miette!("cannot listen for SIGINT/SIGTERM: {e}"))?;
     let episodes = read_episodes(data).map_err(|e| miette!("{e}"))?;
     let windows = all_windows(&episodes, 1);
     if windows.is_empty() {
@@ -360,6 +400,21 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
     let mut running = None::<f32>;
     let progress = crate::progress::Progress::stepping("train");
     let trained = train(&setup, &episodes, &windows, &options, |p| {
+        if let Some(signal) = crate::signals::received() {
+            progress.clear();
+            crate::signals::eprint_stopped(
+                signal,
+                &format!(
+                    "training at stage {} epoch {} batch {}/{}; no weights written to `{}`",
+                    p.stage,
+                    p.epoch,
+                    p.batch + 1,
+                    p.batches,
+                    out.display()
+                ),
+            );
+            std::process::exit(i32::from(signal.exit_code()));
+        }
         let avg = running.map_or(p.loss, |r| 0.95 * r + 0.05 * p.loss);
         running = Some(avg);
         let numbers = format!(
@@ -430,6 +485,12 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
             "epoch_losses": trained.epoch_losses.iter().map(|(s, l)| serde_json::json!([s, l])).collect::<Vec<_>>(),
         })
     );
+    // A signal while the weights were written: they are complete; the status still says it.
+    drop(signals);
+    if let Some(signal) = crate::signals::received() {
+        crate::signals::eprint_stopped(signal, "after the weights were written");
+        return Ok(ExitCode::from(signal.exit_code()));
+    }
     Ok(ExitCode::SUCCESS)
 }
 

@@ -356,7 +356,8 @@ pub fn handle_key(player: &mut Player, ui: &mut InspectorState, code: KeyCode) -
     false
 }
 
-/// Opens the inspector over `player` in the terminal until `q`.
+/// Opens the inspector over `player` in the terminal until `q`, Ctrl-C (noted as SIGINT) or a
+/// stop signal ([`crate::signals::received`]).
 pub fn run_terminal(mut player: Player, name: &str) -> Result<(), InspectorError> {
     if !std::io::stdout().is_terminal() {
         return Err(InspectorError::NotATerminal);
@@ -365,6 +366,10 @@ pub fn run_terminal(mut player: Player, name: &str) -> Result<(), InspectorError
     let mut ui = InspectorState::new(name, super::color_wanted());
     let result = (|| -> Result<(), InspectorError> {
         loop {
+            // SIGINT/SIGTERM (the command listens): leave the terminal.
+            if crate::signals::received().is_some() {
+                return Ok(());
+            }
             player.advance(Instant::now());
             player.show(&mut ui);
             terminal.draw(|frame| super::view::draw(frame, &ui))?;
@@ -379,7 +384,12 @@ pub fn run_terminal(mut player: Player, name: &str) -> Result<(), InspectorError
                     }
                     let ctrl_c = key.modifiers.contains(KeyModifiers::CONTROL)
                         && key.code == KeyCode::Char('c');
-                    if ctrl_c || handle_key(&mut player, &mut ui, key.code) {
+                    if ctrl_c {
+                        // Ctrl-C leaves as SIGINT does (exit 130), not as `q` (exit 0).
+                        crate::signals::note(hoi_episode::run_loop::StopSignal::Interrupt);
+                        return Ok(());
+                    }
+                    if handle_key(&mut player, &mut ui, key.code) {
                         return Ok(());
                     }
                     player.show(&mut ui);

@@ -21,4 +21,5 @@ mod scenario;
 mod sim;
 mod skill;
 mod skill_eval;
+mod stop_signals;
 mod teach;

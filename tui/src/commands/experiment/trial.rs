@@ -333,7 +333,13 @@ pub fn run_trial(setup: &TrialSetup, spec: &TrialSpec) -> Result<TrialResult, St
     .entry("threshold", Value::Double(spec.threshold))
     .build_wrapped(|episode, controls| Box::new(Recorder::new(episode, controls, bottle, setup)))
     .map_err(|d| format!("the tree does not build: {d}"))?;
-    run_loop.run(&mut |_, _| {});
+    // A stop signal halts the trial (the robot held); its cut-short numbers are no result.
+    let subscription = crate::signals::subscribe(run_loop.controls());
+    let end = run_loop.run(&mut |_, _| {});
+    drop(subscription);
+    if let hoi_episode::End::Signal(signal) = end {
+        return Err(format!("stopped by {}", signal.name()));
+    }
     let sim_s = run_loop.clock().now_duration().as_secs_f64();
     let recorder = run_loop
         .take_world()

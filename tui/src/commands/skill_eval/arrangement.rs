@@ -291,6 +291,19 @@ impl WorldStepper for ArrangementWorld {
             let r = self.step_tick(tree, clock);
             self.record(r);
         }
+        if let End::Signal(signal) = end {
+            // The halted skills decelerate; then the arm holds its pose (a second signal
+            // holds it at once).
+            tree.log(
+                bt_engine::event::LogLevel::Warn,
+                &format!("robot brought to a safe hold: {}", signal.name()),
+            );
+            if !hoi_episode::run_loop::hurry_requested() {
+                lock_robot(&self.sim).run_for(hoi_nodes::motion::HALT_DECELERATION_S);
+            }
+            hoi_episode::sim::safe_hold::hold_pose(&mut *lock_robot(&self.sim));
+            return;
+        }
         // Let the liquid settle in the cup.
         lock_robot(&self.sim).run_for(0.5);
     }
