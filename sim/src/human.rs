@@ -31,8 +31,8 @@ pub const TURN_RATE: f64 = 2.0 * std::f64::consts::PI / 3.0;
 
 /// `angle` wrapped into (−π, π].
 fn wrap_angle(angle: f64) -> f64 {
-    let wrapped = (angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-        - std::f64::consts::PI;
+    let wrapped =
+        (angle + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
     if wrapped <= -std::f64::consts::PI {
         wrapped + std::f64::consts::TAU
     } else {
@@ -428,13 +428,19 @@ mod tests {
         let mut h = Human::new(1, Vector2::zeros(), 170f64.to_radians(), vec![]);
         assert!(!h.turn_toward(-170f64.to_radians(), 0.01));
         // 1.2° on toward 180° (20° to go), not back the long way (340°).
-        assert!((h.heading - 171.2f64.to_radians()).abs() < 1e-9, "{}", h.heading);
+        assert!(
+            (h.heading - 171.2f64.to_radians()).abs() < 1e-9,
+            "{}",
+            h.heading
+        );
         let mut ticks = 1;
         while !h.turn_toward(-170f64.to_radians(), 0.01) {
             ticks += 1;
         }
         assert_eq!(ticks, 17);
         assert!((h.heading - (-170f64).to_radians()).abs() < 1e-12);
-        assert!((wrap_angle(3.0 * std::f64::consts::PI).abs() - std::f64::consts::PI).abs() < 1e-12);
+        assert!(
+            (wrap_angle(3.0 * std::f64::consts::PI).abs() - std::f64::consts::PI).abs() < 1e-12
+        );
     }
 }

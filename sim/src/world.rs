@@ -1015,7 +1015,8 @@ impl SimWorld {
                 let human = &mut self.humans[h];
                 // Arrived: turn to face the object (at the human's turn rate).
                 let done = human.walk_toward(&target, *speed, dt)
-                    && human.turn_toward((c.y - human.position.y).atan2(c.x - human.position.x), dt);
+                    && human
+                        .turn_toward((c.y - human.position.y).atan2(c.x - human.position.x), dt);
                 (done, Activity::Walking)
             }
             HumanAction::Wait { seconds } => (elapsed + dt > *seconds, Activity::Idle),

@@ -494,7 +494,9 @@ fn run_all(
                 Ok(()) => progress.inc(),
                 // A trial the signal halted: not a result, and not a failure.
                 Err(e) if crate::signals::received().is_some() => {
-                    progress.println(&format!("experiment: {e}; robot brought to a safe hold, trial left out"));
+                    progress.println(&format!(
+                        "experiment: {e}; robot brought to a safe hold, trial left out"
+                    ));
                 }
                 Err(e) => {
                     stop.store(true, Ordering::Relaxed);

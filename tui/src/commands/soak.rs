@@ -15,7 +15,8 @@
 //! directory) is replayed to its end afterwards. Prints one JSON object: the resident memory
 //! at the start, every simulated 10 minutes and at the end, the reloads and dropouts made, the
 //! turns (people who held a cup, one per hold) and the pours that served them, whether the trace
-//! replayed; exit 0 when every turn was served, nothing failed and the trace replayed, else 1.
+//! replayed to its end (played piece by piece, cut at its `tree` events, so a trace of
+//! gigabytes needs no more memory than a piece); exit 0 when every turn was served, nothing failed and the trace replayed, else 1.
 //! SIGINT/SIGTERM stop it as they stop `run` (the robot held, the trace flushed, 130/143).
 
 use std::io::{BufRead, BufWriter, Write};
@@ -261,7 +262,9 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
     let controls = run_loop.controls();
     let lost = controls.clone();
     let writer = TraceWriter::new(Box::new(BufWriter::new(trace_file))).on_error(move |e| {
-        let _ = lost.send(Control::OutputLost(format!("writing the trace failed: {e}")));
+        let _ = lost.send(Control::OutputLost(format!(
+            "writing the trace failed: {e}"
+        )));
     });
     run_loop.tree_mut().add_sink(Box::new(writer));
     let counts = Arc::new(Mutex::new(Counts::default()));
@@ -275,12 +278,8 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
     let rss_samples = Arc::new(Mutex::new(vec![(0.0, rss_start)]));
     let samples = Arc::clone(&rss_samples);
     let reload_at = Arc::new(Mutex::new(reload_every));
-    let mut run_loop = run_loop.with_after_tick(after_tick(
-        controls,
-        reload_every,
-        reload_at,
-        samples,
-    ));
+    let mut run_loop =
+        run_loop.with_after_tick(after_tick(controls, reload_every, reload_at, samples));
     let signals = StopSignals::forward_to(run_loop.controls())
         .map_err(|e| miette!("cannot listen for SIGINT/SIGTERM: {e}"))?;
     let wall = Instant::now();
@@ -317,11 +316,16 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
     };
     let served = served_turns(&holds, &pours);
     let replay = replay_to_end(&trace_path);
-    let counts = counts.lock().map(|c| json!({
-        "reloads_ok": c.reloads_ok,
-        "reloads_rejected": c.reloads_rejected,
-        "safe_holds": c.safe_holds,
-    })).unwrap_or(serde_json::Value::Null);
+    let counts = counts
+        .lock()
+        .map(|c| {
+            json!({
+                "reloads_ok": c.reloads_ok,
+                "reloads_rejected": c.reloads_rejected,
+                "safe_holds": c.safe_holds,
+            })
+        })
+        .unwrap_or(serde_json::Value::Null);
     let dropouts = dropouts.lock().map_or(0, |n| *n);
     let samples: Vec<serde_json::Value> = rss_samples
         .lock()
@@ -354,7 +358,7 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
         "trace": trace_path.display().to_string(),
         "trace_errors": errors.iter().map(|e| e.to_string()).collect::<Vec<_>>(),
         "replay": match &replay {
-            Ok((records, end_s)) => json!({ "ok": true, "records": records, "end_s": end_s }),
+            Ok(r) => json!({ "ok": true, "records": r.records, "pieces": r.pieces, "end_s": r.end_s }),
             Err(e) => json!({ "ok": false, "error": e }),
         },
         "ok": ok,
@@ -415,20 +419,70 @@ pub fn served_turns(holds: &[f64], pours: &[f64]) -> usize {
         .count()
 }
 
-/// Reads the trace whole and plays it to its end, as `hoi-bt replay` does: the records and the
-/// end's simulated time, or why not.
-fn replay_to_end(path: &std::path::Path) -> Result<(usize, f64), String> {
+/// The trace played to its end, piece by piece: it is read as it streams and cut at every
+/// `tree` event (the first line, then one after each applied reload), and each piece is
+/// checked and played to its end as `hoi-bt replay` plays a trace, so memory stays bounded by a
+/// piece (a 2-hour trace is gigabytes). Pieces must not end before the one before them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Replayed {
+    records: usize,
+    pieces: usize,
+    end_s: f64,
+}
+
+fn replay_to_end(path: &std::path::Path) -> Result<Replayed, String> {
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read: {e}"))?;
+    let mut done = Replayed {
+        records: 0,
+        pieces: 0,
+        end_s: 0.0,
+    };
+    let mut piece = String::new();
+    let mut first_line = 1;
+    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
+        let line = line.map_err(|e| format!("line {}: cannot read: {e}", i + 1))?;
+        let starts_tree = line
+            .get(..24)
+            .is_some_and(|head| head.contains(r#""event":"tree""#));
+        if starts_tree && !piece.is_empty() {
+            play_piece(&piece, first_line, path, &mut done)?;
+            piece.clear();
+            first_line = i + 1;
+        }
+        piece.push_str(&line);
+        piece.push('\n');
+    }
+    play_piece(&piece, first_line, path, &mut done)?;
+    Ok(done)
+}
+
+fn play_piece(
+    text: &str,
+    first_line: usize,
+    path: &std::path::Path,
+    done: &mut Replayed,
+) -> Result<(), String> {
     use crate::inspector::replay::{Player, Trace};
-    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
-    let trace = Trace::parse(&text).map_err(|e| format!("line {}: {}", e.line, e.message))?;
-    drop(text);
+    let trace = Trace::parse(text)
+        .map_err(|e| format!("line {}: {}", first_line + e.line - 1, e.message))?;
     let records = trace.records.len();
     let end = trace.positions.last().map_or(Duration::ZERO, |p| p.1);
+    // (Each piece's first position is its start, at 0 s: compare where it ends.)
+    if end.as_secs_f64() + 1e-9 < done.end_s {
+        return Err(format!(
+            "line {first_line}: the piece ends at {:.3} s, before the previous one ({:.3} s)",
+            end.as_secs_f64(),
+            done.end_s
+        ));
+    }
     let mut player = Player::new(trace);
     player.seek(end);
     let mut ui = crate::inspector::state::InspectorState::new(path.display().to_string(), false);
     player.show(&mut ui);
-    Ok((records, player.time().as_secs_f64()))
+    done.records += records;
+    done.pieces += 1;
+    done.end_s = player.time().as_secs_f64();
+    Ok(())
 }
 
 #[cfg(test)]

@@ -21,5 +21,6 @@ mod scenario;
 mod sim;
 mod skill;
 mod skill_eval;
+mod soak;
 mod stop_signals;
 mod teach;

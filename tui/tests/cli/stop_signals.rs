@@ -144,7 +144,9 @@ fn experiment_halts_its_trials_keeps_whole_rows_writes_no_summary_and_exits_143(
     ]);
     let trials = out_dir.join("trials.csv");
     // The file is rewritten (its header) just before the trials start.
-    wait_until(&mut child, "the trials start", || !lines(&trials).is_empty());
+    wait_until(&mut child, "the trials start", || {
+        !lines(&trials).is_empty()
+    });
     // Into the trials: the robots are moving.
     std::thread::sleep(Duration::from_millis(1500));
     kill(&child, "-TERM");
@@ -227,10 +229,9 @@ fn train_generate_removes_the_cut_episode_lists_the_finished_ones_and_exits_143(
     let summary: Value = serde_json::from_str(stdout.trim()).unwrap();
     assert_eq!(summary["partial"], true);
     assert_eq!(summary["stopped_by"], "SIGTERM");
-    let listed: Vec<Value> = serde_json::from_str(
-        &std::fs::read_to_string(data.join("episodes.json")).unwrap(),
-    )
-    .unwrap();
+    let listed: Vec<Value> =
+        serde_json::from_str(&std::fs::read_to_string(data.join("episodes.json")).unwrap())
+            .unwrap();
     assert_eq!(summary["generated"], listed.len() as u64);
     assert!(listed.len() < 200);
     // The folder holds exactly the listed episodes, each whole.
