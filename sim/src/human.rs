@@ -433,11 +433,12 @@ mod tests {
             "{}",
             h.heading
         );
-        let mut ticks = 1;
+        // 20° at 1.2° a step: 17 steps in all, the first made above.
+        let mut steps = 2;
         while !h.turn_toward(-170f64.to_radians(), 0.01) {
-            ticks += 1;
+            steps += 1;
         }
-        assert_eq!(ticks, 17);
+        assert_eq!(steps, 17);
         assert!((h.heading - (-170f64).to_radians()).abs() < 1e-12);
         assert!(
             (wrap_angle(3.0 * std::f64::consts::PI).abs() - std::f64::consts::PI).abs() < 1e-12

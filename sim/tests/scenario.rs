@@ -4,7 +4,7 @@
 #![allow(clippy::unwrap_used)]
 
 use hoi_sim::camera::PinholeCamera;
-use hoi_sim::human::{HAND_RADIUS, HAND_REST_FORWARD, HAND_SPEED, HumanAction};
+use hoi_sim::human::{HAND_RADIUS, HAND_REST_FORWARD, HAND_SPEED, HumanAction, TURN_RATE};
 use hoi_sim::labels::{FrameRecord, NEXT_TO_DISTANCE};
 use hoi_sim::scenario::Scenario;
 use hoi_sim::{CylinderSpec, SimConfig, SimWorld};
@@ -100,7 +100,12 @@ fn expected_onsets(
     // The hand rests 0.25 m in front (−x at the start, facing the table) and is carried along.
     let hand = Vector3::new(target.x - HAND_REST_FORWARD, target.y, 1.0);
     let grasp = Vector3::new(c.x + CylinderSpec::cup().radius + HAND_RADIUS, c.y, cup.z);
-    let hold = delay + walk + (grasp - hand).norm() / HAND_SPEED;
+    // Arrived, the human turns from the walking direction to face the cup at TURN_RATE.
+    let walking = (target - start).y.atan2((target - start).x);
+    let facing = (c.y - target.y).atan2(c.x - target.x);
+    let turn = (facing - walking + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+        - std::f64::consts::PI;
+    let hold = delay + walk + turn.abs() / TURN_RATE + (grasp - hand).norm() / HAND_SPEED;
     (next_to, hold)
 }
 
