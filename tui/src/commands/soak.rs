@@ -42,6 +42,9 @@ use crate::signals::StopSignals;
 /// How often the resident memory is sampled (simulated s).
 const RSS_EVERY_S: f64 = 600.0;
 
+/// The resident memory samples: `(simulated s, kB)`, shared with the after-tick hook.
+type RssSamples = Arc<Mutex<Vec<(f64, Option<u64>)>>>;
+
 /// Arguments of `hoi-bt soak`.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -275,7 +278,7 @@ pub fn run(args: Args, app: &App) -> miette::Result<ExitCode> {
         .with_reload(args.tree.clone(), false)
         .map_err(|e| miette!("{e}"))?;
     let rss_start = rss_kb();
-    let rss_samples = Arc::new(Mutex::new(vec![(0.0, rss_start)]));
+    let rss_samples: RssSamples = Arc::new(Mutex::new(vec![(0.0, rss_start)]));
     let samples = Arc::clone(&rss_samples);
     let reload_at = Arc::new(Mutex::new(reload_every));
     let mut run_loop =
@@ -385,7 +388,7 @@ fn after_tick(
     controls: Sender<Control>,
     every: Duration,
     reload_at: Arc<Mutex<Duration>>,
-    samples: Arc<Mutex<Vec<(f64, Option<u64>)>>>,
+    samples: RssSamples,
 ) -> impl FnMut(&mut bt_engine::Tree) + Send + 'static {
     let mut next_sample = RSS_EVERY_S;
     move |tree| {
