@@ -105,7 +105,7 @@ impl TraceEvent for RobotEvent {
 /// One object of the scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SceneObject {
-    /// Instance name (`cup#2`).
+    /// Instance name (`cup#1`).
     pub name: String,
     /// Class (`cup`, `bottle`).
     #[serde(default)]
@@ -117,7 +117,7 @@ pub struct SceneObject {
 /// One human of the scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SceneHuman {
-    /// Track id.
+    /// The scenario's id of the human.
     pub id: u32,
     /// Body position, m.
     pub position: [f64; 3],
@@ -183,7 +183,7 @@ impl TraceEvent for SceneEvent {
 pub struct Prediction {
     /// The human's track id.
     pub human: u32,
-    /// The object instance (`cup#2`).
+    /// The object instance (`cup#1`).
     pub object: String,
     /// The interaction (`next_to`, `hold`, …).
     pub interaction: String,

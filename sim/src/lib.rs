@@ -16,6 +16,7 @@ pub mod gripper;
 pub mod human;
 pub mod labels;
 pub mod liquid;
+pub mod names;
 pub mod object_poses;
 pub mod objects;
 pub mod panda_model;

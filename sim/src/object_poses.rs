@@ -3,14 +3,15 @@
 //! position noise (default σ = 5 mm per axis, independent per call). Orientations are the true
 //! ones (upright objects; a depth fit of a cylinder's axis is far more precise than its centre).
 //!
-//! Objects are named `<class>#<track>` as perception names instances (track = the order the
-//! object was added, from 1), so `cup#2` is the instance `HoiCondition` reports for that cup and
-//! the run loop publishes its pose as `{cup#2_pose}`.
+//! Objects are named by their scene instance ([`crate::names`]: the scenario's `cup#1` is
+//! `cup#1`, an unsuffixed `bottle` is `bottle#1`), the instance `HoiCondition` reports for that
+//! object; the run loop publishes its pose as `{cup#1_pose}`.
 
 use hoi_robot::Pose;
 use nalgebra::Vector3;
 
 use crate::camera::class_of;
+use crate::names::instance_names;
 use crate::scenario::SplitMix64;
 use crate::world::SimWorld;
 
@@ -20,7 +21,7 @@ pub const DEFAULT_POSE_NOISE_M: f64 = 0.005;
 /// One detected object.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DetectedObject {
-    /// `<class>#<track>`, e.g. `cup#2`.
+    /// The scene instance, e.g. `cup#1` ([`crate::names`]).
     pub instance: String,
     /// The object's name in the world (e.g. `cup#1`, `bottle`).
     pub name: String,
@@ -77,13 +78,17 @@ impl NoisyPoseSource {
     /// Every object's measured pose, by track id.
     pub fn observe(&mut self, world: &SimWorld) -> Vec<DetectedObject> {
         let mut out = Vec::new();
+        let instances = instance_names(&world.object_names());
         for (i, name) in world.object_names().into_iter().enumerate() {
             let Some(truth) = world.object_pose(name) else {
                 continue;
             };
             let track_id = i as u32 + 1;
             out.push(DetectedObject {
-                instance: format!("{}#{track_id}", class_of(name)),
+                instance: instances
+                    .get(i)
+                    .cloned()
+                    .unwrap_or_else(|| format!("{}#{track_id}", class_of(name))),
                 name: name.to_owned(),
                 track_id,
                 pose: self.measure(&truth),
@@ -153,7 +158,7 @@ mod tests {
     use crate::world::SimConfig;
 
     #[test]
-    fn poses_are_named_like_perception_instances_and_noisy_with_the_stated_sigma() {
+    fn poses_are_named_by_the_scene_instances_and_noisy_with_the_stated_sigma() {
         let mut world = SimWorld::new(SimConfig::default());
         world
             .add_cylinder(
@@ -168,7 +173,7 @@ mod tests {
         let mut source = NoisyPoseSource::new(7, DEFAULT_POSE_NOISE_M);
         let seen = source.observe(&world);
         let names: Vec<&str> = seen.iter().map(|d| d.instance.as_str()).collect();
-        assert_eq!(names, ["bottle#1", "cup#2"]);
+        assert_eq!(names, ["bottle#1", "cup#1"]);
         let truth = world.object_pose("cup#1").unwrap();
         let n = 4000;
         let (mut sum, mut sum2) = (Vector3::zeros(), 0.0);
@@ -195,7 +200,7 @@ mod tests {
             nalgebra::UnitQuaternion::identity(),
         );
         let detect = |source: &mut NoisyPoseSource, truth: &Pose| DetectedObject {
-            instance: "cup#2".into(),
+            instance: "cup#1".into(),
             name: "cup#1".into(),
             track_id: 2,
             pose: source.measure(truth),

@@ -173,7 +173,9 @@ pub fn work_table(top_z: f64) -> (Vector3<f64>, Vector3<f64>) {
     )
 }
 
-/// Track id of a human: `100 +` the scenario's id (objects count from 1 in the order added).
+/// The camera's track id of a human: `100 +` the scenario's id (objects count from 1 in the
+/// order added), unique over every entity; outside the simulator a human is named by the
+/// scenario's id ([`crate::names::SceneNames`]).
 pub fn human_track_id(id: u32) -> u32 {
     100 + id
 }
@@ -359,6 +361,20 @@ impl SimWorld {
     /// has track id `i + 1` in observations.
     pub fn object_names(&self) -> Vec<&str> {
         self.objects.iter().map(|o| o.name.as_str()).collect()
+    }
+
+    /// The name of the object the gripper holds, if any (cheaper than the robot's state).
+    pub fn grasped_object(&self) -> Option<&str> {
+        self.grasp
+            .and_then(|(i, _)| self.objects.get(i))
+            .map(|o| o.name.as_str())
+    }
+
+    /// The names the scene's entities go by outside the simulator (`cup#1`, `bottle#1`, the
+    /// scenario's human ids), with the translation from the camera's track ids.
+    pub fn scene_names(&self) -> crate::names::SceneNames {
+        let ids: Vec<u32> = self.humans.iter().map(|h| h.id).collect();
+        crate::names::SceneNames::new(&self.object_names(), &ids)
     }
 
     /// Shape and mass of the object named `name`.

@@ -333,7 +333,7 @@ fn an_unreachable_cup_is_given_up_the_bottle_goes_back_and_the_run_fails() {
     let failed = ep.writes("failed").last().unwrap().clone();
     assert_eq!(
         failed,
-        serde_json::json!([{ "instance": "cup#2", "reason": "goal unreachable" }]),
+        serde_json::json!([{ "instance": "cup#1", "reason": "goal unreachable" }]),
         "{logs:?}"
     );
     assert!(
@@ -398,7 +398,7 @@ fn with_two_cups_the_robot_pours_into_the_one_the_human_holds() {
     let holds = ep.gt_onsets("hold");
     assert_eq!(holds.len(), 1);
     let held = holds[0].0.clone();
-    assert_eq!(held, "cup#3", "scenario cup#2 is the third object");
+    assert_eq!(held, "cup#2", "the scenario's own name");
     assert_eq!(ep.writes("cup"), [Value::from(held.as_str())]);
     // The pour's goal is that cup's pose (σ = 5 mm noise).
     let goal = ep.writes("cup_pose").last().unwrap().clone();
@@ -427,7 +427,7 @@ fn a_broken_stream_never_pours_on_stale_evidence_and_the_run_goes_on() {
         let (mut conn, _) = listener.accept().unwrap();
         drop(listener);
         for i in 0..15 {
-            let line = r#"{"v":1,"predictions":[{"human":101,"object":"cup#2","interaction":"next_to","horizon_s":3,"confidence":0.9},{"human":101,"object":"cup#2","interaction":"hold","horizon_s":0,"confidence":0.9}]}"#;
+            let line = r#"{"v":1,"predictions":[{"human":1,"object":"cup#1","interaction":"next_to","horizon_s":3,"confidence":0.9},{"human":1,"object":"cup#1","interaction":"hold","horizon_s":0,"confidence":0.9}]}"#;
             let _ = writeln!(conn, "{line}");
             if i % 4 == 1 {
                 let _ = writeln!(conn, "{{\"v\":1,\"predictions\":[{{\"human\":");

@@ -112,9 +112,9 @@ fn parse_instance_list(v: &serde_json::Value) -> Vec<(String, Option<String>)> {
 /// One human who held a cup, and whether the robot served them.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HumanService {
-    /// The human's track id.
+    /// The human (the scenario's id).
     pub human: u32,
-    /// The cup they took first (`cup#2`).
+    /// The cup they took first (`cup#1`).
     pub cup: String,
     /// The tree served that cup (listed it as served, or keeps no list) and balls are in it.
     pub served: bool,
@@ -276,7 +276,7 @@ mod tests {
 
     #[test]
     fn serving_time_counts_from_the_latest_hold_before_the_pour() {
-        let onsets = vec![(101, "cup#2".to_string(), 2.0), (102, "cup#3".into(), 5.0)];
+        let onsets = vec![(1, "cup#1".to_string(), 2.0), (2, "cup#2".into(), 5.0)];
         assert_eq!(serving_time(&onsets, 4.0), Some(2.0));
         assert_eq!(serving_time(&onsets, 6.5), Some(1.5));
         assert_eq!(serving_time(&onsets, 1.0), None);

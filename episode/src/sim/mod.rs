@@ -49,9 +49,10 @@ use hoi_perception::{
     Health, OracleConfig, OracleSource, Perception, ReplaySource, SourceStats, StreamSource,
 };
 use hoi_robot::Robot;
+use hoi_sim::names::SceneNames;
 use hoi_sim::object_poses::DEFAULT_POSE_NOISE_M;
 use hoi_sim::scenario::{ObjectKind, Scenario};
-use hoi_sim::world::{SimConfig, human_track_id};
+use hoi_sim::world::SimConfig;
 use hoi_sim::{SIM_DT, SimError, SimWorld};
 
 pub use judge::{PourResult, ServeJudge, ServeNodes};
@@ -182,8 +183,14 @@ pub struct SimEpisode {
     cups: Vec<String>,
     /// Object names in track order.
     names: Vec<String>,
+    /// The names the scene's entities go by outside the simulator (`cup#1`, human ids).
+    scene_names: SceneNames,
     table_top_z: f64,
     total_particles: usize,
+    /// Where the bottle stood at the start (x, y).
+    bottle_start: Option<[f64; 2]>,
+    /// What the robot's gripper held after the last step.
+    robot_grasped: Option<String>,
     held_by_humans: Vec<Option<usize>>,
     perception_lost: bool,
     last_safety: Option<String>,
@@ -293,6 +300,7 @@ impl SimEpisode {
         let scene_period = period("--scene-hz", config.scene_hz)?;
         let world = build_world(&config.scenario, config.seed)?;
         let names: Vec<String> = world.object_names().iter().map(|s| s.to_string()).collect();
+        let scene_names = world.scene_names();
         let bottle = config
             .scenario
             .objects
@@ -310,6 +318,9 @@ impl SimEpisode {
             .as_deref()
             .and_then(|b| world.particles_inside(b).ok())
             .unwrap_or(0);
+        let bottle_start = bottle
+            .as_deref()
+            .and_then(|b| world.object_pose(b).map(|p| [p.position.x, p.position.y]));
         let (source, camera, truth, horizons_max_s) = perception_source(config)?;
         let humans = world.humans().len();
         let sim = Arc::new(Mutex::new(world));
@@ -337,8 +348,11 @@ impl SimEpisode {
             bottle,
             cups,
             names,
+            scene_names,
             table_top_z: config.scenario.table_top_z,
             total_particles,
+            bottle_start,
+            robot_grasped: None,
             held_by_humans: vec![None; humans],
             perception_lost: false,
             last_safety: None,
@@ -402,13 +416,32 @@ impl SimEpisode {
             r.model_compute_ms_max = c.max.as_secs_f64() * 1000.0;
         }
         r.pour = self.pour_result();
+        let w = lock_robot(&self.sim);
+        let grasped = w.state().grasped;
+        r.bottle_home = match (self.bottle.as_deref(), self.bottle_start) {
+            (Some(b), Some(start)) => Some(w.object_pose(b).is_some_and(|p| {
+                let moved =
+                    nalgebra::Vector2::new(p.position.x - start[0], p.position.y - start[1]).norm();
+                let tilt = (p.orientation * nalgebra::Vector3::z()).angle(&nalgebra::Vector3::z());
+                grasped.as_deref() != Some(b)
+                    && moved <= report::BOTTLE_HOME_TOLERANCE_M
+                    && tilt <= report::BOTTLE_HOME_TILT_RAD
+            })),
+            _ => None,
+        };
+        drop(w);
+        r.grasped_at_end = grasped.as_deref().map(|g| self.instance_of(g));
         r.humans = judge::human_services(&r.hold_onsets, &r.pour_starts_s, &r.pour, &r.tree_claims);
         r
     }
 
+    /// The scene instance (`cup#1`) of the object named `name` in the world.
     fn instance_of(&self, name: &str) -> String {
-        let track = self.names.iter().position(|n| n == name).unwrap_or(0) + 1;
-        format!("{}#{track}", hoi_sim::camera::class_of(name))
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .and_then(|i| self.scene_names.instance(i))
+            .unwrap_or_else(|| name.to_owned())
     }
 
     fn balls_in_cups(&self, w: &SimWorld) -> Vec<(String, usize)> {
@@ -485,7 +518,7 @@ impl SimEpisode {
             .humans()
             .iter()
             .map(|h| SceneHuman {
-                id: human_track_id(h.id),
+                id: h.id,
                 position: [h.position.x, h.position.y, 0.0],
                 heading: h.heading,
                 hand: Some([h.hand.x, h.hand.y, h.hand.z]),
@@ -545,11 +578,19 @@ impl SimEpisode {
             }
             self.judge
                 .after_step(&w, self.bottle.as_deref(), &self.cups);
+            let grasped = w.grasped_object().map(str::to_owned);
+            if grasped.is_some() && grasped != self.robot_grasped {
+                let instance = grasped.as_deref().map(|g| self.instance_of(g));
+                if let Some(i) = instance {
+                    self.report.robot_grasps.push((i, w.time_s()));
+                }
+            }
+            self.robot_grasped = grasped;
             let held: Vec<Option<usize>> =
                 w.humans().iter().map(|h| h.held.map(|(i, _)| i)).collect();
             for (k, now_held) in held.iter().enumerate() {
                 if let (Some(i), None) = (now_held, self.held_by_humans.get(k).copied().flatten()) {
-                    let human = human_track_id(w.humans()[k].id);
+                    let human = w.humans()[k].id;
                     let name = self.names.get(*i).cloned().unwrap_or_default();
                     let instance = self.instance_of(&name);
                     self.report.hold_onsets.push((human, instance, w.time_s()));
@@ -567,7 +608,7 @@ impl SimEpisode {
             if now < self.next_perception {
                 let scene = SceneLayout {
                     centre: self.table_centre(),
-                    names: &self.names,
+                    names: &self.scene_names,
                 };
                 self.perception
                     .record_truth(tree, &self.sim, &scene, &mut self.report, now);
@@ -577,7 +618,7 @@ impl SimEpisode {
             self.next_perception = now + self.perception_period;
             let scene = SceneLayout {
                 centre: self.table_centre(),
-                names: &self.names,
+                names: &self.scene_names,
             };
             self.perception.perceive(
                 tree,

@@ -15,7 +15,7 @@ use hoi_perception::{
 };
 use hoi_sim::SimWorld;
 use hoi_sim::labels::{HoiLabel, forecast_labels};
-use hoi_sim::world::human_track_id;
+use hoi_sim::names::SceneNames;
 
 use super::EpisodeReport;
 use super::object_poses::ObjectPoseFeed;
@@ -151,11 +151,24 @@ impl GroundTruth for SharedTruth {
     }
 }
 
-fn to_label(l: &HoiLabel) -> Label {
+/// A ground-truth label with the scene's names: the human by the scenario's id, the object by
+/// its scene instance (`cup#1`), as every source the simulator feeds reports them.
+fn to_label(l: &HoiLabel, names: &SceneNames) -> Label {
     Label {
-        human: TrackId(l.human),
-        object: ObjectInstance::new(l.object_class.clone(), l.object),
+        human: TrackId(names.human_id(l.human).unwrap_or(l.human)),
+        object: ObjectInstance::new(
+            l.object_class.clone(),
+            names.object_number(l.object).unwrap_or(l.object),
+        ),
         interaction: Interaction::from_name(&l.interaction),
+    }
+}
+
+/// The `sim-model`'s predictions (made on the camera's track ids) with the scene's names.
+fn to_scene_names(frame: &mut hoi_perception::PerceptionFrame, names: &SceneNames) {
+    for p in &mut frame.predictions {
+        p.human = TrackId(names.human_id(p.human.0).unwrap_or(p.human.0));
+        p.object = TrackId(names.object_number(p.object.0).unwrap_or(p.object.0));
     }
 }
 
@@ -228,10 +241,10 @@ impl ProblemLog {
     }
 }
 
-/// Where the scene is: the table's centre and the objects in track order.
+/// Where the scene is: the table's centre and the names of its entities.
 pub(crate) struct SceneLayout<'a> {
     pub(crate) centre: [f64; 3],
-    pub(crate) names: &'a [String],
+    pub(crate) names: &'a SceneNames,
 }
 
 impl PerceptionFeed {
@@ -276,7 +289,7 @@ impl PerceptionFeed {
     }
 
     /// Records the ground truth at `now`: its changes as `log` events (`ground truth: human
-    /// 101 next_to cup#2 begins`), the label onsets in `report`, and the history the oracle
+    /// 1 next_to cup#1 begins`), the label onsets in `report`, and the history the oracle
     /// reads.
     pub(crate) fn record_truth(
         &mut self,
@@ -288,24 +301,28 @@ impl PerceptionFeed {
     ) {
         let current = lock_robot(world).labels();
         for l in current.iter().filter(|l| !self.last_labels.contains(l)) {
-            let instance = format!("{}#{}", l.object_class, l.object);
+            let named = to_label(l, scene.names);
             tree.log(
                 LogLevel::Info,
                 &format!(
-                    "ground truth: human {} {} {instance} begins",
-                    l.human, l.interaction
+                    "ground truth: human {} {} {} begins",
+                    named.human, l.interaction, named.object
                 ),
             );
-            report
-                .label_onsets
-                .push((l.human, instance, l.interaction.clone(), now.as_secs_f64()));
+            report.label_onsets.push((
+                named.human.0,
+                named.object.to_string(),
+                l.interaction.clone(),
+                now.as_secs_f64(),
+            ));
         }
         for l in self.last_labels.iter().filter(|l| !current.contains(l)) {
+            let named = to_label(l, scene.names);
             tree.log(
                 LogLevel::Info,
                 &format!(
-                    "ground truth: human {} {} {}#{} ends",
-                    l.human, l.interaction, l.object_class, l.object
+                    "ground truth: human {} {} {} ends",
+                    named.human, l.interaction, named.object
                 ),
             );
         }
@@ -314,18 +331,21 @@ impl PerceptionFeed {
             return;
         };
         let w = lock_robot(world);
-        let labels: Vec<Label> = self.last_labels.iter().map(to_label).collect();
+        let labels: Vec<Label> = self
+            .last_labels
+            .iter()
+            .map(|l| to_label(l, scene.names))
+            .collect();
         let centre = nalgebra::Vector2::new(scene.centre[0], scene.centre[1]);
         let mut pairs = Vec::new();
         for h in w.humans() {
             if (h.position - centre).norm() > SCENE_RADIUS_M {
                 continue;
             }
-            for (i, name) in scene.names.iter().enumerate() {
-                pairs.push((
-                    TrackId(human_track_id(h.id)),
-                    ObjectInstance::new(hoi_sim::camera::class_of(name), i as u32 + 1),
-                ));
+            for instance in scene.names.instances() {
+                if let Ok(object) = instance.parse::<ObjectInstance>() {
+                    pairs.push((TrackId(h.id), object));
+                }
             }
         }
         drop(w);
@@ -343,7 +363,7 @@ impl PerceptionFeed {
     }
 
     /// The humans' forecast from now, for the oracle's horizons.
-    fn record_forecast(&mut self, world: &Mutex<SimWorld>, now: Duration) {
+    fn record_forecast(&mut self, world: &Mutex<SimWorld>, names: &SceneNames, now: Duration) {
         let Some(log) = &self.truth else {
             return;
         };
@@ -357,7 +377,7 @@ impl PerceptionFeed {
             .into_iter()
             .map(|(t, l)| {
                 let at = now + Duration::from_secs_f64((t - now.as_secs_f64()).max(0.0));
-                (at, l.iter().map(to_label).collect())
+                (at, l.iter().map(|l| to_label(l, names)).collect())
             })
             .collect();
         lock_data(log).forecast = forecast;
@@ -375,14 +395,17 @@ impl PerceptionFeed {
         now: Duration,
     ) {
         self.record_truth(tree, world, scene, report, now);
-        self.record_forecast(world, now);
+        self.record_forecast(world, scene.names, now);
         if let Some(feed) = &mut self.camera {
             let captured = feed.capture(&lock_robot(world), now);
             if let Err(e) = captured {
                 tree.log(LogLevel::Error, &e);
             }
         }
-        let frame = self.source.step(now);
+        let mut frame = self.source.step(now);
+        if self.camera.is_some() {
+            to_scene_names(&mut frame, scene.names);
+        }
         let health = self.source.health(now);
         let name = self.source.name();
         for line in self.problems.lines(&self.source.stats(), &name, now) {

@@ -4,6 +4,11 @@ use serde::Serialize;
 
 use super::judge::{HumanService, PourResult, TreeClaims};
 
+/// How far (m, horizontally) from its start the bottle may stand and be back home.
+pub const BOTTLE_HOME_TOLERANCE_M: f64 = 0.03;
+/// How far (rad) from upright the bottle may be tilted and be back home.
+pub const BOTTLE_HOME_TILT_RAD: f64 = 0.2;
+
 /// What the episode recorded, for the summary.
 #[derive(Debug, Clone, Default, Serialize)]
 pub struct EpisodeReport {
@@ -23,9 +28,9 @@ pub struct EpisodeReport {
     pub model_compute_ms_mean: f64,
     /// `sim-model`: the longest call (wall-clock ms).
     pub model_compute_ms_max: f64,
-    /// Every ground-truth label's onsets: `(human track, instance, predicate, s)`, at 10 ms.
+    /// Every ground-truth label's onsets: `(human id, instance, predicate, s)`, at 10 ms.
     pub label_onsets: Vec<(u32, String, String, f64)>,
-    /// Ground-truth moments a human's hand took an object: `(human track, instance, s)`.
+    /// Ground-truth moments a human's hand took an object: `(human id, instance, s)`.
     pub hold_onsets: Vec<(u32, String, f64)>,
     /// Simulated times the serve node (`pour`) started (went RUNNING), in s.
     pub pour_starts_s: Vec<f64>,
@@ -48,6 +53,14 @@ pub struct EpisodeReport {
     /// Every human who took a cup, in hold order: served or not, which cup, the particles in
     /// it, the serving time.
     pub humans: Vec<HumanService>,
+    /// Each time the robot's gripper took hold of an object: `(instance, s)`.
+    pub robot_grasps: Vec<(String, f64)>,
+    /// What the gripper holds when the episode is judged.
+    pub grasped_at_end: Option<String>,
+    /// The bottle is back where it stood at the start when the episode is judged: released,
+    /// within [`BOTTLE_HOME_TOLERANCE_M`] of its start (horizontally), tilted less than
+    /// [`BOTTLE_HOME_TILT_RAD`]; `None` in a scene without a bottle.
+    pub bottle_home: Option<bool>,
     /// Simulated seconds stepped after the tree ended: the halted motions' deceleration and
     /// the liquid's settling before the pour is judged (the summary's own `settle_s`).
     #[serde(skip)]

@@ -5,7 +5,8 @@
 //! result file per horizon (`OUT/{model,oracle,prior}-tau{0,1,3,5}.json`, for `--results`) and
 //! `OUT/summary.json`: mAP and top-5 F1 per source and horizon, and for the approach episodes
 //! of `DIR/episodes.json` how long before the `next_to` onset the model's p(next_to, τ = 3)
-//! was ≥ 0.5.
+//! was ≥ 0.5. `hoi-bt eval --decisions` is the decision score over generated scenes
+//! ([`super::eval_decisions`]).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -26,7 +27,11 @@ use serde::ser::SerializeMap;
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// The per-frame result file (a JSON array of frames).
-    #[arg(long, value_name = "FILE.json", required_unless_present = "model")]
+    #[arg(
+        long,
+        value_name = "FILE.json",
+        required_unless_present_any = ["model", "decisions"]
+    )]
     pub results: Option<PathBuf>,
     /// Run this weights file over `--data` instead (writes result files to `--out`).
     #[arg(long, value_name = "FILE", requires_all = ["data", "out"], conflicts_with = "results")]
@@ -49,6 +54,9 @@ pub struct Args {
     /// Also print the AP of every triplet class (`per_class`).
     #[arg(long)]
     pub per_class: bool,
+    /// `--decisions` and its flags: the decision score over generated scenes.
+    #[command(flatten)]
+    pub decisions: super::eval_decisions::DecisionArgs,
 }
 
 /// What `hoi-bt eval` prints.
@@ -78,7 +86,10 @@ impl Serialize for TopKByK {
 }
 
 /// Runs `hoi-bt eval`; `Err` is invalid input.
-pub fn run(args: Args) -> miette::Result<ExitCode> {
+pub fn run(args: Args, app: &crate::app::App) -> miette::Result<ExitCode> {
+    if args.decisions.decisions {
+        return super::eval_decisions::run(&args.decisions, app);
+    }
     if let (Some(model), Some(data), Some(out)) = (&args.model, &args.data, &args.out) {
         return model_eval::run(model, data, out, &args);
     }

@@ -7,6 +7,7 @@ pub mod bench_reload;
 pub mod bench_sim;
 pub mod convert;
 pub mod eval;
+pub mod eval_decisions;
 pub mod experiment;
 pub mod fluency;
 pub mod nodes;
@@ -83,7 +84,7 @@ impl Command {
             Command::Nodes(a) => nodes::run(a, app),
             Command::Test(a) => test::run(a, app),
             Command::Bench(a) => bench::run(a, app),
-            Command::Eval(args) => eval::run(args),
+            Command::Eval(args) => eval::run(args, app),
             Command::Fluency(args) => fluency::run(args),
             Command::Experiment(args) => experiment::run(args, app),
             Command::Skill(args) => skill::run(args),

@@ -52,14 +52,14 @@ pub const LOOK_FRAMES: usize = 25;
 /// The file of the skill subtrees (in `--trees`), which `trees/pour.xml` includes too.
 pub const SKILLS_TREE_FILE: &str = "pour-skills.xml";
 
-/// The evaluated tree: the skill subtrees of [`SKILLS_TREE_FILE`] in a row (`bottle#1`, `cup#2`:
+/// The evaluated tree: the skill subtrees of [`SKILLS_TREE_FILE`] in a row (`bottle#1`, `cup#1`:
 /// the instances the pose source names them).
 pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Eval">
   <include path="pour-skills.xml"/>
   <BehaviorTree ID="Eval">
     <Sequence>
       <SubTree ID="GrabBottle" bottle_pose="{bottle_home_pose}"/>
-      <SubTree ID="PourIntoCup" cup_pose="{cup#2_pose}" tilted="{poured}"/>
+      <SubTree ID="PourIntoCup" cup_pose="{cup#1_pose}" tilted="{poured}"/>
       <SubTree ID="ReturnBottle" bottle_pose="{bottle_home_pose}"/>
     </Sequence>
   </BehaviorTree>

@@ -272,7 +272,7 @@ impl WorldStepper for ArrangementWorld {
             .objects
             .measure(&w)
             .iter()
-            .find(|d| d.instance == "cup#2")
+            .find(|d| d.instance == "cup#1")
             .map(|d| d.pose.position);
         self.last_seen_cup = cup.zip(w.object_pose("cup#1").map(|p| p.position));
         drop(w);
