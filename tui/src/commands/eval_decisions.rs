@@ -4,7 +4,8 @@
 //! (`trees/pour.xml`, with `serve_forever` where the family has several people) runs headless
 //! over each scene with the given perception, and the episode's report is scored against the
 //! scene's `expect:` block. Prints a Markdown table (per family and overall) on stdout, each
-//! episode's line on stderr as it ends, and with `--json FILE` every number as one JSON object.
+//! episode's line on stderr as it ends, and with `--json FILE` every number as one JSON object
+//! (rewritten after every episode, so a stopped run keeps what it did).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -187,15 +188,22 @@ pub fn run(args: &DecisionArgs, app: &App) -> miette::Result<ExitCode> {
         crate::diagnostics::eprint_diagnostics(&d);
         miette!("{}: the tree does not load", args.tree.display())
     })?;
-    let json_file = match &args.json {
-        Some(p) => Some(std::fs::File::create(p).map_err(|e| {
+    // The output is checked writable before the first episode, not found unwritable after
+    // the last.
+    if let Some(p) = &args.json {
+        std::fs::File::create(p).map_err(|e| {
             miette!(
                 help = "give a path in an existing, writable directory",
                 "cannot write `{}`: {e}",
                 p.display()
             )
-        })?),
-        None => None,
+        })?;
+    }
+    let per_family = |scores: &[EpisodeScore]| -> Vec<FamilyScore> {
+        families
+            .iter()
+            .map(|f| aggregate(f, scores.iter().filter(|s| s.family == *f)))
+            .collect()
     };
     let mut scores = Vec::new();
     for name in &families {
@@ -213,12 +221,27 @@ pub fn run(args: &DecisionArgs, app: &App) -> miette::Result<ExitCode> {
                 }
             );
             scores.push(score);
+            // Rewritten after every episode: a long run that is stopped keeps what it did.
+            if let Some(p) = &args.json {
+                let report = Report {
+                    command: std::env::args().collect::<Vec<_>>().join(" "),
+                    perception: perception_name(&perception),
+                    tree: args.tree.display().to_string(),
+                    seed: args.seed,
+                    episodes_per_family: args.episodes,
+                    particles: args.particles,
+                    families: per_family(&scores),
+                    overall: aggregate("overall", scores.iter()),
+                    episodes: scores.clone(),
+                };
+                let text = serde_json::to_string_pretty(&report)
+                    .map_err(|e| miette!("cannot encode the report: {e}"))?;
+                std::fs::write(p, text + "\n")
+                    .map_err(|e| miette!("cannot write `{}`: {e}", p.display()))?;
+            }
         }
     }
-    let per_family: Vec<FamilyScore> = families
-        .iter()
-        .map(|f| aggregate(f, scores.iter().filter(|s| s.family == *f)))
-        .collect();
+    let per_family = per_family(&scores);
     let overall = aggregate("overall", scores.iter());
     print!(
         "{}",
@@ -229,21 +252,6 @@ pub fn run(args: &DecisionArgs, app: &App) -> miette::Result<ExitCode> {
             &perception_name(&perception)
         )
     );
-    if let (Some(p), Some(f)) = (&args.json, json_file) {
-        let report = Report {
-            command: std::env::args().collect::<Vec<_>>().join(" "),
-            perception: perception_name(&perception),
-            tree: args.tree.display().to_string(),
-            seed: args.seed,
-            episodes_per_family: args.episodes,
-            particles: args.particles,
-            families: per_family.clone(),
-            overall: overall.clone(),
-            episodes: scores,
-        };
-        serde_json::to_writer_pretty(f, &report)
-            .map_err(|e| miette!("cannot write `{}`: {e}", p.display()))?;
-    }
     let below = args
         .min_correct
         .is_some_and(|m| per_family.iter().any(|f| f.fraction_correct + 1e-12 < m));

@@ -8,12 +8,14 @@
 mod util;
 
 mod bench_inspector;
+mod decisions;
 mod engine;
 mod formats;
 mod groot;
 mod harness;
 mod inspector_pty;
 mod metrics;
+mod names;
 mod reload;
 mod replay;
 mod safety;

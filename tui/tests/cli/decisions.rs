@@ -1,0 +1,80 @@
+//! The reduced decision score CI runs (issue 18): `hoi-bt eval --decisions` over one seeded scene
+//! of three families with the oracle must score every episode correct. The full runs are the
+//! commands in docs/scenarios.md, with their results committed there.
+
+use crate::util::{hoi_bt, root, scratch};
+
+#[test]
+fn the_oracle_serves_the_cup_taken_and_nothing_else_on_seeded_scenes() {
+    let dir = scratch("decisions", "reduced");
+    let json = dir.join("decisions.json");
+    let tree = root().join("trees/pour.xml");
+    let skills = root().join("skills");
+    let output = hoi_bt(&[
+        "eval",
+        "--decisions",
+        "--families",
+        "take-one,cups,pass-by",
+        "--episodes",
+        "1",
+        "--seed",
+        "0",
+        "--perception",
+        "sim-oracle",
+        "--particles",
+        "100",
+        "--tree",
+        tree.to_str().unwrap(),
+        "--skills",
+        skills.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+        "--min-correct",
+        "1",
+    ]);
+    let table = String::from_utf8_lossy(&output.stdout).into_owned();
+    let log = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert_eq!(output.status.code(), Some(0), "{table}\n{log}");
+    for family in ["take-one", "cups", "pass-by"] {
+        assert!(
+            log.contains(&format!("{family} seed 0: correct")),
+            "{family}: {log}"
+        );
+        assert!(
+            table.contains(&format!("| `{family}` | 1/1 (100 %) |")),
+            "{table}"
+        );
+    }
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(report["perception"], "sim-oracle");
+    assert_eq!(report["overall"]["correct"], 3);
+    assert_eq!(report["overall"]["wrong_cups"], 0);
+    // take-one and cups each ask for one cup; pass-by for none.
+    assert_eq!(report["overall"]["cups_to_serve"], 2);
+    assert_eq!(report["overall"]["cups_served"], 2);
+    let pass_by = report["episodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["family"] == "pass-by")
+        .unwrap();
+    assert_eq!(pass_by["pours"], 0);
+    assert_eq!(pass_by["unneeded_grab"], false);
+}
+
+#[test]
+fn an_unknown_family_or_a_bad_fraction_is_invalid_input() {
+    let output = hoi_bt(&["eval", "--decisions", "--families", "take-two"]);
+    assert_eq!(output.status.code(), Some(2));
+    let text = String::from_utf8_lossy(&output.stderr);
+    assert!(text.contains("unknown scene family `take-two`"), "{text}");
+    assert!(text.contains("take-one"), "the families are listed: {text}");
+    let output = hoi_bt(&["eval", "--decisions", "--min-correct", "1.5"]);
+    assert_eq!(output.status.code(), Some(2));
+    let text = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        text.contains("--min-correct 1.5 is not in [0, 1]"),
+        "{text}"
+    );
+}
