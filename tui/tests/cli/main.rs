@@ -8,6 +8,7 @@
 mod util;
 
 mod bench_inspector;
+mod decisions;
 mod engine;
 mod formats;
 mod groot;
@@ -16,6 +17,7 @@ mod inspector_pty;
 mod metrics;
 #[cfg(feature = "groot2")]
 mod monitor;
+mod names;
 mod reload;
 mod replay;
 mod safety;
