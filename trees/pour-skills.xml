@@ -8,7 +8,10 @@
 
   Ports (remapped by the <SubTree> that uses them):
     GrabBottle   bottle_pose (in): the bottle's pose; opens the gripper, grabs and grasps it.
-    PourIntoCup  cup_pose (in): the cup's pose; tilted (out): set true only once the tilt
+    PourIntoCup  MoveToCup then TiltIntoCup (a caller may check the cup between the two).
+    MoveToCup    cup_pose (in): brings the bottle upright beside the cup (the pre-pour pose);
+                 failure (out) as below.
+    TiltIntoCup  cup_pose (in): the cup's pose; tilted (out): set true only once the tilt
                  reached its goal pose within tolerance and held it there for the 2 s the
                  liquid flows (`pour`'s hold): evidence that the drink was poured; then the
                  bottle tilts back. failure (out): how the last motion ended (`reached`, or
@@ -31,7 +34,15 @@
   </BehaviorTree>
   <BehaviorTree ID="PourIntoCup">
     <Sequence name="pour_into_cup">
-      <DmpSkill name="move_to_cup" skill="move_to_cup" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02" avoid="{avoid}" avoid_except="{cup}" outcome="{failure}"/>
+      <SubTree ID="MoveToCup" name="to_the_cup" cup_pose="{cup_pose}" cup="{cup}" avoid="{avoid}" failure="{failure}"/>
+      <SubTree ID="TiltIntoCup" name="tilt_into_the_cup" cup_pose="{cup_pose}" cup="{cup}" avoid="{avoid}" tilted="{tilted}" failure="{failure}"/>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="MoveToCup">
+    <DmpSkill name="move_to_cup" skill="move_to_cup" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="3.5" tolerance="0.02" avoid="{avoid}" avoid_except="{cup}" outcome="{failure}"/>
+  </BehaviorTree>
+  <BehaviorTree ID="TiltIntoCup">
+    <Sequence name="tilt_into_cup">
       <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0469;0.1027;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30" hold="2" avoid="{avoid}" avoid_except="{cup}" outcome="{failure}"/>
       <Script name="mark_tilted" code="tilted := true"/>
       <DmpSkill name="tilt_back" skill="tilt_back" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30" avoid="{avoid}" avoid_except="{cup}"/>

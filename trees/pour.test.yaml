@@ -17,7 +17,7 @@ cases:
       Gripper: AlwaysSuccess
       Holding: { TestCondition: { value: "{@holding}" } }
       DmpSkill: { TestAction: { running: 1, result: SUCCESS } }
-    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0" }
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0" }
     ticks:
       - expect_status: RUNNING
         expect_blackboard: { horizon: 3, threshold: 0.5, serve_forever: 0, poured: 0, served: "", served_count: 0 }
@@ -89,7 +89,7 @@ cases:
   - name: with_horizon_zero_only_a_detected_next_to_grabs
     file: pour.xml
     substitute: *motions_take_a_tick
-    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", horizon: 0 }
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0", horizon: 0 }
     ticks:
       - expect_status: RUNNING
         expect_blackboard: { horizon: 0 }
@@ -114,7 +114,7 @@ cases:
   - name: a_threshold_from_the_blackboard_is_used
     file: pour.xml
     substitute: *motions_take_a_tick
-    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", threshold: 0.85 }
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0", threshold: 0.85 }
     ticks:
       - expect_blackboard: { threshold: 0.85, horizon: 3 }
       - *near3
@@ -129,7 +129,7 @@ cases:
   - name: a_withdrawn_approach_puts_the_bottle_back_and_goes_home
     file: pour.xml
     substitute: *motions_take_a_tick
-    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0" }
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0" }
     ticks:
       - expect_status: RUNNING
       - *near3
@@ -167,7 +167,7 @@ cases:
   - name: a_stale_hold_never_starts_the_pour
     file: pour.xml
     substitute: *motions_take_a_tick
-    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0" }
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0" }
     ticks:
       - expect_status: RUNNING
       - *near3
@@ -189,6 +189,52 @@ cases:
         expect_status: RUNNING
         expect_counters: { move_to_cup_starts: 0, pour_starts: 0, put_back_starts: 0 }
 
+  # The person puts the cup back while the bottle is brought to it: the tilt never starts
+  # (only a cup that is held and stays held is poured into), the bottle goes back, and it is no
+  # failed attempt: nothing is served or given up on, and the tree does not end.
+  - name: a_cup_put_down_before_the_tilt_is_not_poured_into
+    file: pour.xml
+    substitute: *motions_take_a_tick
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0" }
+    ticks:
+      - expect_status: RUNNING
+      - *near3
+      - *near3
+      - *near3
+      - advance_ms: 100
+        predictions: [ { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.8 } ]
+        expect_counters: { grab_bottle_starts: 1 }
+      - advance_ms: 100
+        expect_blackboard: { holding: 1 }
+      - *hold
+      - *hold
+      - *hold
+      - advance_ms: 100
+        predictions:
+          - { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.9 }
+          - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.9 }
+        expect_counters: { move_to_cup_starts: 1, pour_starts: 0 }
+        expect_blackboard: { cup: "cup#2", attempts: 1 }
+      # The bottle stands beside the cup, but the cup is no longer held.
+      - &put_down
+        advance_ms: 100
+        predictions: [ { human: 1, object: "cup#2", interaction: next_to, horizon_s: 0, confidence: 0.9 } ]
+        expect_counters: { pour_starts: 0, return_bottle_starts: 1 }
+        expect_blackboard: { attempts: 0, served_count: 0, failed_count: 0, pour_failure: "the cup was put down or moved" }
+      - advance_ms: 100
+        predictions: [ { human: 1, object: "cup#2", interaction: next_to, horizon_s: 0, confidence: 0.9 } ]
+        expect_counters: { pour_starts: 0, go_home_starts: 1 }
+        expect_blackboard: { holding: 0 }
+      - &gone
+        advance_ms: 100
+        predictions: []
+        expect_status: RUNNING
+        expect_counters: { pour_starts: 0, tilt_back_starts: 0 }
+        expect_blackboard: { served: "", failed: "", poured: 0 }
+      - *gone
+      - *gone
+      - *gone
+
   # Two people hold cups at the same time: both are served, one pour each, in the order their
   # holds were detected (human 2's hold of cup#3 began first, though human 1's is more
   # confident); a served cup is never poured into again, even when held again later.
@@ -201,7 +247,7 @@ cases:
       Gripper: AlwaysSuccess
       Holding: { TestCondition: { value: "{@holding}" } }
       DmpSkill: { TestAction: { running: 0, result: SUCCESS } }
-    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", serve_forever: true }
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0", serve_forever: true }
     ticks:
       - expect_status: RUNNING
       - &both_near
@@ -289,7 +335,7 @@ cases:
   - name: without_serve_forever_both_held_cups_are_served_then_success
     file: pour.xml
     substitute: *motions_at_once
-    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0" }
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0" }
     ticks:
       - expect_status: RUNNING
       - *both_near
@@ -338,7 +384,7 @@ cases:
       Gripper: AlwaysSuccess
       Holding: { TestCondition: { value: "{@holding}" } }
       DmpSkill: { TestAction: { running: 0, result: SUCCESS } }
-    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", pour_result: FAILURE, pour_failure: "goal unreachable" }
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0", pour_result: FAILURE, pour_failure: "goal unreachable" }
     ticks:
       - expect_status: RUNNING
       - *near3
@@ -378,7 +424,7 @@ cases:
   - name: under_serve_forever_a_failed_cup_is_marked_and_the_next_is_served
     file: pour.xml
     substitute: *the_tilt_fails
-    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", serve_forever: true, pour_result: FAILURE, pour_failure: "goal unreachable" }
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0", serve_forever: true, pour_result: FAILURE, pour_failure: "goal unreachable" }
     ticks:
       - expect_status: RUNNING
       - *both_near

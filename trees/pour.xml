@@ -23,8 +23,13 @@
     list `{served}`, the cups given up on `{failed}` (each with its reason), and every
     condition ignores both (`exclude`, `also_exclude`), so a served cup is never poured
     into again and nobody has to leave before the next held, unserved cup is served.
+  - Only a cup that is held and stays held is poured into: once the bottle stands beside it
+    (MoveToCup), the tilt starts only if that cup is still held and within 3 cm of where the
+    bottle was brought (`still_held`, `cup_not_moved`). A cup put down or moved away is not
+    poured into: the bottle goes back, and it is no failed attempt (the person changed their
+    mind); the cup is served later if it is held again.
   - Served is evidence: a cup counts as served only once the tilt reached its goal pose
-    within tolerance and held it (PourIntoCup's `tilted`). A failed or unreachable tilt
+    within tolerance and held it (TiltIntoCup's `tilted`). A failed or unreachable tilt
     fails the pour branch and the bottle is put back; the second failed attempt for the same
     cup gives it up (`{failed}`, with the skill's reason in `{pour_failure}`).
   - The end (without `serve_forever`): once something was served or given up on, the bottle
@@ -32,7 +37,8 @@
     tried was served and FAILURE if one was given up on (`hoi-bt run` exits 1). With
     `serve_forever` it never ends: it waits for the next held, unserved cup.
   - The skills and their parameters are the subtrees of pour-skills.xml (GrabBottle,
-    PourIntoCup, ReturnBottle), which `hoi-bt skill eval` runs too. Here every bottle-moving
+    MoveToCup and TiltIntoCup — PourIntoCup is the two —, ReturnBottle), which `hoi-bt skill
+    eval` runs too. Here every bottle-moving
     motion (and `put_back`) keeps 2 cm clear of every tracked cup but the target
     (`avoid="cup"`, `cup`).
 
@@ -60,7 +66,7 @@
         <WasEntryUpdated entry="serve_forever"/>
         <Script name="default_serve_forever" code="serve_forever := false"/>
       </Fallback>
-      <Script name="init_flags" code="poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''"/>
+      <Script name="init_flags" code="poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false"/>
       <Fallback name="serve">
         <KeepRunningUntilFailure name="repeat_forever">
           <Sequence name="serve_one">
@@ -80,15 +86,30 @@
               <Sequence name="pour_branch">
                 <Holding name="bottle_grabbed" object="bottle"/>
                 <HoiCondition name="hold_detected" object="cup" interaction="hold" horizon="0" threshold="{threshold}" dwell="0.3" exclude="{served}" also_exclude="{failed}" pick="earliest" instance="{cup}" pose="{cup_pose}"/>
-                <Script name="count_attempt" code="attempts := cup == attempt_cup ? attempts + 1 : 1; attempt_cup := cup; poured := false"/>
+                <Script name="count_attempt" code="attempts := cup == attempt_cup ? attempts + 1 : 1; attempt_cup := cup; poured := false; cup_left := false"/>
                 <Fallback name="pour_or_put_back">
                   <Sequence name="pour_and_return">
-                    <SubTree ID="PourIntoCup" name="pour_into_cup" cup_pose="{cup_pose}" cup="{cup}" avoid="cup" tilted="{poured}" failure="{pour_failure}"/>
+                    <SubTree ID="MoveToCup" name="to_the_cup" cup_pose="{cup_pose}" cup="{cup}" avoid="cup" failure="{pour_failure}"/>
+                    <SetBlackboard name="cup_seen_where_aimed" output_key="cup_pose_now" value="{cup_pose}"/>
+                    <Fallback name="cup_still_waits">
+                      <Sequence name="held_where_it_was">
+                        <HoiCondition name="still_held" object="{cup}" interaction="hold" horizon="0" threshold="{threshold}" pose="{cup_pose_now}"/>
+                        <NearPose name="cup_not_moved" pose="{cup_pose_now}" reference="{cup_pose}" tolerance="0.03"/>
+                      </Sequence>
+                      <ForceFailure name="cup_put_down">
+                        <Script name="note_the_cup_left" code="cup_left := true; pour_failure := 'the cup was put down or moved'"/>
+                      </ForceFailure>
+                    </Fallback>
+                    <SubTree ID="TiltIntoCup" name="pour_into_cup" cup_pose="{cup_pose}" cup="{cup}" avoid="cup" tilted="{poured}" failure="{pour_failure}"/>
                     <AppendInstance name="mark_served" list="{served}" instance="{cup}" count="{served_count}"/>
                     <SubTree ID="ReturnBottle" name="return_and_home" bottle_pose="{bottle_home_pose}" cup="{cup}" avoid="cup"/>
                   </Sequence>
                   <Sequence name="pour_failed">
                     <Fallback name="record_the_attempt">
+                      <Sequence name="no_longer_wanted">
+                        <ScriptCondition name="cup_was_put_down" code="cup_left == true"/>
+                        <Script name="not_an_attempt" code="attempts := attempts - 1; cup_left := false"/>
+                      </Sequence>
                       <Sequence name="tilted_before_the_failure">
                         <ScriptCondition name="was_poured" code="poured == true"/>
                         <AppendInstance name="mark_served_anyway" list="{served}" instance="{cup}" count="{served_count}"/>

@@ -3,7 +3,7 @@
 //! The nodes that bind `hoi-perception` and `hoi-robot` to `bt-engine`:
 //! [`HoiCondition`](hoi_condition::HoiCondition), which reads perception through the
 //! [`PerceptionState`] resource; [`Holding`](holding::Holding), which reads the gripper's
-//! state; [`AppendInstance`](instance_list::AppendInstance) and the
+//! state; [`NearPose`](near_pose::NearPose), which compares two poses; [`AppendInstance`](instance_list::AppendInstance) and the
 //! [`InstanceList`] port type, the sets of instances (cups served) trees keep; the skill nodes [`DmpSkill`], [`ImpedanceMove`] and
 //! [`Gripper`](gripper::Gripper), which command the robot through the [`RobotResource`]
 //! (a shared handle the run loop also steps); [`write_object_poses`], which publishes
@@ -16,6 +16,7 @@ pub mod hoi_condition;
 pub mod holding;
 pub mod instance_list;
 pub mod motion;
+pub mod near_pose;
 pub mod object_poses;
 pub mod perception_state;
 pub mod pose;
@@ -38,6 +39,7 @@ pub fn plugin(registry: &mut Registry) -> Result<(), RegistryError> {
     registry.register(motion::impedance_move_manifest())?;
     registry.register(gripper::manifest())?;
     registry.register(holding::manifest())?;
+    registry.register(near_pose::manifest())?;
     registry.register(instance_list::append_instance_manifest())?;
     Ok(())
 }

@@ -516,6 +516,49 @@ impl SimWorld {
         Ok(out)
     }
 
+    /// The smallest distance (m) between the colliders of the object `name` and those of the
+    /// arm's links (the hand included) and of the objects `others`, measured on the physics'
+    /// shapes (0 when they touch or overlap; +∞ when there is nothing to measure to). What
+    /// `skill eval` reports as the clearance kept from a cup.
+    pub fn clearance_from_arm_and(&self, name: &str, others: &[&str]) -> Result<f64, SimError> {
+        let object = &self.objects[self.object_index(name)?];
+        let mut bodies: Vec<RigidBodyHandle> = self.arm.links.to_vec();
+        for other in others {
+            bodies.push(self.objects[self.object_index(other)?].body);
+        }
+        let Some(rb) = self.physics.bodies.get(object.body) else {
+            return Ok(f64::INFINITY);
+        };
+        let mut best = f64::INFINITY;
+        for own in rb.colliders() {
+            let Some(own) = self.physics.colliders.get(*own) else {
+                continue;
+            };
+            for body in &bodies {
+                let Some(other_rb) = self.physics.bodies.get(*body) else {
+                    continue;
+                };
+                for c in other_rb.colliders() {
+                    let Some(c) = self.physics.colliders.get(*c) else {
+                        continue;
+                    };
+                    if !c.is_enabled() {
+                        continue;
+                    }
+                    if let Ok(d) = rapier3d::parry::query::distance(
+                        own.position(),
+                        own.shape(),
+                        c.position(),
+                        c.shape(),
+                    ) {
+                        best = best.min(f64::from(d.distance));
+                    }
+                }
+            }
+        }
+        Ok(best)
+    }
+
     /// Whether every liquid ball is frozen in a container (see [`Self::fill_with_liquid`]).
     pub fn liquid_asleep(&self) -> bool {
         self.liquids

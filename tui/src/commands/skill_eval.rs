@@ -16,6 +16,13 @@
 //! no bottle–cup collision: neither a point of the bottle's surface inside the cup's outer
 //! cylinder at any tick (as `sim/src/pour.rs` checks) nor any contact between the two that the
 //! physics reports (a contact impulse on the cup from the bottle).
+//!
+//! With `--distractor-cups K`, K more cups stand around the target (see [`place_distractors`]);
+//! every bottle-moving skill keeps clear of them (`avoid="cup"`, the target excepted: the
+//! obstacle term of `hoi_robot::dmp::obstacle`). Any contact of the arm, the bottle or the
+//! target cup with a distractor that the physics reports fails the pour, and the closest
+//! approach of the arm's links and the bottle to a distractor (on the physics' shapes) is
+//! reported as `min_clearance_m`.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -29,11 +36,11 @@ use bt_engine::{PortValue, Registry, Resources, SimClock, Status, TickMode, form
 use hoi_episode::robot_lock::lock_robot;
 use hoi_episode::sim::ObjectPoseFeed;
 use hoi_episode::{End, EpisodeBuilder, RunConfig};
-use hoi_nodes::{PoseValue, RobotResource, SharedRobot, SkillLibrary};
+use hoi_nodes::{PerceptionState, PoseValue, RobotResource, SharedRobot, SkillLibrary};
 use hoi_sim::object_poses::DEFAULT_POSE_NOISE_M;
 use hoi_sim::pour::pour_succeeded;
 
-use arrangement::{ArrangementWorld, arrangement_scene};
+use arrangement::{ArrangementWorld, arrangement_scene, distractor_names};
 use hoi_sim::scenario::SplitMix64;
 use miette::miette;
 use serde::Serialize;
@@ -53,17 +60,102 @@ pub const LOOK_FRAMES: usize = 25;
 pub const SKILLS_TREE_FILE: &str = "pour-skills.xml";
 
 /// The evaluated tree: the skill subtrees of [`SKILLS_TREE_FILE`] in a row (`bottle#1`, `cup#2`:
-/// the instances the pose source names them).
+/// the instances the pose source names them), each keeping clear of every tracked cup but the
+/// target, as `trees/pour.xml` runs them. Without distractors there is nothing to avoid and the
+/// paths are the skills' own, sample for sample.
 pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Eval">
   <include path="pour-skills.xml"/>
   <BehaviorTree ID="Eval">
     <Sequence>
-      <SubTree ID="GrabBottle" bottle_pose="{bottle_home_pose}"/>
-      <SubTree ID="PourIntoCup" cup_pose="{cup#2_pose}" tilted="{poured}"/>
-      <SubTree ID="ReturnBottle" bottle_pose="{bottle_home_pose}"/>
+      <SubTree ID="GrabBottle" bottle_pose="{bottle_home_pose}" avoid="cup" cup="cup#2"/>
+      <SubTree ID="PourIntoCup" cup_pose="{cup#2_pose}" tilted="{poured}" avoid="cup" cup="cup#2"/>
+      <SubTree ID="ReturnBottle" bottle_pose="{bottle_home_pose}" avoid="cup" cup="cup#2"/>
     </Sequence>
   </BehaviorTree>
 </root>"#;
+
+/// Where distractor cups stand (x range, m, base frame); in y they span from
+/// [`DISTRACTOR_DOWNSTREAM_M`] past the target cup to [`DISTRACTOR_UPSTREAM_M`] toward the bottle,
+/// within the table.
+pub const DISTRACTOR_X: [f64; 2] = [0.35, 0.70];
+/// How far past the target cup (−y) distractors may stand (m).
+pub const DISTRACTOR_DOWNSTREAM_M: f64 = 0.15;
+/// How far toward the bottle (+y) from the target cup distractors may stand (m).
+pub const DISTRACTOR_UPSTREAM_M: f64 = 0.30;
+/// The table's usable y range for a cup's centre (m): the work table spans −0.5–0.5 m.
+const TABLE_Y: [f64; 2] = [-0.45, 0.45];
+/// Smallest distance between two cups' centres (m): 3.4 cm between their walls.
+pub const CUP_SPACING_M: f64 = 0.12;
+/// Smallest distance from a distractor's centre to the bottle's and to where the skills stand
+/// the bottle beside the target (m): 3.4 cm between the walls.
+pub const BOTTLE_SPACING_M: f64 = 0.11;
+/// Where `move_to_cup` stands the bottle, relative to the target cup (m; the pre-pour offset).
+const PRE_POUR_XY: [f64; 2] = [0.0, 0.11];
+/// Where the hand comes from to grasp the bottle, relative to it (m: the side grasp from +y).
+const PRE_GRASP_XY: [f64; 2] = [0.0, 0.08];
+/// The first distractor stands within this horizontal distance (m) of the transfer path (the
+/// segment from the bottle to the pre-pour stand): inside the obstacle term's reach (avoid
+/// radius 8 cm + clearance 2 cm + influence 6 cm), so each arrangement exercises the avoidance.
+pub const NEAR_PATH_M: f64 = 0.16;
+
+/// Places `k` distractor cups for an arrangement (seeded by `rng`): on the table, each cup
+/// [`CUP_SPACING_M`] from every other cup (the target included), [`BOTTLE_SPACING_M`] from the
+/// bottle, from where the hand approaches it and from where the skills stand it beside the
+/// target — places no skill can avoid, since its goal is there; the first within
+/// [`NEAR_PATH_M`] of the transfer path, the others anywhere in the area. Rejection sampling;
+/// an error if 10 000 draws found no place.
+pub fn place_distractors(
+    rng: &mut SplitMix64,
+    bottle_xy: [f64; 2],
+    cup_xy: [f64; 2],
+    k: usize,
+) -> Result<Vec<[f64; 2]>, String> {
+    let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+    let plus = |a: [f64; 2], d: [f64; 2]| [a[0] + d[0], a[1] + d[1]];
+    let pre_pour = plus(cup_xy, PRE_POUR_XY);
+    let to_segment = |p: [f64; 2]| {
+        let (a, b) = (bottle_xy, pre_pour);
+        let ab = [b[0] - a[0], b[1] - a[1]];
+        let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+        let t = if len2 > 0.0 {
+            (((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        dist(p, [a[0] + t * ab[0], a[1] + t * ab[1]])
+    };
+    let y_range = [
+        (cup_xy[1] - DISTRACTOR_DOWNSTREAM_M).max(TABLE_Y[0]),
+        (cup_xy[1] + DISTRACTOR_UPSTREAM_M).min(TABLE_Y[1]),
+    ];
+    let mut placed: Vec<[f64; 2]> = Vec::with_capacity(k);
+    for i in 0..k {
+        let mut found = None;
+        for _ in 0..10_000 {
+            let p = [
+                rng.uniform(DISTRACTOR_X[0], DISTRACTOR_X[1]),
+                rng.uniform(y_range[0], y_range[1]),
+            ];
+            let clear = dist(p, cup_xy) >= CUP_SPACING_M
+                && placed.iter().all(|q| dist(p, *q) >= CUP_SPACING_M)
+                && dist(p, bottle_xy) >= BOTTLE_SPACING_M
+                && dist(p, plus(bottle_xy, PRE_GRASP_XY)) >= BOTTLE_SPACING_M
+                && dist(p, pre_pour) >= BOTTLE_SPACING_M
+                && (i > 0 || to_segment(p) <= NEAR_PATH_M);
+            if clear {
+                found = Some(p);
+                break;
+            }
+        }
+        placed.push(found.ok_or_else(|| {
+            format!(
+                "no place for distractor cup {} of {k} beside the cup at {cup_xy:?}",
+                i + 1
+            )
+        })?);
+    }
+    Ok(placed)
+}
 
 /// Names of the nodes of [`SKILLS_TREE_FILE`] the evaluation watches.
 const GRASP_NODE: &str = "grasp";
@@ -86,6 +178,11 @@ pub struct EvalArgs {
     /// Liquid balls in the bottle (the notes' 400; fewer for quick checks).
     #[arg(long, default_value_t = 400)]
     pub particles: usize,
+    /// Other cups placed around the target in each arrangement (seeded, on the table, apart
+    /// from each other, the bottle and the skills' goals; the first near the transfer path),
+    /// which the skills keep clear of. Any contact with one fails the pour.
+    #[arg(long, default_value_t = 0)]
+    pub distractor_cups: usize,
     /// Directory of the skills.
     #[arg(long, default_value = "skills")]
     pub skills: PathBuf,
@@ -119,6 +216,21 @@ pub struct ArrangementResult {
     pub bottle_xy: [f64; 2],
     /// Cup bottom centre (x, y) (m).
     pub cup_xy: [f64; 2],
+    /// The distractor cups' bottom centres (x, y) (m), `--distractor-cups` of them.
+    pub distractors_xy: Vec<[f64; 2]>,
+    /// The physics reported a contact between a distractor cup and the arm, the bottle or the
+    /// target cup at some step (a contact impulse on the distractor from one of them).
+    pub distractor_contact: bool,
+    /// Contact impulse the distractors received from the arm's links over the run (N·s).
+    pub distractor_impulse_arm: f64,
+    /// … from the bottle and the target cup (N·s).
+    pub distractor_impulse_objects: f64,
+    /// … from the liquid (N·s; spilled balls, not the robot).
+    pub distractor_impulse_liquid: f64,
+    /// The closest approach of the arm's links (the hand included) and the bottle to any
+    /// distractor cup over the run, on the physics' shapes, checked every 1 ms step (m; `None`
+    /// without distractors). The gripper's fingers are not colliders in the simulator.
+    pub min_clearance_m: Option<f64>,
     /// The bottle was held after the grasp.
     pub grasped: bool,
     /// Balls in the bottle at the start.
@@ -184,6 +296,13 @@ pub struct EvalSummary {
     pub noise_m: f64,
     /// Balls per bottle.
     pub particles: usize,
+    /// Distractor cups per arrangement.
+    pub distractor_cups: usize,
+    /// Arrangements with any contact between a distractor and the arm, the bottle or the
+    /// target cup.
+    pub distractor_contacts: u32,
+    /// The smallest `min_clearance_m` over all arrangements (m; `None` without distractors).
+    pub min_clearance_m: Option<f64>,
     /// Successful grasps.
     pub grasp_successes: u32,
     /// Successful pours.
@@ -229,8 +348,9 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         rng.uniform(CUP_AREA.0[0], CUP_AREA.0[1]),
         rng.uniform(CUP_AREA.1[0], CUP_AREA.1[1]),
     ];
-    let world =
-        arrangement_scene(seed, bottle_xy, cup_xy, args.particles).map_err(|e| e.to_string())?;
+    let distractors_xy = place_distractors(&mut rng, bottle_xy, cup_xy, args.distractor_cups)?;
+    let world = arrangement_scene(seed, bottle_xy, cup_xy, &distractors_xy, args.particles)
+        .map_err(|e| e.to_string())?;
     let cup_start = world.object_pose("cup#1").ok_or("no cup")?.position;
     let total = world
         .particles_inside("bottle")
@@ -260,6 +380,8 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
     let shared: SharedRobot = sim.clone();
     let mut resources = Resources::new();
     resources.insert(RobotResource::new(shared));
+    // The tracked objects the skills keep clear of (`avoid`), filled by the pose feed.
+    resources.insert(PerceptionState::new());
     resources.insert(SkillLibrary::new(args.skills.clone()));
     let mut registry = Registry::with_builtins();
     registry
@@ -283,7 +405,14 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
         }
         None => None,
     };
-    let world = ArrangementWorld::new(Arc::clone(&sim), objects, args.pour_only, trace, cup_start);
+    let world = ArrangementWorld::new(
+        Arc::clone(&sim),
+        objects,
+        args.pour_only,
+        trace,
+        cup_start,
+        distractor_names(distractors_xy.len()),
+    );
     let run = RunConfig {
         max_ticks: Some(40_000 / TICK_MS),
         tick_mode: TickMode::ExactlyOnce,
@@ -338,11 +467,23 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
     let poured = total.saturating_sub(left);
     let cup_moved_m = (cup_end - cup_start).norm();
     let bottle_touched_cup = m.cup_impulse[1] > 0.0;
-    let pour_success = pour_succeeded(total, poured, in_cup, m.cup_hit || bottle_touched_cup);
+    let distractor_contact = m.distractor_impulse[0] > 0.0 || m.distractor_impulse[1] > 0.0;
+    let pour_success = pour_succeeded(
+        total,
+        poured,
+        in_cup,
+        m.cup_hit || bottle_touched_cup || distractor_contact,
+    );
     Ok(ArrangementResult {
         index,
         bottle_xy,
         cup_xy,
+        distractors_xy,
+        distractor_contact,
+        distractor_impulse_arm: m.distractor_impulse[0],
+        distractor_impulse_objects: m.distractor_impulse[1],
+        distractor_impulse_liquid: m.distractor_impulse[2],
+        min_clearance_m: m.min_clearance_m,
         grasped: m.grasped,
         total,
         poured,
@@ -394,13 +535,17 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
                     match run_arrangement(args, index) {
                         Ok(r) => {
                             progress.println(&format!(
-                                "arrangement {index}: grasped {} poured {}/{} in cup {} hit {} touched {} → {}",
+                                "arrangement {index}: grasped {} poured {}/{} in cup {} hit {} touched {}{} → {}",
                                 r.grasped,
                                 r.poured,
                                 r.total,
                                 r.in_cup,
                                 r.cup_hit,
                                 r.bottle_touched_cup,
+                                r.min_clearance_m.map_or(String::new(), |c| format!(
+                                    " distractor contact {} clearance {:.4} m",
+                                    r.distractor_contact, c
+                                )),
                                 r.pour_success
                             ));
                             progress.inc();
@@ -436,12 +581,20 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
     results.sort_by_key(|r| r.index);
     let grasp_successes = results.iter().filter(|r| r.grasped).count() as u32;
     let pour_successes = results.iter().filter(|r| r.pour_success).count() as u32;
+    let distractor_contacts = results.iter().filter(|r| r.distractor_contact).count() as u32;
+    let min_clearance_m = results
+        .iter()
+        .filter_map(|r| r.min_clearance_m)
+        .reduce(f64::min);
     let n = f64::from(args.arrangements.max(1));
     Ok(EvalSummary {
         arrangements: args.arrangements,
         seed: args.seed,
         noise_m: args.noise,
         particles: args.particles,
+        distractor_cups: args.distractor_cups,
+        distractor_contacts,
+        min_clearance_m,
         grasp_successes,
         pour_successes,
         grasp_rate: f64::from(grasp_successes) / n,

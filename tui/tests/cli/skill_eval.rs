@@ -14,6 +14,7 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
         seed: 7,
         noise: 0.005,
         particles: 400,
+        distractor_cups: 0,
         skills: root().join("skills"),
         trees: root().join("trees"),
         jobs: 2,

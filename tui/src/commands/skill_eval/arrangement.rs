@@ -38,6 +38,13 @@ pub(super) struct ArrangementWorld {
     pub(super) grasped: bool,
     pub(super) cup_moved_at_s: Option<f64>,
     pub(super) cup_hit: bool,
+    /// The distractor cups' names in the simulator.
+    distractors: Vec<String>,
+    /// Contact impulse on the distractors over the run, by source: arm, other objects (the
+    /// bottle, the target cup), liquid (N·s).
+    pub(super) distractor_impulse: [f64; 3],
+    /// The closest approach of the arm and the bottle to a distractor (m).
+    pub(super) min_clearance_m: Option<f64>,
     /// The first error of a measurement (a missing object, a trace write).
     pub(super) error: Option<String>,
     /// The root's status after the last tick.
@@ -89,6 +96,7 @@ impl ArrangementWorld {
         pour_only: bool,
         trace: Option<std::io::BufWriter<std::fs::File>>,
         cup_start: Vector3<f64>,
+        distractors: Vec<String>,
     ) -> Self {
         ArrangementWorld {
             sim,
@@ -109,6 +117,9 @@ impl ArrangementWorld {
             grasped: false,
             cup_moved_at_s: None,
             cup_hit: false,
+            distractors,
+            distractor_impulse: [0.0; 3],
+            min_clearance_m: None,
             error: None,
             root_status: Status::Idle,
         }
@@ -164,6 +175,19 @@ impl ArrangementWorld {
                 .zip([c.arm, bottle, c.liquid, c.fixed])
             {
                 *acc += v;
+            }
+            for name in &self.distractors {
+                let c = w.contact_impulses(name).map_err(e)?;
+                let objects: f64 = c.objects.iter().map(|(_, v)| v).sum();
+                for (acc, v) in self
+                    .distractor_impulse
+                    .iter_mut()
+                    .zip([c.arm, objects, c.liquid])
+                {
+                    *acc += v;
+                }
+                let d = w.clearance_from_arm_and(name, &["bottle"]).map_err(e)?;
+                self.min_clearance_m = Some(self.min_clearance_m.map_or(d, |m| m.min(d)));
             }
         }
         for (acc, v) in self.cup_impulse.iter_mut().zip(tick_impulse) {
@@ -300,11 +324,19 @@ impl WorldStepper for ArrangementWorld {
     }
 }
 
-/// The world of an arrangement: floor, table, bottle with `particles` balls, cup.
+/// The simulator's names of `k` distractor cups: `cup#other1`, … (class `cup`, so perception
+/// names them `cup#3`, `cup#4`, … by track, after the bottle and the target cup).
+pub(super) fn distractor_names(k: usize) -> Vec<String> {
+    (1..=k).map(|i| format!("cup#other{i}")).collect()
+}
+
+/// The world of an arrangement: floor, table, bottle with `particles` balls, cup, and the
+/// distractor cups at `distractors_xy` (added after the cup, so their tracks follow its).
 pub(super) fn arrangement_scene(
     seed: u64,
     bottle_xy: [f64; 2],
     cup_xy: [f64; 2],
+    distractors_xy: &[[f64; 2]],
     particles: usize,
 ) -> Result<SimWorld, hoi_sim::SimError> {
     let mut world = SimWorld::new(SimConfig {
@@ -325,6 +357,17 @@ pub(super) fn arrangement_scene(
         CylinderSpec::cup(),
         ObjectMotion::Dynamic,
     )?;
+    for (name, xy) in distractor_names(distractors_xy.len())
+        .iter()
+        .zip(distractors_xy)
+    {
+        world.add_object(
+            name,
+            Vector3::new(xy[0], xy[1], TABLE_TOP_Z),
+            CylinderSpec::cup(),
+            ObjectMotion::Dynamic,
+        )?;
+    }
     if particles > 0 {
         let liquid = LiquidSpec {
             count: particles,
