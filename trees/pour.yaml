@@ -22,7 +22,7 @@ trees:
             children:
               - WasEntryUpdated: { entry: serve_forever }
               - Script: { name: default_serve_forever, code: "serve_forever := false" }
-        - Script: { name: init_flags, code: "poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''" }
+        - Script: { name: init_flags, code: "poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false" }
         - Fallback:
             name: serve
             children:
@@ -39,7 +39,7 @@ trees:
                                     name: all_served
                                     children:
                                       - ScriptCondition: { name: not_serving_forever, code: serve_forever == false }
-                                      - ScriptCondition: { name: a_cup_was_handled, code: "served_count + failed_count > 0" }
+                                      - ScriptCondition: { name: a_cup_was_handled, code: served_count + failed_count > 0 }
                                       - Inverter:
                                           name: bottle_put_away
                                           children:
@@ -56,14 +56,28 @@ trees:
                                     children:
                                       - Holding: { name: bottle_grabbed, object: bottle }
                                       - HoiCondition: { name: hold_detected, object: cup, interaction: hold, horizon: 0, threshold: "{threshold}", dwell: 0.3, exclude: "{served}", also_exclude: "{failed}", pick: earliest, instance: "{cup}", pose: "{cup_pose}" }
-                                      - Script: { name: count_attempt, code: "attempts := cup == attempt_cup ? attempts + 1 : 1; attempt_cup := cup; poured := false" }
+                                      - Script: { name: count_attempt, code: "attempts := cup == attempt_cup ? attempts + 1 : 1; attempt_cup := cup; poured := false; cup_left := false" }
                                       - Fallback:
                                           name: pour_or_put_back
                                           children:
                                             - Sequence:
                                                 name: pour_and_return
                                                 children:
-                                                  - SubTree: { name: pour_into_cup, ID: PourIntoCup, cup_pose: "{cup_pose}", cup: "{cup}", avoid: cup, tilted: "{poured}", failure: "{pour_failure}" }
+                                                  - SubTree: { name: to_the_cup, ID: MoveToCup, cup_pose: "{cup_pose}", cup: "{cup}", avoid: cup, failure: "{pour_failure}" }
+                                                  - SetBlackboard: { name: cup_seen_where_aimed, output_key: cup_pose_now, value: "{cup_pose}" }
+                                                  - Fallback:
+                                                      name: cup_still_waits
+                                                      children:
+                                                        - Sequence:
+                                                            name: held_where_it_was
+                                                            children:
+                                                              - HoiCondition: { name: still_held, object: "{cup}", interaction: hold, horizon: 0, threshold: "{threshold}", pose: "{cup_pose_now}" }
+                                                              - NearPose: { name: cup_not_moved, pose: "{cup_pose_now}", reference: "{cup_pose}", tolerance: 0.03 }
+                                                        - ForceFailure:
+                                                            name: cup_put_down
+                                                            children:
+                                                              - Script: { name: note_the_cup_left, code: "cup_left := true; pour_failure := 'the cup was put down or moved'" }
+                                                  - SubTree: { name: pour_into_cup, ID: TiltIntoCup, cup_pose: "{cup_pose}", cup: "{cup}", avoid: cup, tilted: "{poured}", failure: "{pour_failure}" }
                                                   - AppendInstance: { name: mark_served, list: "{served}", instance: "{cup}", count: "{served_count}" }
                                                   - SubTree: { name: return_and_home, ID: ReturnBottle, bottle_pose: "{bottle_home_pose}", cup: "{cup}", avoid: cup }
                                             - Sequence:
@@ -73,6 +87,11 @@ trees:
                                                       name: record_the_attempt
                                                       children:
                                                         - Sequence:
+                                                            name: no_longer_wanted
+                                                            children:
+                                                              - ScriptCondition: { name: cup_was_put_down, code: cup_left == true }
+                                                              - Script: { name: not_an_attempt, code: "attempts := attempts - 1; cup_left := false" }
+                                                        - Sequence:
                                                             name: tilted_before_the_failure
                                                             children:
                                                               - ScriptCondition: { name: was_poured, code: poured == true }
@@ -80,7 +99,7 @@ trees:
                                                         - Sequence:
                                                             name: give_up_on_the_cup
                                                             children:
-                                                              - ScriptCondition: { name: second_attempt, code: "attempts >= 2" }
+                                                              - ScriptCondition: { name: second_attempt, code: attempts >= 2 }
                                                               - AppendInstance: { name: mark_failed, list: "{failed}", instance: "{cup}", reason: "{pour_failure}", count: "{failed_count}" }
                                                         - AlwaysSuccess: { name: try_again }
                                                   - Fallback:
@@ -112,4 +131,4 @@ trees:
                                       - Gripper: { name: let_go, action: open }
                                       - DmpSkill: { name: back_home, skill: go_home, goal: 0.307;0;0.487;0;1;0;0, duration: 2.5 }
                                 - AlwaysSuccess: { name: idle }
-              - ScriptCondition: { name: every_cup_served, code: "failed_count == 0 && served_count > 0" }
+              - ScriptCondition: { name: every_cup_served, code: failed_count == 0 && served_count > 0 }
