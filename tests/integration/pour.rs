@@ -617,3 +617,100 @@ fn missing_or_corrupt_model_weights_are_an_error_naming_the_file() {
     }
     assert!(Cli::try_parse_from(["hoi-bt", "run", "t.xml", "--perception", "sim-model:"]).is_err());
 }
+
+/// Writes the scene of `family` drawn with `seed` (as `hoi-bt scenario generate` does) into
+/// `dir` and returns its path.
+fn generated_scene(dir: &Path, family: &str, seed: u64) -> String {
+    let scene = hoi_sim::families::generate(family, seed, None).unwrap();
+    let path = dir.join(format!("{family}-{seed}.yaml"));
+    std::fs::write(&path, scene.to_yaml().unwrap()).unwrap();
+    path.display().to_string()
+}
+
+/// A generated `put-back` scene: the person takes the cup, lifts it, looks at it and puts it
+/// back. The tree serves only a cup that is held and stays held: the tilt never starts, the
+/// bottle goes back, the arm goes home, nothing is claimed served, and the summary says the
+/// person was not served.
+#[test]
+fn a_cup_put_back_is_never_poured_into_and_the_bottle_goes_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = generated_scene(dir.path(), "put-back", 0);
+    let ep = episode("trees/pour.xml", &["--scenario", &scenario, "--seed", "0"]);
+    let logs = ep.logs();
+    assert_eq!(ep.outcome.exit_code, 0, "{logs:?}");
+    assert_eq!(ep.outcome.summary["end"], "reached the time limit");
+    let holds = ep.gt_onsets("hold");
+    assert_eq!(holds.len(), 1, "the person takes the cup: {logs:?}");
+    assert!(!ep.starts("grab_bottle").is_empty(), "the robot prepared");
+    assert!(ep.starts("pour").is_empty(), "never tilted: {logs:?}");
+    assert!(ep.first("mark_served", "SUCCESS").is_none());
+    assert!(
+        ep.writes("served_count")
+            .iter()
+            .all(|v| v == &Value::from(0)),
+        "nothing served"
+    );
+    assert!(ep.object_moved("bottle#1") < 0.03, "bottle back");
+    assert!(ep.tcp_from_home() < 0.03, "arm home");
+    let episode = ep.outcome.summary["episode"].clone();
+    assert_eq!(episode["tree_claims"]["served"], serde_json::json!([]));
+    let humans = episode["humans"].as_array().unwrap();
+    assert_eq!(humans.len(), 1);
+    assert_eq!(humans[0]["served"], false);
+    assert_eq!(humans[0]["particles"], 0);
+}
+
+/// A generated `two-at-once` scene with `serve_forever`: both people hold their cups at the
+/// same time; each is served once, in the order their holds began, into the cup they hold,
+/// and neither cup is poured into again.
+#[test]
+fn two_people_holding_at_once_are_both_served_in_hold_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = generated_scene(dir.path(), "two-at-once", 0);
+    let ep = episode(
+        "trees/pour.xml",
+        &[
+            "--scenario",
+            &scenario,
+            "--seed",
+            "0",
+            "--bb",
+            "serve_forever=true",
+        ],
+    );
+    let logs = ep.logs();
+    assert_eq!(ep.outcome.exit_code, 0, "{logs:?}");
+    let holds = ep.gt_onsets("hold");
+    assert_eq!(holds.len(), 2, "{logs:?}");
+    assert_ne!(holds[0].0, holds[1].0, "two cups");
+    // Both hold before the first pour starts: served at once, not one after the other.
+    let pours = ep.starts("pour");
+    assert_eq!(pours.len(), 2, "one pour each: {logs:?}");
+    assert!(holds[1].1 < pours[1], "{holds:?} {pours:?}");
+    let served = ep.writes("served").last().unwrap().clone();
+    assert_eq!(
+        served,
+        serde_json::json!([{ "instance": holds[0].0 }, { "instance": holds[1].0 }]),
+        "in hold order: {holds:?}"
+    );
+    let cups_at_pours: Vec<Value> = ep.writes("cup");
+    assert_eq!(
+        cups_at_pours.first(),
+        Some(&Value::from(holds[0].0.as_str()))
+    );
+    assert_eq!(
+        cups_at_pours.last(),
+        Some(&Value::from(holds[1].0.as_str()))
+    );
+    assert_eq!(ep.starts("grab_bottle").len(), 2);
+    assert!(ep.object_moved("bottle#1") < 0.03, "bottle back");
+    let humans = ep.outcome.summary["episode"]["humans"]
+        .as_array()
+        .unwrap()
+        .clone();
+    assert_eq!(humans.len(), 2);
+    assert!(
+        humans.iter().all(|h| h["serving_time_s"].is_number()),
+        "both poured: {humans:?}"
+    );
+}
