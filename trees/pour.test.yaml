@@ -215,10 +215,16 @@ cases:
           - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.9 }
         expect_counters: { move_to_cup_starts: 1, pour_starts: 0 }
         expect_blackboard: { cup: "cup#2", attempts: 1 }
-      # The bottle stands beside the cup, but the cup is no longer held.
+      # The bottle stands beside the cup, but the cup is no longer held: the robot looks
+      # again for 1 s (4 looks, 0.25 s apart), then gives up on this pour.
       - &put_down
         advance_ms: 100
         predictions: [ { human: 1, object: "cup#2", interaction: next_to, horizon_s: 0, confidence: 0.9 } ]
+        expect_counters: { pour_starts: 0, return_bottle_starts: 0 }
+      - { advance_ms: 250, expect_counters: { pour_starts: 0, return_bottle_starts: 0 } }
+      - { advance_ms: 250, expect_counters: { pour_starts: 0, return_bottle_starts: 0 } }
+      - { advance_ms: 250, expect_counters: { pour_starts: 0, return_bottle_starts: 0 } }
+      - advance_ms: 250
         expect_counters: { pour_starts: 0, return_bottle_starts: 1 }
         expect_blackboard: { attempts: 0, served_count: 0, failed_count: 0, pour_failure: "the cup was put down or moved" }
       - advance_ms: 100
@@ -234,6 +240,44 @@ cases:
       - *gone
       - *gone
       - *gone
+
+  # A perception source misses the hold for a moment when the bottle arrives: the robot looks
+  # again 0.25 s later, sees the cup still held, and pours.
+  - name: a_moment_without_the_hold_does_not_stop_the_pour
+    file: pour.xml
+    substitute: *motions_take_a_tick
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0" }
+    ticks:
+      - expect_status: RUNNING
+      - *near3
+      - *near3
+      - *near3
+      - advance_ms: 100
+        predictions: [ { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.8 } ]
+        expect_counters: { grab_bottle_starts: 1 }
+      - advance_ms: 100
+        expect_blackboard: { holding: 1 }
+      - *hold
+      - *hold
+      - *hold
+      - advance_ms: 100
+        predictions:
+          - { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.9 }
+          - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.9 }
+        expect_counters: { move_to_cup_starts: 1, pour_starts: 0 }
+      - advance_ms: 100
+        predictions:
+          - { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.9 }
+          - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.3 }
+        expect_counters: { pour_starts: 0, return_bottle_starts: 0 }
+      - advance_ms: 250
+        predictions:
+          - { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.9 }
+          - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.9 }
+        expect_counters: { pour_starts: 1, return_bottle_starts: 0 }
+      - advance_ms: 100
+        expect_counters: { tilt_back_starts: 1 }
+        expect_blackboard: { poured: 1, attempts: 1 }
 
   # Two people hold cups at the same time: both are served, one pour each, in the order their
   # holds were detected (human 2's hold of cup#3 began first, though human 1's is more

@@ -25,8 +25,9 @@
     into again and nobody has to leave before the next held, unserved cup is served.
   - Only a cup that is held and stays held is poured into: once the bottle stands beside it
     (MoveToCup), the tilt starts only if that cup is still held and within 3 cm of where the
-    bottle was brought (`still_held`, `cup_not_moved`). A cup put down or moved away is not
-    poured into: the bottle goes back, and it is no failed attempt (the person changed their
+    bottle was brought (`still_held`, `cup_not_moved`), looking again every 0.25 s for up to
+    1 s (a perception source misses a hold now and then: the oracle's misses, a model's
+    flicker). A cup put down or moved away is not poured into: the bottle goes back, and it is no failed attempt (the person changed their
     mind); the cup is served later if it is held again.
   - Served is evidence: a cup counts as served only once the tilt reached its goal pose
     within tolerance and held it (TiltIntoCup's `tilted`). A failed or unreachable tilt
@@ -92,10 +93,18 @@
                     <SubTree ID="MoveToCup" name="to_the_cup" cup_pose="{cup_pose}" cup="{cup}" avoid="cup" failure="{pour_failure}"/>
                     <SetBlackboard name="cup_seen_where_aimed" output_key="cup_pose_now" value="{cup_pose}"/>
                     <Fallback name="cup_still_waits">
-                      <Sequence name="held_where_it_was">
-                        <HoiCondition name="still_held" object="{cup}" interaction="hold" horizon="0" threshold="{threshold}" pose="{cup_pose_now}"/>
-                        <NearPose name="cup_not_moved" pose="{cup_pose_now}" reference="{cup_pose}" tolerance="0.03"/>
-                      </Sequence>
+                      <RetryUntilSuccessful name="hold_confirmed" num_attempts="4">
+                        <Fallback name="held_or_look_again">
+                          <Sequence name="held_where_it_was">
+                            <HoiCondition name="still_held" object="{cup}" interaction="hold" horizon="0" threshold="{threshold}" pose="{cup_pose_now}"/>
+                            <NearPose name="cup_not_moved" pose="{cup_pose_now}" reference="{cup_pose}" tolerance="0.03"/>
+                          </Sequence>
+                          <Sequence name="look_again">
+                            <Sleep name="wait_for_evidence" msec="250"/>
+                            <AlwaysFailure name="not_yet"/>
+                          </Sequence>
+                        </Fallback>
+                      </RetryUntilSuccessful>
                       <ForceFailure name="cup_put_down">
                         <Script name="note_the_cup_left" code="cup_left := true; pour_failure := 'the cup was put down or moved'"/>
                       </ForceFailure>

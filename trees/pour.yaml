@@ -68,11 +68,23 @@ trees:
                                                   - Fallback:
                                                       name: cup_still_waits
                                                       children:
-                                                        - Sequence:
-                                                            name: held_where_it_was
+                                                        - RetryUntilSuccessful:
+                                                            name: hold_confirmed
+                                                            num_attempts: 4
                                                             children:
-                                                              - HoiCondition: { name: still_held, object: "{cup}", interaction: hold, horizon: 0, threshold: "{threshold}", pose: "{cup_pose_now}" }
-                                                              - NearPose: { name: cup_not_moved, pose: "{cup_pose_now}", reference: "{cup_pose}", tolerance: 0.03 }
+                                                              - Fallback:
+                                                                  name: held_or_look_again
+                                                                  children:
+                                                                    - Sequence:
+                                                                        name: held_where_it_was
+                                                                        children:
+                                                                          - HoiCondition: { name: still_held, object: "{cup}", interaction: hold, horizon: 0, threshold: "{threshold}", pose: "{cup_pose_now}" }
+                                                                          - NearPose: { name: cup_not_moved, pose: "{cup_pose_now}", reference: "{cup_pose}", tolerance: 0.03 }
+                                                                    - Sequence:
+                                                                        name: look_again
+                                                                        children:
+                                                                          - Sleep: { name: wait_for_evidence, msec: 250 }
+                                                                          - AlwaysFailure: { name: not_yet }
                                                         - ForceFailure:
                                                             name: cup_put_down
                                                             children:

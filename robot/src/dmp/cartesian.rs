@@ -308,8 +308,10 @@ impl CartesianRollout {
     }
 
     /// Adds the obstacle coupling term to the position DMP (see
-    /// [`ObstacleAvoidance`]); an empty obstacle list changes nothing.
-    pub fn with_avoidance(mut self, avoidance: ObstacleAvoidance) -> Self {
+    /// [`ObstacleAvoidance`]), fitted to this rollout's goal ([`ObstacleAvoidance::goal`]);
+    /// an empty obstacle list changes nothing.
+    pub fn with_avoidance(mut self, mut avoidance: ObstacleAvoidance) -> Self {
+        avoidance.goal = Some(self.position.goal);
         self.position.avoidance = avoidance.is_active().then_some(avoidance);
         self
     }

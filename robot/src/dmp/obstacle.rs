@@ -94,6 +94,13 @@ pub struct ObstacleAvoidance {
     /// The largest coupling acceleration (m/s²): a rollout that starts inside an obstacle's
     /// margin is pushed out, not thrown.
     pub max_acceleration: f64,
+    /// The rollout's goal, when known ([`crate::dmp::CartesianRollout::with_avoidance`] sets
+    /// it): an obstacle nearer the goal than `clearance + influence` acts only within the
+    /// goal's own distance, so the term is zero at the goal and the rollout still converges
+    /// to it (a cup standing 12 cm from the bottle to grasp would otherwise hold the hand
+    /// short of it); an obstacle within `clearance` of the goal is not avoided (the goal needs
+    /// that place).
+    pub goal: Option<Vector3<f64>>,
 }
 
 /// The smallest margin the barrier is evaluated at (m): below it the push is capped, so
@@ -112,6 +119,7 @@ impl ObstacleAvoidance {
             steering_gain: 0.5,
             steering_exponent: 2.0,
             max_acceleration: 30.0,
+            goal: None,
         }
     }
 
@@ -124,13 +132,20 @@ impl ObstacleAvoidance {
     pub fn acceleration(&self, y: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
         let mut a = Vector3::zeros();
         for o in &self.obstacles {
+            let influence = match &self.goal {
+                Some(g) => self.influence.min(o.distance(g).0 - self.clearance),
+                None => self.influence,
+            };
+            if influence <= MIN_MARGIN_M {
+                continue;
+            }
             let (surface, normal) = o.distance(y);
             let d = surface - self.clearance;
-            if d >= self.influence {
+            if d >= influence {
                 continue;
             }
             let d = d.max(MIN_MARGIN_M);
-            let barrier = self.barrier_gain * (1.0 / d - 1.0 / self.influence) / (d * d);
+            let barrier = self.barrier_gain * (1.0 / d - 1.0 / influence) / (d * d);
             let speed = v.norm();
             let toward = if speed > 1e-9 {
                 (-v.dot(&normal) / speed).max(0.0)
@@ -257,6 +272,29 @@ mod tests {
             plain,
             rollout(&dmp, Some(ObstacleAvoidance::new(vec![], 0.02)))
         );
+    }
+
+    #[test]
+    fn an_obstacle_near_the_goal_still_lets_the_rollout_arrive() {
+        let dmp = reach();
+        // A cup-sized capsule whose surface is 4 cm from the goal: within clearance +
+        // influence (8 cm), so without the goal the barrier pushes at the goal itself.
+        let goal = Vector3::new(0.3, 0.2, 0.3);
+        let near = Obstacle::vertical(0.3, 0.29, 0.2, 0.32, 0.05);
+        let mut avoid = ObstacleAvoidance::new(vec![near], 0.02);
+        let at_rest = Vector3::zeros();
+        assert!(avoid.acceleration(&goal, &at_rest).norm() > 0.01);
+        avoid.goal = Some(goal);
+        assert_eq!(avoid.acceleration(&goal, &at_rest), Vector3::zeros());
+        // The rollout (which fits the term to its goal) arrives and keeps the clearance.
+        let samples = rollout(&dmp, Some(avoid.clone()));
+        let end = samples.last().unwrap().position;
+        assert!((end - goal).norm() < 0.002, "ends at {end:?}");
+        let min = samples
+            .iter()
+            .map(|s| avoid.clearance_at(&s.position))
+            .fold(f64::INFINITY, f64::min);
+        assert!(min >= 0.02, "clearance {min} m");
     }
 
     #[test]

@@ -59,3 +59,56 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
     };
     assert_eq!(key(&summary), key(&again));
 }
+
+/// `--distractor-cups 2` on 2 seeded arrangements (seed 7, the notes' 400 balls,
+/// `--pour-only`): the distractors stand on the table apart from every cup and the bottle, the
+/// skills keep clear of them — no contact the physics reports between a distractor and the
+/// arm, the bottle or the target cup, and at least 2 cm between the arm's and the bottle's
+/// shapes and any distractor — and every pour still passes the §5 rule.
+#[test]
+fn with_two_distractor_cups_the_pours_keep_clear_of_them() {
+    let args = EvalArgs {
+        arrangements: 2,
+        seed: 7,
+        noise: 0.005,
+        particles: 400,
+        distractor_cups: 2,
+        skills: root().join("skills"),
+        trees: root().join("trees"),
+        jobs: 2,
+        pour_only: true,
+        progress: None,
+        trace_dir: None,
+    };
+    let summary = evaluate(&args).unwrap();
+    assert_eq!(summary.results.len(), 2);
+    assert_eq!(summary.distractor_cups, 2);
+    for r in &summary.results {
+        assert_eq!(r.distractors_xy.len(), 2, "{r:#?}");
+        let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+        for (i, d) in r.distractors_xy.iter().enumerate() {
+            assert!(
+                (0.35..=0.70).contains(&d[0]) && (-0.45..=0.45).contains(&d[1]),
+                "{r:#?}"
+            );
+            assert!(
+                dist(*d, r.cup_xy) >= 0.12 && dist(*d, r.bottle_xy) >= 0.11,
+                "{r:#?}"
+            );
+            for e in &r.distractors_xy[i + 1..] {
+                assert!(dist(*d, *e) >= 0.12, "{r:#?}");
+            }
+        }
+        assert!(r.grasped, "{r:#?}");
+        assert!(!r.distractor_contact, "{r:#?}");
+        assert_eq!(r.distractor_impulse_arm, 0.0, "{r:#?}");
+        assert_eq!(r.distractor_impulse_objects, 0.0, "{r:#?}");
+        let clearance = r.min_clearance_m.unwrap();
+        assert!(clearance >= 0.02, "{r:#?}");
+        assert!(!r.cup_hit && !r.bottle_touched_cup, "{r:#?}");
+        assert!(r.pour_success, "{r:#?}");
+    }
+    assert_eq!(summary.distractor_contacts, 0);
+    assert_eq!(summary.grasp_successes, 2);
+    assert_eq!(summary.pour_successes, 2);
+}
