@@ -27,8 +27,9 @@
     (MoveToCup), the tilt starts only if that cup is still held and within 3 cm of where the
     bottle was brought (`still_held`, `cup_not_moved`), looking again every 0.25 s for up to
     1 s (a perception source misses a hold now and then: the oracle's misses, a model's
-    flicker). A cup put down or moved away is not poured into: the bottle goes back, and it is no failed attempt (the person changed their
-    mind); the cup is served later if it is held again.
+    flicker). A cup put down or moved away is not poured into: the bottle goes back, and it
+    is no failed attempt (the person changed their mind); the cup is served later if it is
+    held again.
   - Served is evidence: a cup counts as served only once the tilt reached its goal pose
     within tolerance and held it (TiltIntoCup's `tilted`). A failed or unreachable tilt
     fails the pour branch and the bottle is put back; the second failed attempt for the same
@@ -39,9 +40,8 @@
     `serve_forever` it never ends: it waits for the next held, unserved cup.
   - The skills and their parameters are the subtrees of pour-skills.xml (GrabBottle,
     MoveToCup and TiltIntoCup — PourIntoCup is the two —, ReturnBottle), which `hoi-bt skill
-    eval` runs too. Here every bottle-moving
-    motion (and `put_back`) keeps 2 cm clear of every tracked cup but the target
-    (`avoid="cup"`, `cup`).
+    eval` runs too. Here every bottle-moving motion (and `put_back`) keeps 2 cm clear of
+    every tracked cup but the target (`avoid="cup"`, `cup`).
 
   Blackboard inputs (hoi-bt run trees/pour.xml, bb horizon=0, bb threshold=0.7):
     horizon (s, default 3), threshold (default 0.5), serve_forever (default false).
