@@ -42,6 +42,9 @@ pub struct TrainOptions {
     pub clip_norm: f64,
     /// Seed of the initial weights' draw order and of the sampler.
     pub seed: u64,
+    /// Start from these weights (a safetensors file of the same config, e.g. the shipped
+    /// model) instead of the seeded draw: a warm start, fine-tuning on new data.
+    pub init: Option<std::path::PathBuf>,
 }
 
 impl Default for TrainOptions {
@@ -56,6 +59,7 @@ impl Default for TrainOptions {
             weight_decay: 1e-2,
             clip_norm: crate::model::training::GRADIENT_CLIP_NORM,
             seed: 0,
+            init: None,
         }
     }
 }
@@ -99,12 +103,16 @@ pub fn train(
     mut progress: impl FnMut(&Progress),
 ) -> Result<Trained, WeightsError> {
     let device = Device::Cpu;
-    let varmap = VarMap::new();
+    let mut varmap = VarMap::new();
     let model = Model::new(
         &setup.config,
         VarBuilder::from_varmap(&varmap, DType::F32, &device),
     )?;
     reseed(&varmap, options.seed, setup.config.fourier_scale)?;
+    if let Some(init) = &options.init {
+        // Every variable of the config must be in the file (candle names the missing one).
+        varmap.load(init)?;
+    }
     let encoder = setup.frame_encoder();
     let column_list = predicate_columns(setup.config.classes);
     let predicates = column_list.len();

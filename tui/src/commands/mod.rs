@@ -19,6 +19,7 @@ pub mod skill_eval;
 pub mod teach;
 pub mod test;
 pub mod train;
+pub mod train_families;
 pub mod validate;
 
 use std::process::ExitCode;
@@ -90,7 +91,7 @@ impl Command {
             Command::Sim(args) => sim::run(args),
             Command::Scenario(args) => scenario::run(args),
             Command::Replay(args) => replay::run(args),
-            Command::Train(args) => train::run(args),
+            Command::Train(args) => train::run(args, app),
             Command::Teach(args) => teach::run(&args),
         }
     }

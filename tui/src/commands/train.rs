@@ -37,18 +37,43 @@ pub struct Args {
     /// Make a data set in this folder instead of training.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["data", "out"])]
     pub generate: Option<PathBuf>,
-    /// Which bands of walking speed and start point to draw from (with `--generate`).
-    #[arg(long, value_enum, default_value_t = Split::Train)]
+    /// Which bands of walking speed and start point to draw from (with `--generate`, without
+    /// `--families`).
+    #[arg(long, value_enum, default_value_t = Split::Train, conflicts_with = "families")]
     pub split: Split,
+    /// Draw closed-loop episodes from these scene families instead (with `--generate`; comma
+    /// separated, `hoi-bt scenario list`): episode i is of family i mod the count.
+    #[arg(
+        long,
+        value_name = "F1,F2,…",
+        value_delimiter = ',',
+        requires = "generate"
+    )]
+    pub families: Vec<String>,
+    /// The tree that runs the robot in closed-loop episodes (with `--families`).
+    #[arg(long, value_name = "FILE", default_value = "trees/pour.xml")]
+    pub tree: PathBuf,
+    /// Where the skills are (with `--families`).
+    #[arg(long, value_name = "DIR", default_value = "skills")]
+    pub skills: PathBuf,
+    /// Episodes generated in parallel (with `--families`).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub jobs: usize,
     /// Episodes to generate.
     #[arg(long, value_name = "N", default_value_t = 160)]
     pub episodes: usize,
     /// Seed: of the first generated episode (episode i uses seed + i), or of training.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub seed: u64,
-    /// The training data: a folder of `*.jsonl` records.
-    #[arg(long, value_name = "DIR", required_unless_present = "generate")]
-    pub data: Option<PathBuf>,
+    /// The training data: folders of `*.jsonl` records (comma separated: their episodes are
+    /// pooled).
+    #[arg(
+        long,
+        value_name = "DIR",
+        value_delimiter = ',',
+        required_unless_present = "generate"
+    )]
+    pub data: Vec<PathBuf>,
     /// Where to write the weights (safetensors).
     #[arg(long, value_name = "FILE", required_unless_present = "generate")]
     pub out: Option<PathBuf>,
@@ -280,13 +305,47 @@ fn generate(dir: &Path, args: &Args) -> miette::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Writes the closed-loop data set of `args` (`--generate DIR --families …`).
+fn generate_families(dir: &Path, args: &Args, app: &crate::App) -> miette::Result<ExitCode> {
+    let registry = app.registry().map_err(|e| miette!("{e}"))?;
+    let setup = crate::commands::train_families::ClosedLoop {
+        tree: args.tree.clone(),
+        skills: args.skills.clone(),
+        jobs: args.jobs,
+    };
+    let listed = crate::commands::train_families::generate(
+        dir,
+        &args.families,
+        args.episodes,
+        args.seed,
+        &setup,
+        registry,
+    )?;
+    let manifest = serde_json::to_string_pretty(&listed).into_diagnostic()?;
+    std::fs::write(dir.join("episodes.json"), manifest).into_diagnostic()?;
+    println!(
+        "{}",
+        serde_json::json!({
+            "generated": listed.len(),
+            "dir": dir.display().to_string(),
+            "families": args.families,
+            "seed": args.seed,
+            "pours": listed.iter().map(|e| e.pours).sum::<usize>(),
+        })
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
 /// Runs `hoi-bt train`.
-pub fn run(args: Args) -> miette::Result<ExitCode> {
+pub fn run(args: Args, app: &crate::App) -> miette::Result<ExitCode> {
     if let Some(dir) = args.generate.clone() {
+        if !args.families.is_empty() {
+            return generate_families(&dir, &args, app);
+        }
         return generate(&dir, &args);
     }
-    match (&args.data, &args.out) {
-        (Some(data), Some(out)) => train_model(data, out, &args),
+    match (args.data.as_slice(), &args.out) {
+        ([_, ..], Some(out)) => train_model(&args.data, out, &args),
         _ => Err(miette!("give --generate DIR, or --data DIR and --out FILE")),
     }
 }
@@ -319,25 +378,97 @@ pub struct TrainSettings {
     /// Global gradient-norm clipping threshold (ST-Gaze: 0.01).
     #[arg(long, value_name = "NORM", default_value_t = 0.01)]
     pub clip_norm: f64,
+    /// Start from these weights (same config; their synthetic encoder and class table are
+    /// kept) instead of a seeded draw: a warm start that fine-tunes them on `--data`.
+    #[arg(long, value_name = "WEIGHTS")]
+    pub init: Option<PathBuf>,
+}
+
+/// One line per data folder for the weights' metadata: its episodes, by family (closed-loop
+/// sets) or kind, and their seeds, from the folder's `episodes.json` when it has one.
+fn data_recipe(dirs: &[PathBuf]) -> String {
+    let mut lines = Vec::new();
+    for dir in dirs {
+        let listed: Vec<serde_json::Value> = std::fs::read_to_string(dir.join("episodes.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .unwrap_or_default();
+        let mut counts: Vec<(String, usize)> = Vec::new();
+        let mut seeds = (u64::MAX, 0u64);
+        for e in &listed {
+            let name = e["family"]
+                .as_str()
+                .or_else(|| e["kind"].as_str())
+                .unwrap_or("?")
+                .to_owned();
+            match counts.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, c)) => *c += 1,
+                None => counts.push((name, 1)),
+            }
+            if let Some(seed) = e["seed"].as_u64() {
+                seeds = (seeds.0.min(seed), seeds.1.max(seed));
+            }
+        }
+        let what = counts
+            .iter()
+            .map(|(n, c)| format!("{n} x{c}"))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let split = listed
+            .first()
+            .and_then(|e| e["split"].as_str())
+            .map(|s| format!(" split {s}"))
+            .unwrap_or_default();
+        lines.push(format!(
+            "{}: {} episodes ({what}; seeds {}-{}{split})",
+            dir.display(),
+            listed.len(),
+            seeds.0.min(seeds.1),
+            seeds.1
+        ));
+    }
+    lines.join("; ")
 }
 
 /// Trains on `--data` and writes `--out`.
-fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode> {
+fn train_model(data: &[PathBuf], out: &Path, args: &Args) -> miette::Result<ExitCode> {
     use hoi_perception::model::dataset::{all_windows, read_episodes};
     use hoi_perception::model::trainer::{TrainOptions, train};
-    use hoi_perception::model::weights::{ModelSetup, save};
+    use hoi_perception::model::weights::{ModelSetup, load_cpu, save};
 
     let s = &args.settings;
     let started = std::time::Instant::now();
-    let episodes = read_episodes(data).map_err(|e| miette!("{e}"))?;
+    let mut episodes = Vec::new();
+    for dir in data {
+        episodes.extend(read_episodes(dir).map_err(|e| miette!("{e}"))?);
+    }
+    let data_list = data
+        .iter()
+        .map(|d| d.display().to_string())
+        .collect::<Vec<_>>()
+        .join(",");
     let windows = all_windows(&episodes, 1);
     if windows.is_empty() {
         return Err(miette!(
-            "{}: no window with 5 s of history and a pair in view",
-            data.display()
+            "{data_list}: no window with 5 s of history and a pair in view"
         ));
     }
-    let setup = ModelSetup::seeded(&s.config, args.seed).map_err(|e| miette!("{e}"))?;
+    let setup = match &s.init {
+        Some(init) => {
+            let loaded = load_cpu(init).map_err(|e| miette!("{}: {e}", init.display()))?;
+            if loaded.setup.config_name != s.config {
+                return Err(miette!(
+                    help = "give --config of the --init weights",
+                    "--init {} holds the `{}` config, not `{}`",
+                    init.display(),
+                    loaded.setup.config_name,
+                    s.config
+                ));
+            }
+            loaded.setup
+        }
+        None => ModelSetup::seeded(&s.config, args.seed).map_err(|e| miette!("{e}"))?,
+    };
     let options = TrainOptions {
         detection_epochs: s.detection_epochs,
         anticipation_epochs: s.anticipation_epochs,
@@ -348,6 +479,7 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
         weight_decay: 1e-2,
         clip_norm: s.clip_norm,
         seed: args.seed,
+        init: s.init.clone(),
     };
     eprintln!(
         "training `{}` ({} parameters) on {} episodes, {} windows ({} changing)",
@@ -384,8 +516,8 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
     .map_err(|e| miette!("training failed: {e}"))?;
     progress.clear();
     let command = format!(
-        "hoi-bt train --data {} --config {} --out {} --seed {} --detection-epochs {} --anticipation-epochs {} --fine-tune-epochs {} --epoch-size {} --batch-size {} --peak-lr {} --clip-norm {}",
-        data.display(),
+        "hoi-bt train --data {} --config {} --out {} --seed {} --detection-epochs {} --anticipation-epochs {} --fine-tune-epochs {} --epoch-size {} --batch-size {} --peak-lr {} --clip-norm {}{}",
+        data_list,
         s.config,
         out.display(),
         args.seed,
@@ -395,7 +527,11 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
         s.epoch_size,
         s.batch_size,
         s.peak_lr,
-        s.clip_norm
+        s.clip_norm,
+        s.init
+            .as_ref()
+            .map(|p| format!(" --init {}", p.display()))
+            .unwrap_or_default()
     );
     let seconds = started.elapsed().as_secs_f64();
     let losses: Vec<String> = trained
@@ -414,6 +550,14 @@ fn train_model(data: &Path, out: &Path, args: &Args) -> miette::Result<ExitCode>
             ("windows", windows.len().to_string()),
             ("train_seconds", format!("{seconds:.0}")),
             ("epoch_losses", losses.join(",")),
+            ("data", data_recipe(data)),
+            (
+                "init",
+                s.init
+                    .as_ref()
+                    .map(|p| p.display().to_string())
+                    .unwrap_or_default(),
+            ),
         ],
     )
     .map_err(|e| miette!("cannot write `{}`: {e}", out.display()))?;

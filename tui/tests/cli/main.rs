@@ -8,6 +8,7 @@
 mod util;
 
 mod bench_inspector;
+mod demos;
 mod engine;
 mod formats;
 mod groot;
