@@ -51,6 +51,51 @@ pub struct SimModelSource {
     compute: ComputeStats,
     /// Encoded frames of the history by their time, oldest first; `None` without the cache.
     frame_cache: Option<Vec<(f64, EncodedFrame)>>,
+    /// Where a person counts as in the scene (`None`: everyone in view).
+    scene: Option<SceneRegion>,
+}
+
+/// The scene as the calibrated camera sees it: a person is in the scene while the floor point
+/// under their box (the bottom centre of the box, cast onto the floor through the camera) lies
+/// within `radius_m` of `centre`. The `sim-oracle` has pairs only for the humans within the
+/// same radius of the table (`SCENE_RADIUS_M` of the episode), so with this region both
+/// sources say the same thing about who is there: a person who walked away from the table but
+/// is still in the camera's view gets no predictions. A box that reaches the image's bottom
+/// edge (the feet out of view: close to the camera) counts as in the scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneRegion {
+    /// The camera frame's pose in the world (x right, y down, z forward: OpenCV's convention).
+    pub world_from_camera: nalgebra::Isometry3<f64>,
+    /// Focal lengths and principal point (pixels): `fx`, `fy`, `cx`, `cy`.
+    pub intrinsics: [f64; 4],
+    /// The image height (pixels).
+    pub image_height: f64,
+    /// The scene's centre on the floor (m, world frame).
+    pub centre: [f64; 2],
+    /// The scene's radius (m).
+    pub radius_m: f64,
+}
+
+impl SceneRegion {
+    /// Whether a person whose box is `bbox` stands in the scene.
+    pub fn contains(&self, bbox: &crate::model::record::PixelBox) -> bool {
+        if bbox.y_max >= self.image_height - 1.0 {
+            return true;
+        }
+        let [fx, fy, cx, cy] = self.intrinsics;
+        let u = (bbox.x_min + bbox.x_max) / 2.0;
+        let ray_camera = nalgebra::Vector3::new((u - cx) / fx, (bbox.y_max - cy) / fy, 1.0);
+        let ray = self.world_from_camera.rotation * ray_camera;
+        let eye = self.world_from_camera.translation.vector;
+        if ray.z >= -1e-9 {
+            // At or above the horizon: the floor point is at infinity.
+            return false;
+        }
+        let t = -eye.z / ray.z;
+        let floor = eye + ray * t;
+        let (dx, dy) = (floor.x - self.centre[0], floor.y - self.centre[1]);
+        (dx * dx + dy * dy).sqrt() <= self.radius_m
+    }
 }
 
 /// Wall-clock time the model's calls took (for reports; nothing on the simulated clock reads it).
@@ -92,7 +137,14 @@ impl SimModelSource {
             stats: SourceStats::default(),
             compute: ComputeStats::default(),
             frame_cache: Some(Vec::new()),
+            scene: None,
         }
+    }
+
+    /// Scores only the people inside `scene` (the frames the model sees are unchanged).
+    pub fn with_scene(mut self, scene: SceneRegion) -> Self {
+        self.scene = Some(scene);
+        self
     }
 
     /// The same source encoding every key frame of every window again (no frame cache): the
@@ -149,7 +201,10 @@ impl SimModelSource {
             return;
         };
         let newest = frames[WINDOW_FRAMES - 1];
-        let pairs = pairs_in_view(newest);
+        let mut pairs = pairs_in_view(newest);
+        if let Some(scene) = &self.scene {
+            pairs.retain(|(h, _)| newest.entity(*h).is_some_and(|e| scene.contains(&e.bbox)));
+        }
         let time = Duration::from_secs_f64(newest.time_s.max(0.0));
         let classes: Vec<String> = pairs
             .iter()
@@ -270,5 +325,56 @@ impl Perception for SimModelSource {
 
     fn stats(&self) -> SourceStats {
         self.stats.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::record::PixelBox;
+    use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3};
+
+    /// A camera 2 m above the origin looking straight down (image x = world x, image y =
+    /// world −y), f = 100 px, principal point (320, 240), 480 px high.
+    fn overhead() -> SceneRegion {
+        let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
+            Vector3::x(),
+            -Vector3::y(),
+            -Vector3::z(),
+        ]));
+        SceneRegion {
+            world_from_camera: Isometry3::from_parts(
+                Vector3::new(0.0, 0.0, 2.0).into(),
+                UnitQuaternion::from_rotation_matrix(&rot),
+            ),
+            intrinsics: [100.0, 100.0, 320.0, 240.0],
+            image_height: 480.0,
+            centre: [0.0, 0.0],
+            radius_m: 1.0,
+        }
+    }
+
+    /// A box whose bottom centre is the image of floor point (x, y).
+    fn standing_at(x: f64, y: f64) -> PixelBox {
+        let (u, v) = (100.0 * x / 2.0 + 320.0, 100.0 * -y / 2.0 + 240.0);
+        PixelBox {
+            x_min: u - 5.0,
+            y_min: v - 40.0,
+            x_max: u + 5.0,
+            y_max: v,
+        }
+    }
+
+    #[test]
+    fn a_person_is_in_the_scene_by_the_floor_point_under_their_box() {
+        let scene = overhead();
+        assert!(scene.contains(&standing_at(0.5, 0.5)));
+        assert!(scene.contains(&standing_at(-0.9, 0.0)));
+        assert!(!scene.contains(&standing_at(1.2, 0.0)));
+        assert!(!scene.contains(&standing_at(0.8, -0.8)));
+        // Feet below the image's bottom edge: close to the camera, in the scene.
+        let mut clipped = standing_at(3.0, -3.0);
+        clipped.y_max = 480.0;
+        assert!(scene.contains(&clipped));
     }
 }

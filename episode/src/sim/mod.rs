@@ -221,16 +221,29 @@ fn perception_source(config: &EpisodeConfig) -> Result<SourceParts, EpisodeError
             let path = path
                 .clone()
                 .unwrap_or_else(|| PathBuf::from(DEFAULT_WEIGHTS_PATH));
+            let camera_view = hoi_sim::camera::PinholeCamera::default_view();
+            // The scene the oracle has pairs for (humans within SCENE_RADIUS_M of the table),
+            // as the calibrated camera sees it.
+            let (table, _) = hoi_sim::world::work_table(config.scenario.table_top_z);
+            let k = &camera_view.intrinsics;
+            let scene = hoi_perception::sim_model::SceneRegion {
+                world_from_camera: camera_view.world_from_camera,
+                intrinsics: [k.fx, k.fy, k.cx, k.cy],
+                image_height: f64::from(k.height),
+                centre: [table.x, table.y],
+                radius_m: SCENE_RADIUS_M,
+            };
             let model =
                 SimModelSource::from_weights(&path, hoi_perception::HealthThresholds::default())
                     .map_err(|source| EpisodeError::Weights {
                         path: path.clone(),
                         source,
-                    })?;
+                    })?
+                    .with_scene(scene);
             let model = Arc::new(Mutex::new(model));
             let camera = CameraFeed {
                 model: Arc::clone(&model),
-                camera: hoi_sim::camera::PinholeCamera::default_view(),
+                camera: camera_view,
                 pending: std::collections::VecDeque::new(),
                 latency: Duration::from_secs_f64(latency),
             };

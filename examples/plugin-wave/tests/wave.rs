@@ -17,9 +17,13 @@ fn workspace_file(rel: &str) -> PathBuf {
 }
 
 fn plugin_wave(args: &[&str]) -> std::process::Output {
+    plugin_wave_in(&crate_dir(), args)
+}
+
+fn plugin_wave_in(dir: &Path, args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_plugin-wave"))
         .args(args)
-        .current_dir(crate_dir())
+        .current_dir(dir)
         .output()
         .expect("the plugin-wave binary runs")
 }
@@ -34,26 +38,31 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
+/// With the default perception: run from the workspace root, where the shipped model
+/// (`models/hoi4abot-sim.safetensors`) is found.
 #[test]
 fn the_wave_tree_waves_at_a_human_who_leaves_without_a_drink() {
-    let scenario = workspace_file("scenarios/approach-then-leave.yaml");
-    let scenario = scenario.to_str().expect("a UTF-8 path");
-    let out = plugin_wave(&[
-        "run",
-        "trees/wave.xml",
-        "--headless",
-        "--scenario",
-        scenario,
-        "--seed",
-        "3",
-        "--perception",
-        "sim-oracle",
-        "--particles",
-        "10",
-        "--trace",
-        "-",
-    ]);
+    let out = plugin_wave_in(
+        &workspace_file(""),
+        &[
+            "run",
+            "examples/plugin-wave/trees/wave.xml",
+            "--headless",
+            "--scenario",
+            "scenarios/approach-then-leave.yaml",
+            "--seed",
+            "3",
+            "--particles",
+            "10",
+            "--trace",
+            "-",
+        ],
+    );
     let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("perception: sim-model (weights models/hoi4abot-sim.safetensors)"),
+        "the default perception is the shipped model: {stderr}"
+    );
     assert_eq!(out.status.code(), Some(0), "{stderr}");
     assert!(stderr.contains("SUCCESS"), "{stderr}");
     let events: Vec<Value> = String::from_utf8_lossy(&out.stdout)

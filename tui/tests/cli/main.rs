@@ -23,3 +23,4 @@ mod sim;
 mod skill;
 mod skill_eval;
 mod teach;
+mod train;
