@@ -15,6 +15,9 @@
 //! table at 0.7–1.6 m, never next to anything), which cup, the start point and the walking
 //! speed. The held-out split draws its walking speeds and start points from bands the training
 //! split never uses ([`Band`]), and its seeds differ: unseen seeds, speeds and paths.
+//!
+//! `hoi-bt train --generate DIR --families F1,F2,… --episodes N --seed S` records closed-loop
+//! episodes of the scene families instead ([`crate::commands::train_families`]).
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
