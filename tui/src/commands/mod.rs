@@ -25,6 +25,7 @@ pub mod soak;
 pub mod teach;
 pub mod test;
 pub mod train;
+pub mod train_families;
 pub mod validate;
 
 use std::process::ExitCode;
@@ -103,7 +104,7 @@ impl Command {
             Command::Replay(args) => replay::run(args),
             #[cfg(feature = "groot2")]
             Command::Monitor(args) => monitor::run(args),
-            Command::Train(args) => train::run(args),
+            Command::Train(args) => train::run(args, app),
             Command::Teach(args) => teach::run(&args),
             Command::Soak(args) => soak::run(args, app),
         }

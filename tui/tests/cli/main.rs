@@ -9,6 +9,7 @@ mod util;
 
 mod bench_inspector;
 mod decisions;
+mod demos;
 mod engine;
 mod formats;
 mod groot;
@@ -28,3 +29,4 @@ mod skill_eval;
 mod soak;
 mod stop_signals;
 mod teach;
+mod train;
