@@ -142,8 +142,6 @@ fn pour_tree_does_not_pour_for_a_pass_by() {
 }
 
 #[test]
-#[ignore = "the shipped weights (v1) put the hold on the far cup and never pour; the \
-            scene-family candidate models/hoi4abot-sim-v2.safetensors passes (docs/perception.md)"]
 fn pour_tree_serves_the_held_cup_of_two() {
     pour_tree_over("two_cups", "two-cups.yaml");
 }
@@ -154,15 +152,13 @@ fn pour_tree_serves_two_humans_in_turn() {
 }
 
 #[test]
-#[ignore = "the tree serves only the first of two people holding cups at once, with the oracle \
-            too (goal unreachable for the second): the serving behaviour's issue, not perception's"]
+#[ignore = "the second person's cup is out of the pour's reach in this scene (the summary says \
+            `goal unreachable`), with the oracle too: a serving issue, not perception's"]
 fn pour_tree_serves_two_humans_at_once() {
     pour_tree_over("two_humans", "two-humans.yaml");
 }
 
 #[test]
-#[ignore = "the shipped weights (v1) put the hold on the far cup and never pour; the \
-            scene-family candidate models/hoi4abot-sim-v2.safetensors passes (docs/perception.md)"]
 fn pour_two_cups_tree_serves_the_held_cup() {
     let (summary, stderr, scene) = run_demo(
         "pour_two_cups_tree",
