@@ -23,6 +23,8 @@ use std::time::{Duration, Instant};
 use hoi_groot2::Groot2Client;
 use serde_json::json;
 
+use super::bench_inspector::median;
+
 /// Arguments of `hoi-bt bench groot`.
 #[derive(Debug, clap::Args)]
 pub struct GrootArgs {
@@ -38,15 +40,6 @@ pub struct GrootArgs {
     /// More arguments for `hoi-bt run` (after `--`), the same on both sides.
     #[arg(last = true)]
     pub run_args: Vec<String>,
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    match v.len() {
-        0 => f64::NAN,
-        n if n % 2 == 1 => v[n / 2],
-        n => (v[n / 2 - 1] + v[n / 2]) / 2.0,
-    }
 }
 
 /// The `q`-quantile of sorted `v` (nearest rank).
