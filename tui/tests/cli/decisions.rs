@@ -19,6 +19,8 @@ fn the_oracle_serves_the_cup_taken_and_nothing_else_on_seeded_scenes() {
         "1",
         "--seed",
         "0",
+        // The oracle is the subject here: the families must be feasible for a perfect
+        // perception (issue 18); the model's score is a committed run, not a CI gate.
         "--perception",
         "sim-oracle",
         "--particles",

@@ -7,7 +7,7 @@
 //! the ticks go on, and fixing it clears it; `q` exits 0. Also at 80×24 (tabs).
 //!
 //! Every wait polls the screen with a generous limit (a loaded CI machine may be slow); nothing
-//! is asserted about speed. Perception is `sim-oracle` and the seed fixed.
+//! is asserted about speed. Perception is the default (the shipped model) and the seed fixed.
 //!
 //! A toy tree (no world) checks the rest in the same terminal: `NO_COLOR` draws no colour, `?`
 //! lists the keys, `/` searches by name, and the log file gets the engine's events.
@@ -201,8 +201,6 @@ fn pour_args<'a>(tree: &'a str, log: &'a str, speed: &'a str) -> Vec<&'a str> {
     vec![
         "run",
         tree,
-        "--perception",
-        "sim-oracle",
         "--seed",
         "7",
         "--particles",

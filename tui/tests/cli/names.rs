@@ -36,8 +36,6 @@ fn a_scenes_own_names_are_in_the_summary_the_blackboard_and_the_trace() {
         "run",
         tree.to_str().unwrap(),
         "--headless",
-        "--perception",
-        "sim-oracle",
         "--scenario",
         scene.to_str().unwrap(),
         "--particles",

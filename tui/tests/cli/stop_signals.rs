@@ -135,8 +135,6 @@ fn experiment_halts_its_trials_keeps_whole_rows_writes_no_summary_and_exits_143(
         "40",
         "--scenarios",
         "approach-grab",
-        "--perception",
-        "sim-oracle",
         "--jobs",
         "2",
         "--out",
