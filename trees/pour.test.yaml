@@ -536,3 +536,25 @@ cases:
       - *all_handled
       - *all_handled
       - *all_handled
+
+  # A halt and a new tick from the root (perception lost and back, the inspector's run-again)
+  # keeps what was given and what was done: the setup (`setup_once`) ran once.
+  - name: a_halt_and_a_new_start_keep_the_given_values_and_the_served_list
+    file: pour.xml
+    substitute: *motions_take_a_tick
+    setup:
+      "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0"
+      cup_pose: "0.5;-0.2;0.245;1;0;0;0"
+      threshold: 0.7
+      serve_forever: true
+    ticks:
+      - expect_status: RUNNING
+        expect_blackboard: { horizon: 3, threshold: 0.7, serve_forever: 1, served: "", served_count: 0 }
+      - advance_ms: 100
+        set: { served: "cup#2", served_count: 1 }
+        expect_status: RUNNING
+      - mode: halt
+        expect_status: IDLE
+      - advance_ms: 100
+        expect_status: RUNNING
+        expect_blackboard: { horizon: 3, threshold: 0.7, serve_forever: 1, served: "cup#2", served_count: 1 }

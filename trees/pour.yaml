@@ -7,22 +7,28 @@ trees:
     Sequence:
       name: bartender
       children:
-        - Fallback:
-            name: horizon_given
+        - RunOnce:
+            name: setup_once
             children:
-              - WasEntryUpdated: { entry: horizon }
-              - Script: { name: default_horizon, code: "horizon := 3.0" }
-        - Fallback:
-            name: threshold_given
-            children:
-              - WasEntryUpdated: { entry: threshold }
-              - Script: { name: default_threshold, code: "threshold := 0.5" }
-        - Fallback:
-            name: serve_forever_given
-            children:
-              - WasEntryUpdated: { entry: serve_forever }
-              - Script: { name: default_serve_forever, code: "serve_forever := false" }
-        - Script: { name: init_flags, code: "poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false" }
+              - Sequence:
+                  name: setup
+                  children:
+                    - Fallback:
+                        name: horizon_given
+                        children:
+                          - WasEntryUpdated: { entry: horizon }
+                          - Script: { name: default_horizon, code: "horizon := 3.0" }
+                    - Fallback:
+                        name: threshold_given
+                        children:
+                          - WasEntryUpdated: { entry: threshold }
+                          - Script: { name: default_threshold, code: "threshold := 0.5" }
+                    - Fallback:
+                        name: serve_forever_given
+                        children:
+                          - WasEntryUpdated: { entry: serve_forever }
+                          - Script: { name: default_serve_forever, code: "serve_forever := false" }
+                    - Script: { name: init_flags, code: "poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false" }
         - Fallback:
             name: serve
             children:

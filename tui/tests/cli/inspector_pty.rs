@@ -239,9 +239,13 @@ fn pour_in_a_pty_pauses_steps_breaks_reloads_while_the_arm_moves_and_quits_clean
     let (tree_arg, log_arg) = (file.display().to_string(), log.display().to_string());
     let mut pty = Pty::spawn(&pour_args(&tree_arg, &log_arg, "2"), 120, 40, &[]);
 
-    // The tree appears, with the world's robot panel.
+    // The tree appears, following the running path (the serve loop below the setup that ran
+    // once), with the world's robot panel.
     let first = pty.wait("the tree", |s| {
-        s.contains("Sequence bartender") && s.contains("root RUNNING") && tcp(s).is_some()
+        s.contains("Tree · following")
+            && s.contains("▶   ▾ ? Fallback serve")
+            && s.contains("root RUNNING")
+            && tcp(s).is_some()
     });
     assert!(first.contains("pour.xml"), "{first}");
 
@@ -507,7 +511,7 @@ fn monitor_in_a_pty_follows_a_served_run_and_its_end() {
     let port = super::util::groot_port(&mut stderr);
     let mut pty = Pty::spawn(&["monitor", &port.to_string()], 120, 40, &[]);
     pty.wait("the remote tree, running", |s| {
-        s.contains("MONITOR ● connected") && s.contains("▶ ▾ → Sequence bartender")
+        s.contains("MONITOR ● connected") && s.contains("? Fallback serve")
     });
     pty.wait("status changes in the events", |s| {
         s.contains("IDLE → RUNNING")
@@ -515,7 +519,10 @@ fn monitor_in_a_pty_follows_a_served_run_and_its_end() {
     let _ = run.kill();
     let _ = run.wait();
     pty.wait("the lost publisher", |s| s.contains("not connected"));
-    assert!(pty.screen().contains("bartender"), "the last view stays");
+    assert!(
+        pty.screen().contains("Fallback serve"),
+        "the last view stays"
+    );
     pty.keys("q");
     assert_eq!(pty.exit_code(), 0);
 }

@@ -2,7 +2,8 @@
 //! scene for 130 simulated seconds (two turns, two different cups at seed 1) under a reload
 //! every 30 s and a 5 s perception dropout every 60 s: it ends at its time limit, every reload
 //! is applied, every dropout loses perception and holds the robot, every person who held a cup
-//! is served, memory is reported, and the trace replays to its end.
+//! is served, memory is reported, the trace replays to its end, and the tree's one-time setup
+//! is not run again when a dropout restarts the tree from its root.
 
 use std::process::Command;
 
@@ -46,4 +47,28 @@ fn a_short_seeded_soak_serves_every_turn_through_reloads_and_dropouts() {
     assert_eq!(r["replay"]["pieces"], 5, "{r}");
     let end_s = r["replay"]["end_s"].as_f64().unwrap();
     assert!(end_s >= 129.9, "replayed to the end: {r}");
+    // The tree's setup (its defaults and `init_flags`) ran once, in the first tick: a
+    // dropout halts the tree and it starts again from its root, but keeps `serve_forever`
+    // and the `served` list (it used to write them again at 65 s).
+    let trace_text = std::fs::read_to_string(&trace).unwrap();
+    let setup_writes: Vec<(u64, String)> = trace_text
+        .lines()
+        .filter_map(|l| serde_json::from_str::<Value>(l).ok())
+        .filter(|e| e["event"] == "blackboard")
+        .filter_map(|e| {
+            let writer = e["writer"].as_str()?.to_string();
+            let setup = writer.ends_with("/init_flags") || writer.contains("/default_");
+            setup.then(|| (e["tick"].as_u64().unwrap_or(u64::MAX), writer))
+        })
+        .collect();
+    assert!(!setup_writes.is_empty(), "the setup writes its flags");
+    assert!(
+        setup_writes.iter().all(|(tick, _)| *tick <= 1),
+        "the setup ran again: {:?}",
+        setup_writes
+            .iter()
+            .filter(|(t, _)| *t > 1)
+            .take(5)
+            .collect::<Vec<_>>()
+    );
 }
