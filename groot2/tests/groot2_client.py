@@ -1,12 +1,17 @@
 """A pyzmq (libzmq) Groot2 client that drives a breakpoint and a forced result.
 
-usage: groot2_client.py PORT breakpoint NODE        (insert, N on SUB, the tick holds, U, resumes)
+usage: groot2_client.py PORT breakpoint NODE [--trace FILE] [--wait S]
+                                                (insert, N on SUB, the tick holds, U, resumes)
        groot2_client.py PORT force NODE COUNTER     (a forced FAILURE on NODE stops COUNTER)
+       groot2_client.py PORT force-until-gone NODE  (a forced FAILURE on NODE, kept alive by
+                                                     heartbeats until the server goes away)
        groot2_client.py PORT refused NODE           (a forced FAILURE is refused with an error frame)
 
-It finds NODE's uid in the FULLTREE XML, reads the main tree's blackboard (the tick counter
-`counter`) to see ticks stop and resume, prints one JSON line of what it measured and exits 1
-on a failed check.
+It finds NODE's uid in the FULLTREE XML, reads the tick count — the main tree's blackboard
+entry `counter`, or with `--trace FILE` the last `tick_end` of a `hoi-bt run --trace` file
+(flushed at every tick) — to see ticks stop and resume, prints one JSON line of what it
+measured and exits 1 on a failed check. `--wait S`: how long to wait for the breakpoint's N
+(default 5 s).
 """
 
 import json
@@ -75,19 +80,57 @@ def check(ok, what, report):
         sys.exit(1)
 
 
+def last_tick(trace):
+    tick = None
+    with open(trace, encoding="utf-8") as f:
+        for line in f:
+            if '"tick_end"' in line:
+                try:
+                    tick = json.loads(line)["tick"]
+                except ValueError:
+                    pass  # a line being written
+    return tick
+
+
+def option(args, name, default=None):
+    if name in args:
+        i = args.index(name)
+        value = args[i + 1]
+        del args[i:i + 2]
+        return value
+    return default
+
+
 def main():
-    port, action, node = int(sys.argv[1]), sys.argv[2], sys.argv[3]
+    args = sys.argv[1:]
+    trace = option(args, "--trace")
+    wait_s = float(option(args, "--wait", "5"))
+    port, action, node = int(args[0]), args[1], args[2]
     c = Client(port)
     root = c.tree()
     main_id = root.find("BehaviorTree").get("ID")
     uid = uid_of(root, node)
     report = {"action": action, "node": node, "uid": uid, "main": main_id}
     time.sleep(0.3)  # let the SUB subscription reach the server
-    ticks = lambda: c.blackboard(main_id)[main_id]["counter"]
+    if trace:
+        ticks = lambda: last_tick(trace)
+    else:
+        ticks = lambda: c.blackboard(main_id)[main_id]["counter"]
     if action == "breakpoint":
         _, err = c.ask("I", hook(uid, 0, "SKIPPED"))
         check(err is None, "I accepted", report)
-        n = c.sub.recv_multipart()
+        report["inserted_at_tick"] = ticks()
+        # Wait for the N, asking something now and then: a silent client is a lost one after
+        # the server's heartbeat (5 s), and losing it disables the hook.
+        c.sub.setsockopt(zmq.RCVTIMEO, 1000)
+        deadline = time.monotonic() + wait_s
+        while True:
+            try:
+                n = c.sub.recv_multipart()
+                break
+            except zmq.Again:
+                check(time.monotonic() < deadline, "N within --wait", report)
+                c.ask("D")  # any request is a heartbeat
         report["N"] = [n[0].hex(), n[1].decode()]
         check(n[0][:2] == b"\x02N" and n[1] == str(uid).encode(), "N names the node", report)
         time.sleep(0.1)
@@ -119,6 +162,21 @@ def main():
         check(after[counter] == before[counter], f"{counter} stops", report)
         _, err = c.ask("A")
         check(err is None, "A accepted", report)
+    elif action == "force-until-gone":
+        _, err = c.ask("I", hook(uid, 1, "FAILURE"))
+        check(err is None, "a forced FAILURE is accepted", report)
+        report["inserted_at_tick"] = ticks() if trace else None
+        print(json.dumps(report), flush=True)
+        c.req.setsockopt(zmq.RCVTIMEO, 2000)
+        beats = 0
+        while True:
+            time.sleep(1.0)
+            try:
+                c.ask("D")  # any request is a heartbeat
+                beats += 1
+            except zmq.Again:
+                break
+        report["heartbeats"] = beats
     elif action == "refused":
         _, err = c.ask("I", hook(uid, 1, "FAILURE"))
         report["error"] = err

@@ -7,11 +7,10 @@
 //! against it: the same XML served by both numbers every node the same way.
 
 use std::io::{BufRead, BufReader};
-use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use crate::util::{BIN, groot_port, root};
+use crate::util::{BIN, groot_port, root, venv_bin};
 
 struct Killed(Child);
 
@@ -115,47 +114,6 @@ fn monitor_without_a_publisher_says_so() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("not a Groot2 address"), "{err}");
-}
-
-fn venv_bin() -> Result<PathBuf, String> {
-    let dir = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root().join("target"))
-        .join("groot2-venv");
-    let bin = dir.join("bin");
-    let ready = Command::new(bin.join("python"))
-        .args(["-c", "import zmq, msgpack, btview, behaviortreepy"])
-        .status()
-        .is_ok_and(|s| s.success());
-    if ready {
-        return Ok(bin);
-    }
-    let made = Command::new("python3")
-        .args(["-m", "venv"])
-        .arg(&dir)
-        .status()
-        .unwrap();
-    assert!(made.success(), "python3 -m venv failed");
-    let out = Command::new(bin.join("pip"))
-        .args(["install", "-q", "btview==0.2.0", "behaviortreepy==0.1.4"])
-        .output()
-        .unwrap();
-    if out.status.success() {
-        return Ok(bin);
-    }
-    let reachable = Command::new("python3")
-        .args([
-            "-c",
-            "import urllib.request; urllib.request.urlopen('https://pypi.org/simple/btview/', timeout=15)",
-        ])
-        .status()
-        .is_ok_and(|s| s.success());
-    assert!(
-        !reachable,
-        "pip install btview==0.2.0 behaviortreepy==0.1.4 failed with PyPI reachable:\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    Err("PyPI cannot be reached".to_string())
 }
 
 fn free_port_pair() -> u16 {

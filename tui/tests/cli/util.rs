@@ -76,3 +76,50 @@ pub fn groot_port(stderr: &mut impl std::io::BufRead) -> u16 {
     }
     panic!("no Groot2 line on stderr: {seen}");
 }
+
+/// The `bin/` of the Python venv under the target directory (`groot2-venv`) with PyPI's
+/// `btview==0.2.0` and `behaviortreepy==0.1.4` (and so pyzmq and msgpack), made on first use;
+/// `Err` (the test then skips, saying why) only when PyPI cannot be reached.
+pub fn venv_bin() -> Result<PathBuf, String> {
+    // One installer at a time: tests of this binary run in parallel.
+    static LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _one = LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join("target"))
+        .join("groot2-venv");
+    let bin = dir.join("bin");
+    let ready = Command::new(bin.join("python"))
+        .args(["-c", "import zmq, msgpack, btview, behaviortreepy"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if ready {
+        return Ok(bin);
+    }
+    let made = Command::new("python3")
+        .args(["-m", "venv"])
+        .arg(&dir)
+        .status()
+        .unwrap();
+    assert!(made.success(), "python3 -m venv failed");
+    let out = Command::new(bin.join("pip"))
+        .args(["install", "-q", "btview==0.2.0", "behaviortreepy==0.1.4"])
+        .output()
+        .unwrap();
+    if out.status.success() {
+        return Ok(bin);
+    }
+    let reachable = Command::new("python3")
+        .args([
+            "-c",
+            "import urllib.request; urllib.request.urlopen('https://pypi.org/simple/btview/', timeout=15)",
+        ])
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(
+        !reachable,
+        "pip install btview==0.2.0 behaviortreepy==0.1.4 failed with PyPI reachable:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Err("PyPI cannot be reached".to_string())
+}
