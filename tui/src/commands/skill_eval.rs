@@ -206,7 +206,9 @@ pub struct EvalArgs {
     pub progress: Option<PathBuf>,
     /// Directory for one CSV per arrangement (`arrangement-N.csv`), a row per tree tick: the
     /// running leaf, TCP and commanded pose, their orientation error, cup displacement, the
-    /// contact impulses on the cup by source, and the balls in the bottle and the cup.
+    /// contact impulses on the cup by source, the balls in the bottle and the cup, the joints
+    /// and torques, and the contacts on the distractors (by the arm, by objects, which ones)
+    /// with the tick's least clearance from them.
     #[arg(long)]
     pub trace_dir: Option<PathBuf>,
 }
@@ -408,7 +410,7 @@ pub fn run_arrangement(args: &EvalArgs, index: u32) -> Result<ArrangementResult,
             );
             writeln!(
                 f,
-                "t,leaf,x,y,z,xd,yd,zd,angle_err,tilt,cup_dx,cup_dy,imp_arm,imp_bottle,imp_liquid,imp_fixed,in_bottle,in_cup,bottle_tilt,q1,q2,q3,q4,q5,q6,q7,tau1,tau2,tau3,tau4,tau5,tau6,tau7"
+                "t,leaf,x,y,z,xd,yd,zd,angle_err,tilt,cup_dx,cup_dy,imp_arm,imp_bottle,imp_liquid,imp_fixed,in_bottle,in_cup,bottle_tilt,q1,q2,q3,q4,q5,q6,q7,tau1,tau2,tau3,tau4,tau5,tau6,tau7,distractor_imp_arm,distractor_imp_objects,distractor_touched_by,distractor_clearance"
             )
             .map_err(|e| e.to_string())?;
             Some(f)

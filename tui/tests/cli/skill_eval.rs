@@ -49,15 +49,17 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
         assert!(r.pour_success, "{r:#?}");
     }
     assert_eq!(summary.pour_successes, 3, "{summary:#?}");
-    // Seeded: the same arguments give the same outcome.
-    let again = evaluate(&args).unwrap();
-    let key = |s: &hoi_bt::commands::skill_eval::EvalSummary| {
-        s.results
-            .iter()
-            .map(|r| (r.poured, r.in_cup, r.grasped))
-            .collect::<Vec<_>>()
+    // Seeded: an arrangement's seed depends only on `seed` and its index, so the first
+    // arrangement run alone gives the same outcome.
+    let again = evaluate(&EvalArgs {
+        arrangements: 1,
+        ..args
+    })
+    .unwrap();
+    let key = |r: &hoi_bt::commands::skill_eval::ArrangementResult| {
+        (r.poured, r.in_cup, r.grasped, r.bottle_xy, r.cup_xy)
     };
-    assert_eq!(key(&summary), key(&again));
+    assert_eq!(key(&summary.results[0]), key(&again.results[0]));
 }
 
 /// `--distractor-cups 2` on 2 seeded arrangements (seed 7, the notes' 400 balls,

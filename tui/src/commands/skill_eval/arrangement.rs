@@ -160,6 +160,11 @@ impl ArrangementWorld {
         }
         let e = |e: hoi_sim::SimError| e.to_string();
         let mut tick_impulse = [0.0f64; 4];
+        // This tick's contacts on the distractors (arm, objects) and which objects, and the
+        // tick's least clearance: the trace's last columns.
+        let mut tick_distractor = [0.0f64; 2];
+        let mut tick_touching: Vec<String> = Vec::new();
+        let mut tick_clearance = f64::INFINITY;
         let mut w = lock_robot(&self.sim);
         for _ in 0..TICK_MS {
             w.step();
@@ -186,7 +191,18 @@ impl ArrangementWorld {
                 {
                     *acc += v;
                 }
+                tick_distractor[0] += c.arm;
+                tick_distractor[1] += objects;
+                for (n, v) in &c.objects {
+                    if *v > 0.0 && !tick_touching.iter().any(|t| t == n) {
+                        tick_touching.push(n.clone());
+                    }
+                }
+                if c.arm > 0.0 && !tick_touching.iter().any(|t| t == "arm") {
+                    tick_touching.push("arm".to_string());
+                }
                 let d = w.clearance_from_arm_and(name, &["bottle"]).map_err(e)?;
+                tick_clearance = tick_clearance.min(d);
                 self.min_clearance_m = Some(self.min_clearance_m.map_or(d, |m| m.min(d)));
             }
         }
@@ -224,7 +240,7 @@ impl ArrangementWorld {
             let tilt = (tcp.orientation * Vector3::z()).angle(&(-Vector3::z()));
             writeln!(
                 f,
-                "{:.3},{leaf},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.4},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{},{},{:.4},{}",
+                "{:.3},{leaf},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{:.4},{:.5},{:.5},{:.5},{:.5},{:.5},{:.5},{},{},{:.4},{},{:.5},{:.5},{},{}",
                 w.time_s(),
                 tcp.position.x,
                 tcp.position.y,
@@ -252,6 +268,18 @@ impl ArrangementWorld {
                         .map(|v| format!("{v:.4}"))
                         .collect::<Vec<_>>()
                         .join(",")
+                },
+                tick_distractor[0],
+                tick_distractor[1],
+                if tick_touching.is_empty() {
+                    "-".to_string()
+                } else {
+                    tick_touching.join("+")
+                },
+                if tick_clearance.is_finite() {
+                    format!("{tick_clearance:.4}")
+                } else {
+                    String::new()
                 },
             )
             .map_err(|e| e.to_string())?;
