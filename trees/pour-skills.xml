@@ -20,9 +20,11 @@
                  with tilted unset.
     ReturnBottle bottle_pose (in): where to put the bottle; places it, lets go, goes home.
 
-  Keeping clear (all three, optional): avoid (in) the tracked objects to keep 2 cm clear of
-  with the bottle (a class such as `cup`), except the instance cup (in), the target. Unset
-  (as `hoi-bt skill eval` runs them), the paths are the skills' own.
+  Keeping clear (optional): avoid (in) the tracked objects to keep 2 cm clear of with the
+  bottle (a class such as `cup`), except the instance cup (in), the target, while the bottle
+  goes to it and pours. ReturnBottle keeps clear of the target too: the drink is poured and
+  the bottle's bottom, 15 cm below the grasp, passes below the filled cup's rim on its way
+  back. Unset (`hoi-bt skill eval` without distractors), the paths are the skills' own.
 -->
 <root BTCPP_format="4">
   <BehaviorTree ID="GrabBottle">
@@ -50,7 +52,7 @@
   </BehaviorTree>
   <BehaviorTree ID="ReturnBottle">
     <Sequence name="return">
-      <DmpSkill name="return_bottle" skill="place_bottle" goal="{bottle_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="4" tolerance="0.02" angle_tolerance="0.2" avoid="{avoid}" avoid_except="{cup}"/>
+      <DmpSkill name="return_bottle" skill="place_bottle" goal="{bottle_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="4" tolerance="0.02" angle_tolerance="0.2" avoid="{avoid}"/>
       <Gripper name="release_bottle" action="open"/>
       <DmpSkill name="go_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
     </Sequence>

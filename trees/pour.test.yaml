@@ -558,3 +558,27 @@ cases:
       - advance_ms: 100
         expect_status: RUNNING
         expect_blackboard: { horizon: 3, threshold: 0.7, serve_forever: 1, served: "cup#2", served_count: 1 }
+
+  # A reload while the tree is halted (a save during a perception loss) builds new node
+  # instances, `setup_once` among them: the setup still does not run again, since the
+  # blackboard, which a reload keeps, says it ran (`setup_done`).
+  - name: a_reload_while_halted_keeps_the_given_values_and_the_served_list
+    file: pour.xml
+    substitute: *motions_take_a_tick
+    setup:
+      "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0"
+      cup_pose: "0.5;-0.2;0.245;1;0;0;0"
+      threshold: 0.7
+    ticks:
+      - expect_status: RUNNING
+        expect_blackboard: { threshold: 0.7, serve_forever: 0, served: "", served_count: 0 }
+      - advance_ms: 100
+        set: { served: "cup#2", served_count: 1, serve_forever: true }
+        expect_status: RUNNING
+      - mode: halt
+        expect_status: IDLE
+      - mode: reload
+        expect_status: IDLE
+      - advance_ms: 100
+        expect_status: RUNNING
+        expect_blackboard: { horizon: 3, threshold: 0.7, serve_forever: 1, served: "cup#2", served_count: 1 }

@@ -46,10 +46,13 @@
   Blackboard inputs (hoi-bt run trees/pour.xml, bb horizon=0, bb threshold=0.7):
     horizon (s, default 3), threshold (default 0.5), serve_forever (default false).
   The defaults are written only when the entry was not given (WasEntryUpdated fails on an
-  entry never written). The defaults and the flags are set once per run of the tree
+  entry never written). The defaults and the flags are set once per blackboard
   (`setup_once`): a tree halted and ticked again from its root — perception lost and back,
-  the inspector's run-again — keeps the values it was given (`bb`), its `served` and `failed` lists and
-  its counts, so a served cup is not served again.
+  the inspector's run-again — keeps the values it was given (`bb`), its `served` and `failed`
+  lists and its counts, so a served cup is not served again. RunOnce remembers for its own
+  instance; a reload while the tree is halted builds new instances, and then `setup_done`
+  on the blackboard (which a reload keeps; WasEntryUpdated's first look at a written entry
+  succeeds) says the setup ran.
   Outputs a run summary reads: served (InstanceList: the cups poured into, in order),
   failed (InstanceList: the cups given up on, each `cup#n:reason`), cup / cup_pose (the cup
   of the current or last pour), poured (the current cup's tilt was done), attempts.
@@ -59,21 +62,24 @@
   <BehaviorTree ID="Pour">
     <Sequence name="bartender">
       <RunOnce name="setup_once">
-        <Sequence name="setup">
-          <Fallback name="horizon_given">
-            <WasEntryUpdated entry="horizon"/>
-            <Script name="default_horizon" code="horizon := 3.0"/>
-          </Fallback>
-          <Fallback name="threshold_given">
-            <WasEntryUpdated entry="threshold"/>
-            <Script name="default_threshold" code="threshold := 0.5"/>
-          </Fallback>
-          <Fallback name="serve_forever_given">
-            <WasEntryUpdated entry="serve_forever"/>
-            <Script name="default_serve_forever" code="serve_forever := false"/>
-          </Fallback>
-          <Script name="init_flags" code="poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false"/>
-        </Sequence>
+        <Fallback name="set_up_before">
+          <WasEntryUpdated name="setup_done_given" entry="setup_done"/>
+          <Sequence name="setup">
+            <Fallback name="horizon_given">
+              <WasEntryUpdated entry="horizon"/>
+              <Script name="default_horizon" code="horizon := 3.0"/>
+            </Fallback>
+            <Fallback name="threshold_given">
+              <WasEntryUpdated entry="threshold"/>
+              <Script name="default_threshold" code="threshold := 0.5"/>
+            </Fallback>
+            <Fallback name="serve_forever_given">
+              <WasEntryUpdated entry="serve_forever"/>
+              <Script name="default_serve_forever" code="serve_forever := false"/>
+            </Fallback>
+            <Script name="init_flags" code="poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false; setup_done := true"/>
+          </Sequence>
+        </Fallback>
       </RunOnce>
       <Fallback name="serve">
         <KeepRunningUntilFailure name="repeat_forever">

@@ -10,25 +10,29 @@ trees:
         - RunOnce:
             name: setup_once
             children:
-              - Sequence:
-                  name: setup
+              - Fallback:
+                  name: set_up_before
                   children:
-                    - Fallback:
-                        name: horizon_given
+                    - WasEntryUpdated: { name: setup_done_given, entry: setup_done }
+                    - Sequence:
+                        name: setup
                         children:
-                          - WasEntryUpdated: { entry: horizon }
-                          - Script: { name: default_horizon, code: "horizon := 3.0" }
-                    - Fallback:
-                        name: threshold_given
-                        children:
-                          - WasEntryUpdated: { entry: threshold }
-                          - Script: { name: default_threshold, code: "threshold := 0.5" }
-                    - Fallback:
-                        name: serve_forever_given
-                        children:
-                          - WasEntryUpdated: { entry: serve_forever }
-                          - Script: { name: default_serve_forever, code: "serve_forever := false" }
-                    - Script: { name: init_flags, code: "poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false" }
+                          - Fallback:
+                              name: horizon_given
+                              children:
+                                - WasEntryUpdated: { entry: horizon }
+                                - Script: { name: default_horizon, code: "horizon := 3.0" }
+                          - Fallback:
+                              name: threshold_given
+                              children:
+                                - WasEntryUpdated: { entry: threshold }
+                                - Script: { name: default_threshold, code: "threshold := 0.5" }
+                          - Fallback:
+                              name: serve_forever_given
+                              children:
+                                - WasEntryUpdated: { entry: serve_forever }
+                                - Script: { name: default_serve_forever, code: "serve_forever := false" }
+                          - Script: { name: init_flags, code: "poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false; setup_done := true" }
         - Fallback:
             name: serve
             children:

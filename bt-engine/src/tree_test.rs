@@ -2,7 +2,8 @@
 //!
 //! The file format is `reference/tree-tests.md`: a YAML file of `cases`, each a tree (`xml:` or `yaml:`
 //! inline or `file:`), optional `setup` entries, and `ticks` — steps that may `set` entries,
-//! let simulated time pass (`advance_ms`), tick in a `mode`, and expect a root status,
+//! let simulated time pass (`advance_ms`), tick in a `mode` (or `halt`, or `reload`: the
+//! case's tree loaded again and handed over as a save would), and expect a root status,
 //! blackboard values, absent keys and test-node counters. `hoi-bt test` and `cargo test` both
 //! run files through [`run_file`].
 
@@ -61,6 +62,10 @@ enum StepMode {
     ExactlyOnce,
     WhileRunning,
     Halt,
+    /// Load the case's tree again (its file as it is now, with the case's substitutions) and
+    /// hand it to the running tree as a save would (`Tree::replace`): the swap happens at the
+    /// next tick, under the reload rule; the status reported is the root's now.
+    Reload,
 }
 
 #[derive(Debug, Deserialize)]
@@ -403,6 +408,19 @@ fn run_case(
                 tree.halt();
                 (tree.root_status().as_str().to_string(), None)
             }
+            StepMode::Reload => {
+                let replaced = load(file_name, dir, case).and_then(|mut set| {
+                    substitute(&mut set, &rules);
+                    tree.replace(set).map_err(|d| d.to_plain())
+                });
+                if let Err(e) = replaced {
+                    failures.push(format!(
+                        "step {n}: the reload was rejected:\n{}",
+                        e.trim_end()
+                    ));
+                }
+                (tree.root_status().as_str().to_string(), None)
+            }
             mode => {
                 let m = match mode {
                     StepMode::ExactlyOnce => TickMode::ExactlyOnce,
@@ -588,6 +606,44 @@ cases:
         expect_counters: { arm_starts: 1 }
       - expect_status: SUCCESS
         expect_counters: { arm_ticks: 2 }
+"#,
+            &Arc::new(Registry::with_builtins()),
+        );
+        assert_eq!(r.failed(), 0, "{}", r.render_failures());
+    }
+
+    /// `mode: reload` hands the case's tree over again: a halted tree gets new instances (a
+    /// `RunOnce` runs its child again), the blackboard is kept.
+    #[test]
+    fn reload_mode_builds_new_instances_and_keeps_the_blackboard() {
+        let r = run_str(
+            "t.yaml",
+            None,
+            r#"
+cases:
+  - name: reload
+    xml: |
+      <root BTCPP_format="4"><BehaviorTree ID="Main">
+        <Sequence>
+          <RunOnce><Script code="runs := runs + 1"/></RunOnce>
+          <TestAction id="work" running="-1"/>
+        </Sequence>
+      </BehaviorTree></root>
+    setup: { runs: 0 }
+    ticks:
+      - expect_status: RUNNING
+        expect_blackboard: { runs: 1 }
+      - mode: halt
+        expect_status: IDLE
+      - expect_status: RUNNING
+        expect_blackboard: { runs: 1 }
+      - mode: halt
+        expect_status: IDLE
+      - mode: reload
+        expect_status: IDLE
+        expect_blackboard: { runs: 1 }
+      - expect_status: RUNNING
+        expect_blackboard: { runs: 2 }
 "#,
             &Arc::new(Registry::with_builtins()),
         );

@@ -22,8 +22,8 @@
 //! `"partial": true` and `"stopped_by"`, and the exit status is 130 or 143.
 //!
 //! With `--distractor-cups K`, K more cups stand around the target (see [`place_distractors`]);
-//! every bottle-moving skill keeps clear of them (`avoid="cup"`, the target excepted: the
-//! obstacle term of `hoi_robot::dmp::obstacle`). Any contact of the arm, the bottle or the
+//! every bottle-moving skill keeps clear of them (`avoid="cup"`, the target excepted until the
+//! pour is done: the obstacle term of `hoi_robot::dmp::obstacle`). Any contact of the arm, the bottle or the
 //! target cup with a distractor that the physics reports fails the pour, and the closest
 //! approach of the arm's links and the bottle to a distractor (on the physics' shapes) is
 //! reported as `min_clearance_m`.
@@ -65,8 +65,9 @@ pub const SKILLS_TREE_FILE: &str = "pour-skills.xml";
 
 /// The evaluated tree: the skill subtrees of [`SKILLS_TREE_FILE`] in a row (`bottle#1`, `cup#1`:
 /// the instances the pose source names them), each keeping clear of every tracked cup but the
-/// target, as `trees/pour.xml` runs them. Without distractors there is nothing to avoid and the
-/// paths are the skills' own, sample for sample.
+/// target — the return keeps clear of the target too —, as `trees/pour.xml` runs them. Without
+/// distractors the grasp, the way to the cup and the pour are the skills' own paths, sample for
+/// sample.
 pub const POUR_TREE: &str = r#"<root BTCPP_format="4" main_tree_to_execute="Eval">
   <include path="pour-skills.xml"/>
   <BehaviorTree ID="Eval">
@@ -173,6 +174,10 @@ pub struct EvalArgs {
     /// Number of random arrangements.
     #[arg(long, default_value_t = 60)]
     pub arrangements: u32,
+    /// Index of the first arrangement: `--first 13 --arrangements 1` reruns arrangement 13 of
+    /// a larger run alone (an arrangement depends only on `--seed` and its index).
+    #[arg(long, default_value_t = 0)]
+    pub first: u32,
     /// Seed of the arrangements and the pose noise.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -549,6 +554,9 @@ pub fn evaluate(args: &EvalArgs) -> Result<EvalSummary, String> {
                         }
                         *n += 1;
                         *n - 1
+                    };
+                    let Some(index) = args.first.checked_add(index) else {
+                        return;
                     };
                     match run_arrangement(args, index) {
                         Ok(r) => {

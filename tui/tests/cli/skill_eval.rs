@@ -11,6 +11,7 @@ use super::util::root;
 fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
     let args = EvalArgs {
         arrangements: 3,
+        first: 0,
         seed: 7,
         noise: 0.005,
         particles: 400,
@@ -49,17 +50,26 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
         assert!(r.pour_success, "{r:#?}");
     }
     assert_eq!(summary.pour_successes, 3, "{summary:#?}");
-    // Seeded: an arrangement's seed depends only on `seed` and its index, so the first
-    // arrangement run alone gives the same outcome.
+    // Seeded: an arrangement depends only on `seed` and its index, so arrangement 2 run
+    // alone (`--first 2 --arrangements 1`) gives the same outcome.
     let again = evaluate(&EvalArgs {
         arrangements: 1,
+        first: 2,
         ..args
     })
     .unwrap();
     let key = |r: &hoi_bt::commands::skill_eval::ArrangementResult| {
-        (r.poured, r.in_cup, r.grasped, r.bottle_xy, r.cup_xy)
+        (
+            r.index,
+            r.poured,
+            r.in_cup,
+            r.grasped,
+            r.bottle_xy,
+            r.cup_xy,
+        )
     };
-    assert_eq!(key(&summary.results[0]), key(&again.results[0]));
+    let third = summary.results.iter().find(|r| r.index == 2).unwrap();
+    assert_eq!(key(third), key(&again.results[0]));
 }
 
 /// `--distractor-cups 2` on 2 seeded arrangements (seed 7, the notes' 400 balls,
@@ -71,6 +81,7 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
 fn with_two_distractor_cups_the_pours_keep_clear_of_them() {
     let args = EvalArgs {
         arrangements: 2,
+        first: 0,
         seed: 7,
         noise: 0.005,
         particles: 400,
@@ -113,4 +124,38 @@ fn with_two_distractor_cups_the_pours_keep_clear_of_them() {
     assert_eq!(summary.distractor_contacts, 0);
     assert_eq!(summary.grasp_successes, 2);
     assert_eq!(summary.pour_successes, 2);
+}
+
+/// The whole skill set, return included (not `--pour-only`), on seed 1's arrangement 13 (the
+/// straight way back to the bottle's place passes 8 cm from the cup's axis; 100 balls: what
+/// is poured does not matter here): the return keeps clear of the cup it just filled. It used to except the
+/// target from `avoid` as the way to the cup does, and the bottle's bottom, 15 cm below the
+/// grasp, brushed the cup's rim (0.33 N·s) on the way back.
+#[test]
+fn the_return_keeps_clear_of_the_cup_just_filled() {
+    let summary = evaluate(&EvalArgs {
+        arrangements: 1,
+        first: 13,
+        seed: 1,
+        noise: 0.005,
+        particles: 100,
+        distractor_cups: 0,
+        skills: root().join("skills"),
+        trees: root().join("trees"),
+        jobs: 1,
+        pour_only: false,
+        progress: None,
+        trace_dir: None,
+    })
+    .unwrap();
+    let r = &summary.results[0];
+    assert_eq!(r.index, 13);
+    assert!(r.grasped, "{r:#?}");
+    assert!(!r.bottle_touched_cup && !r.cup_hit, "{r:#?}");
+    assert_eq!(r.cup_impulse_bottle, 0.0, "{r:#?}");
+    assert_eq!(r.cup_impulse_arm, 0.0, "{r:#?}");
+    assert_eq!(
+        r.tree_status, "Success",
+        "placed, released and home: {r:#?}"
+    );
 }
