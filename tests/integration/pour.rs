@@ -658,6 +658,19 @@ fn a_cup_put_back_is_never_poured_into_and_the_bottle_goes_back() {
     assert_eq!(humans.len(), 1);
     assert_eq!(humans[0]["served"], false);
     assert_eq!(humans[0]["particles"], 0);
+    // Not pouring was right: the summary says the cup was put back and does not call the
+    // pour failed (it used to say `failed (human 1 not served: never poured …)`).
+    assert_eq!(humans[0]["put_back"], true, "{episode}");
+    assert_eq!(humans[0]["reason"], "put the cup back before a pour");
+    let report = ep.outcome.episode.as_ref().unwrap();
+    let lines = hoi_bt::episode::sim::summary_lines(report);
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("pour result: not poured")),
+        "{lines:?}"
+    );
+    assert!(lines.iter().all(|l| !l.contains("failed")), "{lines:?}");
 }
 
 /// A generated `two-at-once` scene with `serve_forever`: both people hold their cups at the

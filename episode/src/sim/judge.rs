@@ -122,14 +122,19 @@ pub struct HumanService {
     pub particles: usize,
     /// From their hold to the start of the pour that served them (s).
     pub serving_time_s: Option<f64>,
-    /// Why not, when not served (`goal unreachable`, `never poured`).
+    /// Why not, when not served (`goal unreachable`, `never poured`, `put the cup back before
+    /// a pour`).
     pub reason: Option<String>,
+    /// They let go of the cup before any pour started after their hold: a person who changed
+    /// their mind, for whom not pouring is right (not counted as a failure).
+    pub put_back: bool,
 }
 
 /// Each human who took a cup, in hold order, matched with the pours in the order they started
 /// (the tree serves holds in the order they were detected).
 pub fn human_services(
     hold_onsets: &[(u32, String, f64)],
+    hold_ends: &[(u32, String, f64)],
     pour_starts_s: &[f64],
     pour: &PourResult,
     claims: &TreeClaims,
@@ -154,10 +159,22 @@ pub fn human_services(
         }
         let pour_start = if listed { pours.next() } else { None };
         let served = listed && particles > 0;
+        let failed = claims.failed.iter().find(|(c, _)| c == cup);
+        // The first time they let go of that cup after taking it, with no pour in between.
+        let put_back = !served
+            && failed.is_none()
+            && hold_ends
+                .iter()
+                .find(|(h, c, t)| h == human && c == cup && *t >= *onset)
+                .is_some_and(|(_, _, end)| {
+                    !pour_starts_s.iter().any(|t| *t >= *onset && *t <= *end)
+                });
         let reason = if served {
             None
-        } else if let Some((_, r)) = claims.failed.iter().find(|(c, _)| c == cup) {
+        } else if let Some((_, r)) = failed {
             Some(r.clone())
+        } else if put_back {
+            Some("put the cup back before a pour".into())
         } else if listed {
             Some("no particle in the cup".into())
         } else {
@@ -170,6 +187,7 @@ pub fn human_services(
             particles,
             serving_time_s: pour_start.map(|t| t - onset),
             reason,
+            put_back,
         });
     }
     out

@@ -454,7 +454,13 @@ impl SimEpisode {
         };
         drop(w);
         r.grasped_at_end = grasped.as_deref().map(|g| self.instance_of(g));
-        r.humans = judge::human_services(&r.hold_onsets, &r.pour_starts_s, &r.pour, &r.tree_claims);
+        r.humans = judge::human_services(
+            &r.hold_onsets,
+            &r.hold_ends,
+            &r.pour_starts_s,
+            &r.pour,
+            &r.tree_claims,
+        );
         r
     }
 
@@ -617,6 +623,12 @@ impl SimEpisode {
                     let name = self.names.get(*i).cloned().unwrap_or_default();
                     let instance = self.instance_of(&name);
                     self.report.hold_onsets.push((human, instance, w.time_s()));
+                }
+                if let (None, Some(i)) = (now_held, self.held_by_humans.get(k).copied().flatten()) {
+                    let human = w.humans()[k].id;
+                    let name = self.names.get(i).cloned().unwrap_or_default();
+                    let instance = self.instance_of(&name);
+                    self.report.hold_ends.push((human, instance, w.time_s()));
                 }
             }
             self.held_by_humans = held;

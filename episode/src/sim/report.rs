@@ -32,6 +32,8 @@ pub struct EpisodeReport {
     pub label_onsets: Vec<(u32, String, String, f64)>,
     /// Ground-truth moments a human's hand took an object: `(human id, instance, s)`.
     pub hold_onsets: Vec<(u32, String, f64)>,
+    /// Ground-truth moments a human's hand let go of what it held: `(human id, instance, s)`.
+    pub hold_ends: Vec<(u32, String, f64)>,
     /// Simulated times the serve node (`pour`) started (went RUNNING), in s.
     pub pour_starts_s: Vec<f64>,
     /// For each pour start, the time since the latest hold onset before it (s).
@@ -102,7 +104,8 @@ pub fn summary_lines(r: &EpisodeReport) -> Vec<String> {
         .iter()
         .map(|(c, reason)| format!("{c}: {reason}"))
         .collect();
-    for h in r.humans.iter().filter(|h| !h.served) {
+    // A person who put their cup back before a pour changed their mind: not pouring is right.
+    for h in r.humans.iter().filter(|h| !h.served && !h.put_back) {
         if !r.tree_claims.failed.iter().any(|(c, _)| c == &h.cup) {
             let reason = h.reason.as_deref().unwrap_or("not served");
             why.push(format!("human {} not served: {reason}", h.human));
