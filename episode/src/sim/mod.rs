@@ -618,17 +618,19 @@ impl SimEpisode {
             let held: Vec<Option<usize>> =
                 w.humans().iter().map(|h| h.held.map(|(i, _)| i)).collect();
             for (k, now_held) in held.iter().enumerate() {
-                if let (Some(i), None) = (now_held, self.held_by_humans.get(k).copied().flatten()) {
-                    let human = w.humans()[k].id;
-                    let name = self.names.get(*i).cloned().unwrap_or_default();
-                    let instance = self.instance_of(&name);
-                    self.report.hold_onsets.push((human, instance, w.time_s()));
-                }
-                if let (None, Some(i)) = (now_held, self.held_by_humans.get(k).copied().flatten()) {
-                    let human = w.humans()[k].id;
-                    let name = self.names.get(i).cloned().unwrap_or_default();
-                    let instance = self.instance_of(&name);
-                    self.report.hold_ends.push((human, instance, w.time_s()));
+                let before = self.held_by_humans.get(k).copied().flatten();
+                // A hand that took something (onset) or let it go (end).
+                let (i, onset) = match (*now_held, before) {
+                    (Some(i), None) => (i, true),
+                    (None, Some(i)) => (i, false),
+                    _ => continue,
+                };
+                let name = self.names.get(i).cloned().unwrap_or_default();
+                let record = (w.humans()[k].id, self.instance_of(&name), w.time_s());
+                if onset {
+                    self.report.hold_onsets.push(record);
+                } else {
+                    self.report.hold_ends.push(record);
                 }
             }
             self.held_by_humans = held;

@@ -7,22 +7,28 @@ use hoi_bt::commands::skill_eval::{EvalArgs, evaluate};
 
 use super::util::root;
 
-#[test]
-fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
-    let args = EvalArgs {
-        arrangements: 3,
+/// CI's evaluation: seed 7, the notes' 400 balls, `--pour-only`, 2 jobs; `arrangements`
+/// from `first`, with `distractor_cups` more cups.
+fn eval_args(arrangements: u32, distractor_cups: usize) -> EvalArgs {
+    EvalArgs {
+        arrangements,
         first: 0,
         seed: 7,
         noise: 0.005,
         particles: 400,
-        distractor_cups: 0,
+        distractor_cups,
         skills: root().join("skills"),
         trees: root().join("trees"),
         jobs: 2,
         pour_only: true,
         progress: None,
         trace_dir: None,
-    };
+    }
+}
+
+#[test]
+fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
+    let args = eval_args(3, 0);
     let summary = evaluate(&args).unwrap();
     assert_eq!(summary.results.len(), 3);
     assert_eq!(summary.grasp_successes, 3, "{summary:#?}");
@@ -79,20 +85,7 @@ fn three_seeded_arrangements_grasp_the_bottle_and_pour_into_the_cup() {
 /// shapes and any distractor — and every pour still passes the §5 rule.
 #[test]
 fn with_two_distractor_cups_the_pours_keep_clear_of_them() {
-    let args = EvalArgs {
-        arrangements: 2,
-        first: 0,
-        seed: 7,
-        noise: 0.005,
-        particles: 400,
-        distractor_cups: 2,
-        skills: root().join("skills"),
-        trees: root().join("trees"),
-        jobs: 2,
-        pour_only: true,
-        progress: None,
-        trace_dir: None,
-    };
+    let args = eval_args(2, 2);
     let summary = evaluate(&args).unwrap();
     assert_eq!(summary.results.len(), 2);
     assert_eq!(summary.distractor_cups, 2);
@@ -137,15 +130,10 @@ fn the_return_keeps_clear_of_the_cup_just_filled() {
         arrangements: 1,
         first: 13,
         seed: 1,
-        noise: 0.005,
         particles: 100,
-        distractor_cups: 0,
-        skills: root().join("skills"),
-        trees: root().join("trees"),
         jobs: 1,
         pour_only: false,
-        progress: None,
-        trace_dir: None,
+        ..eval_args(1, 0)
     })
     .unwrap();
     let r = &summary.results[0];
