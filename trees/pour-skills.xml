@@ -8,6 +8,7 @@
 
   Ports (remapped by the <SubTree> that uses them):
     GrabBottle   bottle_pose (in): the bottle's pose; opens the gripper, grabs and grasps it.
+                 failure (out): how the reach for the bottle ended, as below.
     PourIntoCup  MoveToCup then TiltIntoCup (a caller may check the cup between the two).
     MoveToCup    cup_pose (in): brings the bottle upright beside the cup (the pre-pour pose);
                  failure (out) as below.
@@ -18,7 +19,12 @@
                  why it failed: `goal unreachable`, `timed out`, `left the goal`, …), for a
                  caller that reports why a pour failed. A tilt that fails fails the subtree
                  with tilted unset.
-    ReturnBottle bottle_pose (in): where to put the bottle; places it, lets go, goes home.
+    ReturnBottle bottle_pose (in): where to put the bottle; places it, lets go, backs off
+                 4.5 cm along the hand's approach axis in a straight line (the pre-grasp
+                 pose), then goes home. go_home alone, started from a grasp pose other than
+                 its demonstration's, first moves sideways through the bottle (an unscaled
+                 DMP's start pulls it toward the goal) and knocked it over in scenes with the
+                 bottle at (0.44, 0.245).
 
   Keeping clear (optional): avoid (in) the tracked objects to keep 2 cm clear of with the
   bottle (a class such as `cup`), except the instance cup (in), the target, while the bottle
@@ -30,7 +36,7 @@
   <BehaviorTree ID="GrabBottle">
     <Sequence name="grab">
       <Gripper name="open_gripper" action="open"/>
-      <DmpSkill name="grab_bottle" skill="grab_bottle" goal="{bottle_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.004" avoid="{avoid}" avoid_except="{cup}"/>
+      <DmpSkill name="grab_bottle" skill="grab_bottle" goal="{bottle_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.004" avoid="{avoid}" avoid_except="{cup}" outcome="{failure}"/>
       <Gripper name="grasp" action="grasp" width="0.066" force="30"/>
     </Sequence>
   </BehaviorTree>
@@ -54,6 +60,7 @@
     <Sequence name="return">
       <DmpSkill name="return_bottle" skill="place_bottle" goal="{bottle_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="4" tolerance="0.02" angle_tolerance="0.2" avoid="{avoid}"/>
       <Gripper name="release_bottle" action="open"/>
+      <ImpedanceMove name="back_off" goal="{bottle_pose}" offset="0;0.038971;0.0875;0.353553;0.612372;0.612372;-0.353553" duration="1" tolerance="0.01" angle_tolerance="0.1"/>
       <DmpSkill name="go_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
     </Sequence>
   </BehaviorTree>

@@ -1,6 +1,7 @@
 # Tree tests of trees/pour.xml without the simulator (`hoi-bt test trees/pour.test.yaml`):
-# the skills are stand-ins (each motion RUNNING for one tick, then SUCCESS, or done at once
-# where `running: 0`; the gripper succeeds at once) and the predictions are given per step,
+# the skills are stand-ins (each DMP motion RUNNING for one tick, then SUCCESS, or done at
+# once where `running: 0`; the straight back-off after a release and the gripper succeed at
+# once) and the predictions are given per step,
 # 100 ms apart. Whether the bottle is held is the robot's state (`Holding`): here a root
 # entry `holding`, which the grasp sets and the releases clear.
 #
@@ -17,6 +18,7 @@ cases:
       Gripper: AlwaysSuccess
       Holding: { TestCondition: { value: "{@holding}" } }
       DmpSkill: { TestAction: { running: 1, result: SUCCESS } }
+      ImpedanceMove: { TestAction: { running: 0, result: SUCCESS } }
     setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0" }
     ticks:
       - expect_status: RUNNING
@@ -291,6 +293,7 @@ cases:
       Gripper: AlwaysSuccess
       Holding: { TestCondition: { value: "{@holding}" } }
       DmpSkill: { TestAction: { running: 0, result: SUCCESS } }
+      ImpedanceMove: { TestAction: { running: 0, result: SUCCESS } }
     setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0", serve_forever: true }
     ticks:
       - expect_status: RUNNING
@@ -367,13 +370,101 @@ cases:
       - *both_hold_served
       - *both_hold_served
       - *both_hold_served
-      # Human 1 puts cup#2 down, goes, and comes back for it: it was served, it stays served.
+      # Human 1's hold of cup#2 is missed for a moment (under the 2 s a put-down takes to
+      # count, `forget_put_down_cups`): it stays served, no third pour.
       - { advance_ms: 1000, predictions: [], expect_status: RUNNING }
       - *both_hold_served
       - *both_hold_served
       - *both_hold_served
       - *both_hold_served
       - *both_hold_served
+      # Human 2 puts cup#3 down and steps back (still in view: the pair is reported, not
+      # held). Once nobody has held it for 2 s it is a new request: human 3 takes it and is
+      # served with a third pour (a stream of guests).
+      - &only_cup2_held
+        advance_ms: 400
+        predictions:
+          - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.95 }
+          - { human: 2, object: "cup#3", interaction: hold, horizon_s: 0, confidence: 0.05 }
+        expect_counters: { pour_starts: 2, grab_bottle_starts: 2 }
+      - *only_cup2_held
+      - *only_cup2_held
+      - *only_cup2_held
+      - *only_cup2_held
+      - advance_ms: 400
+        predictions:
+          - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.95 }
+          - { human: 2, object: "cup#3", interaction: hold, horizon_s: 0, confidence: 0.05 }
+        expect_blackboard: { handled: "cup#2", served: "cup#3;cup#2" }
+      - &human3_takes_cup3
+        advance_ms: 100
+        predictions:
+          - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.95 }
+          - { human: 3, object: "cup#3", interaction: next_to, horizon_s: 3, confidence: 0.8 }
+          - { human: 3, object: "cup#3", interaction: hold, horizon_s: 0, confidence: 0.9 }
+        expect_status: RUNNING
+      - *human3_takes_cup3
+      - *human3_takes_cup3
+      - *human3_takes_cup3
+      - *human3_takes_cup3
+      - *human3_takes_cup3
+      - *human3_takes_cup3
+      - *human3_takes_cup3
+      - advance_ms: 100
+        predictions:
+          - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.95 }
+          - { human: 3, object: "cup#3", interaction: next_to, horizon_s: 3, confidence: 0.8 }
+          - { human: 3, object: "cup#3", interaction: hold, horizon_s: 0, confidence: 0.9 }
+        expect_counters: { pour_starts: 3, grab_bottle_starts: 3 }
+        expect_blackboard: { cup: "cup#3", handled: "cup#2;cup#3", served: "cup#3;cup#2" }
+      - *human3_takes_cup3
+      - *human3_takes_cup3
+      - advance_ms: 100
+        predictions:
+          - { human: 1, object: "cup#2", interaction: hold, horizon_s: 0, confidence: 0.95 }
+          - { human: 3, object: "cup#3", interaction: next_to, horizon_s: 3, confidence: 0.8 }
+          - { human: 3, object: "cup#3", interaction: hold, horizon_s: 0, confidence: 0.9 }
+        expect_counters: { pour_starts: 3, grab_bottle_starts: 3 }
+
+  # A bottle that cannot be grabbed (knocked over, out of reach) is tried three times in a
+  # row, then given up: no fourth reach, the tree ends with FAILURE and `failed` says why.
+  - name: three_failed_grabs_give_up_on_the_bottle
+    file: pour.xml
+    substitute:
+      "**/grab_bottle": { ScriptCondition: { code: "failure := 'goal unreachable'; false" } }
+      "**/grasp": { Script: { code: "@holding := true" } }
+      Gripper: AlwaysSuccess
+      Holding: { TestCondition: { value: "{@holding}" } }
+      DmpSkill: { TestAction: { running: 0, result: SUCCESS } }
+      ImpedanceMove: { TestAction: { running: 0, result: SUCCESS } }
+    setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", serve_forever: true }
+    ticks:
+      - expect_status: RUNNING
+      - &near3_for_grabs
+        advance_ms: 100
+        predictions: [ { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.8 } ]
+        expect_status: RUNNING
+        expect_blackboard: { grab_failures: 0 }
+      - *near3_for_grabs
+      - *near3_for_grabs
+      # The approach is expected (0.3 s): one reach a tick, each refused.
+      - advance_ms: 100
+        predictions: [ { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.8 } ]
+        expect_blackboard: { grab_failures: 1, failed: "", grab_failure: "goal unreachable" }
+        expect_status: RUNNING
+      - advance_ms: 100
+        predictions: [ { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.8 } ]
+        expect_blackboard: { grab_failures: 2, failed: "" }
+        expect_status: RUNNING
+      - advance_ms: 100
+        predictions: [ { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.8 } ]
+        expect_blackboard: { grab_failures: 3, failed_count: 1, failed: "bottle#1:not grabbed in 3 tries: goal unreachable" }
+        expect_absent: [holding]
+      # The next cycle ends the tree (even serving forever): no fourth reach.
+      - advance_ms: 100
+        predictions: [ { human: 1, object: "cup#2", interaction: next_to, horizon_s: 3, confidence: 0.8 } ]
+        expect_blackboard: { grab_failures: 3 }
+        expect_status: FAILURE
 
   # Without serve_forever the tree serves every cup held at the time, then ends with SUCCESS.
   - name: without_serve_forever_both_held_cups_are_served_then_success
@@ -428,6 +519,7 @@ cases:
       Gripper: AlwaysSuccess
       Holding: { TestCondition: { value: "{@holding}" } }
       DmpSkill: { TestAction: { running: 0, result: SUCCESS } }
+      ImpedanceMove: { TestAction: { running: 0, result: SUCCESS } }
     setup: { "bottle#1_pose": "0.45;0.15;0.285;1;0;0;0", cup_pose: "0.5;-0.2;0.245;1;0;0;0", pour_result: FAILURE, pour_failure: "goal unreachable" }
     ticks:
       - expect_status: RUNNING

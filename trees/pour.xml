@@ -20,9 +20,16 @@
     anticipated); pouring always waits for a *detected* hold (horizon 0).
   - Serving: every human who holds a cup that has not been served is served once, in the
     order their holds were detected (`pick="earliest"`); the cups served are the instance
-    list `{served}`, the cups given up on `{failed}` (each with its reason), and every
-    condition ignores both (`exclude`, `also_exclude`), so a served cup is never poured
-    into again and nobody has to leave before the next held, unserved cup is served.
+    list `{served}`, the cups given up on `{failed}` (each with its reason). Both also go
+    into `{handled}`, which every condition ignores (`exclude`): a cup is not poured into
+    again while it stays held, and nobody has to leave before the next held, unserved cup
+    is served. A mark belongs to one hold: once nobody has held a handled cup for 2 s
+    (`forget_put_down_cups`, ticked every tick by the ReactiveSequence; a missed detection
+    is shorter) it leaves `{handled}`, and whoever takes it next is a new request (a stream
+    of guests sharing the cups). `{served}` keeps every cup ever served.
+  - The bottle: a grab that fails (the bottle out of reach, knocked over) is retried; the
+    third failure in a row gives up: `bottle#1` goes into `{failed}` with the reason, and the
+    tree ends with FAILURE (also with `serve_forever`: there is nothing left to pour with).
   - Only a cup that is held and stays held is poured into: once the bottle stands beside it
     (MoveToCup), the tilt starts only if that cup is still held and within 3 cm of where the
     bottle was brought (`still_held`, `cup_not_moved`), looking again every 0.25 s for up to
@@ -41,7 +48,10 @@
   - The skills and their parameters are the subtrees of pour-skills.xml (GrabBottle,
     MoveToCup and TiltIntoCup — PourIntoCup is the two —, ReturnBottle), which `hoi-bt skill
     eval` runs too. Here every bottle-moving motion (and `put_back`) keeps 2 cm clear of
-    every tracked cup but the target (`avoid="cup"`, `cup`).
+    every tracked cup but the target (`avoid="cup"`, `cup`). After letting go of the bottle
+    the hand backs off along its approach axis in a straight line (`back_off`) before going
+    home: go_home from a grasp pose away from its demonstration's start swept the fingers
+    through the bottle and knocked it over.
 
   Blackboard inputs (hoi-bt run trees/pour.xml, bb horizon=0, bb threshold=0.7):
     horizon (s, default 3), threshold (default 0.5), serve_forever (default false).
@@ -54,7 +64,8 @@
   on the blackboard (which a reload keeps; WasEntryUpdated's first look at a written entry
   succeeds) says the setup ran.
   Outputs a run summary reads: served (InstanceList: the cups poured into, in order),
-  failed (InstanceList: the cups given up on, each `cup#n:reason`), cup / cup_pose (the cup
+  failed (InstanceList: the cups given up on, each `cup#n:reason`, and `bottle#1:reason` when
+  the bottle could not be grabbed), handled (the cups not to pour into while held), cup / cup_pose (the cup
   of the current or last pour), poured (the current cup's tilt was done), attempts.
 -->
 <root BTCPP_format="4" main_tree_to_execute="Pour">
@@ -77,13 +88,16 @@
               <WasEntryUpdated entry="serve_forever"/>
               <Script name="default_serve_forever" code="serve_forever := false"/>
             </Fallback>
-            <Script name="init_flags" code="poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false; setup_done := true"/>
+            <Script name="init_flags" code="poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false; handled := ''; grab_failures := 0; grab_failure := ''; setup_done := true"/>
           </Sequence>
         </Fallback>
       </RunOnce>
       <Fallback name="serve">
         <KeepRunningUntilFailure name="repeat_forever">
+          <ReactiveSequence name="every_tick">
+          <ForgetReleased name="forget_put_down_cups" list="{handled}" interaction="hold" threshold="{threshold}" after="2"/>
           <Sequence name="serve_one">
+            <ScriptCondition name="bottle_graspable" code="grab_failures &lt; 3"/>
             <Inverter name="check_not_served">
               <Sequence name="all_served">
                 <ScriptCondition name="not_serving_forever" code="serve_forever == false"/>
@@ -92,14 +106,14 @@
                   <Holding name="bottle_in_hand" object="bottle"/>
                 </Inverter>
                 <Inverter name="no_one_else_waits">
-                  <HoiCondition name="another_hold" object="cup" interaction="hold" horizon="0" threshold="{threshold}" exclude="{served}" also_exclude="{failed}"/>
+                  <HoiCondition name="another_hold" object="cup" interaction="hold" horizon="0" threshold="{threshold}" exclude="{handled}"/>
                 </Inverter>
               </Sequence>
             </Inverter>
             <Fallback name="main_selector">
               <Sequence name="pour_branch">
                 <Holding name="bottle_grabbed" object="bottle"/>
-                <HoiCondition name="hold_detected" object="cup" interaction="hold" horizon="0" threshold="{threshold}" dwell="0.3" exclude="{served}" also_exclude="{failed}" pick="earliest" instance="{cup}" pose="{cup_pose}"/>
+                <HoiCondition name="hold_detected" object="cup" interaction="hold" horizon="0" threshold="{threshold}" dwell="0.3" exclude="{handled}" pick="earliest" instance="{cup}" pose="{cup_pose}"/>
                 <Script name="count_attempt" code="attempts := cup == attempt_cup ? attempts + 1 : 1; attempt_cup := cup; poured := false; cup_left := false"/>
                 <Fallback name="pour_or_put_back">
                   <Sequence name="pour_and_return">
@@ -124,6 +138,8 @@
                     </Fallback>
                     <SubTree ID="TiltIntoCup" name="pour_into_cup" cup_pose="{cup_pose}" cup="{cup}" avoid="cup" tilted="{poured}" failure="{pour_failure}"/>
                     <AppendInstance name="mark_served" list="{served}" instance="{cup}" count="{served_count}"/>
+                    <AppendInstance name="not_again_while_held" list="{handled}" instance="{cup}"/>
+                    <Script name="next_cup_starts_afresh" code="attempt_cup := ''"/>
                     <SubTree ID="ReturnBottle" name="return_and_home" bottle_pose="{bottle_home_pose}" cup="{cup}" avoid="cup"/>
                   </Sequence>
                   <Sequence name="pour_failed">
@@ -135,10 +151,12 @@
                       <Sequence name="tilted_before_the_failure">
                         <ScriptCondition name="was_poured" code="poured == true"/>
                         <AppendInstance name="mark_served_anyway" list="{served}" instance="{cup}" count="{served_count}"/>
+                        <AppendInstance name="not_again_while_held_anyway" list="{handled}" instance="{cup}"/>
                       </Sequence>
                       <Sequence name="give_up_on_the_cup">
                         <ScriptCondition name="second_attempt" code="attempts &gt;= 2"/>
                         <AppendInstance name="mark_failed" list="{failed}" instance="{cup}" reason="{pour_failure}" count="{failed_count}"/>
+                        <AppendInstance name="not_again_while_held_failed" list="{handled}" instance="{cup}"/>
                       </Sequence>
                       <AlwaysSuccess name="try_again"/>
                     </Fallback>
@@ -157,20 +175,36 @@
                 <Inverter name="bottle_not_grabbed">
                   <Holding name="bottle_held" object="bottle"/>
                 </Inverter>
-                <HoiCondition name="approach_expected" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" dwell="0.3" exclude="{served}" also_exclude="{failed}"/>
+                <HoiCondition name="approach_expected" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" dwell="0.3" exclude="{handled}"/>
                 <SetBlackboard name="remember_bottle_home" output_key="bottle_home_pose" value="{bottle#1_pose}"/>
-                <SubTree ID="GrabBottle" name="grab" bottle_pose="{bottle_home_pose}" avoid="cup"/>
+                <Fallback name="grab_or_count_the_failure">
+                  <SubTree ID="GrabBottle" name="grab" bottle_pose="{bottle_home_pose}" avoid="cup" failure="{grab_failure}"/>
+                  <Sequence name="grab_failed">
+                    <Script name="count_grab_failure" code="grab_failures := grab_failures + 1"/>
+                    <Fallback name="give_up_on_the_bottle">
+                      <ScriptCondition name="grab_may_be_retried" code="grab_failures &lt; 3"/>
+                      <Sequence name="give_up">
+                        <Script name="why_the_grab_failed" code="bottle_failure := 'not grabbed in 3 tries: ' .. (grab_failure == 'reached' ? 'the gripper closed on nothing' : grab_failure)"/>
+                        <AppendInstance name="mark_bottle_failed" list="{failed}" instance="bottle#1" reason="{bottle_failure}" count="{failed_count}"/>
+                      </Sequence>
+                    </Fallback>
+                    <AlwaysFailure name="the_grab_failed"/>
+                  </Sequence>
+                </Fallback>
+                <Script name="grab_worked" code="grab_failures := 0"/>
               </Sequence>
               <Sequence name="move_away_branch">
                 <Holding name="still_grabbed" object="bottle"/>
-                <HoiCondition name="approach_withdrawn" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" compare="below" dwell="1.0" exclude="{served}" also_exclude="{failed}"/>
+                <HoiCondition name="approach_withdrawn" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" compare="below" dwell="1.0" exclude="{handled}"/>
                 <DmpSkill name="put_back" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.02" angle_tolerance="0.2" avoid="cup"/>
                 <Gripper name="let_go" action="open"/>
+                <ImpedanceMove name="back_off" goal="{bottle_home_pose}" offset="0;0.038971;0.0875;0.353553;0.612372;0.612372;-0.353553" duration="1" tolerance="0.01" angle_tolerance="0.1"/>
                 <DmpSkill name="back_home" skill="go_home" goal="0.307;0;0.487;0;1;0;0" duration="2.5"/>
               </Sequence>
               <AlwaysSuccess name="idle"/>
             </Fallback>
           </Sequence>
+          </ReactiveSequence>
         </KeepRunningUntilFailure>
         <ScriptCondition name="every_cup_served" code="failed_count == 0 &amp;&amp; served_count &gt; 0"/>
       </Fallback>

@@ -3,7 +3,7 @@
 //! The nodes that bind `hoi-perception` and `hoi-robot` to `bt-engine`:
 //! [`HoiCondition`](hoi_condition::HoiCondition), which reads perception through the
 //! [`PerceptionState`] resource; [`Holding`](holding::Holding), which reads the gripper's
-//! state; [`NearPose`](near_pose::NearPose), which compares two poses; [`AppendInstance`](instance_list::AppendInstance) and the
+//! state; [`NearPose`](near_pose::NearPose), which compares two poses; [`AppendInstance`](instance_list::AppendInstance), [`ForgetReleased`](forget_released::ForgetReleased) and the
 //! [`InstanceList`] port type, the sets of instances (cups served) trees keep; the skill nodes [`DmpSkill`], [`ImpedanceMove`] and
 //! [`Gripper`](gripper::Gripper), which command the robot through the [`RobotResource`]
 //! (a shared handle the run loop also steps); [`write_object_poses`], which publishes
@@ -11,6 +11,7 @@
 //! reaches the robot and the perception source through the engine's typed resources,
 //! never through globals. Register them with [`plugin`], a `NodePlugin` like any user's.
 
+pub mod forget_released;
 pub mod gripper;
 pub mod hoi_condition;
 pub mod holding;
@@ -41,5 +42,6 @@ pub fn plugin(registry: &mut Registry) -> Result<(), RegistryError> {
     registry.register(holding::manifest())?;
     registry.register(near_pose::manifest())?;
     registry.register(instance_list::append_instance_manifest())?;
+    registry.register(forget_released::manifest())?;
     Ok(())
 }

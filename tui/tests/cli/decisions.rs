@@ -65,6 +65,59 @@ fn the_oracle_serves_the_cup_taken_and_nothing_else_on_seeded_scenes() {
     assert_eq!(pass_by["unneeded_grab"], false);
 }
 
+/// Two scenes the shipped tree got wrong: `approach-leave` seed 2 (the bottle, put back where
+/// it stood at (0.44, 0.245), was knocked over by `go_home`'s sideways start: the hand now
+/// backs off along its approach axis first) and `stream` seed 2 (the second guest takes the
+/// cup the first one was served in and put back: a served mark now lasts only while the cup
+/// is held).
+#[test]
+fn a_put_back_bottle_stays_up_and_a_cup_put_back_is_served_again() {
+    let dir = scratch("decisions", "regressions");
+    let json = dir.join("decisions.json");
+    let tree = root().join("trees/pour.xml");
+    let skills = root().join("skills");
+    let output = hoi_bt(&[
+        "eval",
+        "--decisions",
+        "--families",
+        "approach-leave,stream",
+        "--episodes",
+        "1",
+        "--seed",
+        "2",
+        // The oracle is the subject: these are the tree's and the skills' decisions.
+        "--perception",
+        "sim-oracle",
+        "--particles",
+        "100",
+        "--tree",
+        tree.to_str().unwrap(),
+        "--skills",
+        skills.to_str().unwrap(),
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    let log = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert_eq!(output.status.code(), Some(0), "{log}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let episode = |family: &str| {
+        report["episodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|e| e["family"] == family)
+            .unwrap()
+            .clone()
+    };
+    let leave = episode("approach-leave");
+    assert_eq!(leave["correct"], true, "{leave}");
+    assert_eq!(leave["pours"], 0, "{leave}");
+    let stream = episode("stream");
+    assert_eq!(stream["correct"], true, "{stream}");
+    assert_eq!(stream["pours"], 2, "{stream}");
+}
+
 #[test]
 fn an_unknown_family_or_a_bad_fraction_is_invalid_input() {
     let output = hoi_bt(&["eval", "--decisions", "--families", "take-two"]);
