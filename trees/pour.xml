@@ -27,6 +27,10 @@
     (`forget_put_down_cups`, ticked every tick by the ReactiveSequence; a missed detection
     is shorter) it leaves `{handled}`, and whoever takes it next is a new request (a stream
     of guests sharing the cups). `{served}` keeps every cup ever served.
+  - The bottle's home is where it stood at the first grab (`bottle_home_pose`, kept for the
+    run): every return puts it there, so the places' few-mm errors do not add up over a
+    stream of guests (re-reading it at each grab moved it 3 cm in four returns). Each grab
+    reaches for where the bottle stands now (`bottle_grab_pose`).
   - The bottle: a grab that fails (the bottle out of reach, knocked over) is retried; the
     third failure in a row gives up: `bottle#1` goes into `{failed}` with the reason, and the
     tree ends with FAILURE (also with `serve_forever`: there is nothing left to pour with).
@@ -88,7 +92,7 @@
               <WasEntryUpdated entry="serve_forever"/>
               <Script name="default_serve_forever" code="serve_forever := false"/>
             </Fallback>
-            <Script name="init_flags" code="poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false; handled := ''; grab_failures := 0; grab_failure := ''; setup_done := true"/>
+            <Script name="init_flags" code="poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false; handled := ''; grab_failures := 0; grab_failure := ''; bottle_home_known := false; setup_done := true"/>
           </Sequence>
         </Fallback>
       </RunOnce>
@@ -176,9 +180,16 @@
                   <Holding name="bottle_held" object="bottle"/>
                 </Inverter>
                 <HoiCondition name="approach_expected" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" dwell="0.3" exclude="{handled}"/>
-                <SetBlackboard name="remember_bottle_home" output_key="bottle_home_pose" value="{bottle#1_pose}"/>
+                <SetBlackboard name="where_the_bottle_is" output_key="bottle_grab_pose" value="{bottle#1_pose}"/>
+                <Fallback name="bottle_home_known">
+                  <ScriptCondition name="home_remembered" code="bottle_home_known == true"/>
+                  <Sequence name="remember_bottle_home">
+                    <SetBlackboard name="bottle_home" output_key="bottle_home_pose" value="{bottle#1_pose}"/>
+                    <Script name="home_is_known" code="bottle_home_known := true"/>
+                  </Sequence>
+                </Fallback>
                 <Fallback name="grab_or_count_the_failure">
-                  <SubTree ID="GrabBottle" name="grab" bottle_pose="{bottle_home_pose}" avoid="cup" failure="{grab_failure}"/>
+                  <SubTree ID="GrabBottle" name="grab" bottle_pose="{bottle_grab_pose}" avoid="cup" failure="{grab_failure}"/>
                   <Sequence name="grab_failed">
                     <Script name="count_grab_failure" code="grab_failures := grab_failures + 1"/>
                     <Fallback name="give_up_on_the_bottle">

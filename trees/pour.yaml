@@ -32,7 +32,7 @@ trees:
                               children:
                                 - WasEntryUpdated: { entry: serve_forever }
                                 - Script: { name: default_serve_forever, code: "serve_forever := false" }
-                          - Script: { name: init_flags, code: "poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false; handled := ''; grab_failures := 0; grab_failure := ''; setup_done := true" }
+                          - Script: { name: init_flags, code: "poured := false; served := ''; failed := ''; served_count := 0; failed_count := 0; attempts := 0; attempt_cup := ''; cup_left := false; handled := ''; grab_failures := 0; grab_failure := ''; bottle_home_known := false; setup_done := true" }
         - Fallback:
             name: serve
             children:
@@ -151,11 +151,20 @@ trees:
                                                 children:
                                                   - Holding: { name: bottle_held, object: bottle }
                                             - HoiCondition: { name: approach_expected, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", dwell: 0.3, exclude: "{handled}" }
-                                            - SetBlackboard: { name: remember_bottle_home, output_key: bottle_home_pose, value: "{bottle#1_pose}" }
+                                            - SetBlackboard: { name: where_the_bottle_is, output_key: bottle_grab_pose, value: "{bottle#1_pose}" }
+                                            - Fallback:
+                                                name: bottle_home_known
+                                                children:
+                                                  - ScriptCondition: { name: home_remembered, code: bottle_home_known == true }
+                                                  - Sequence:
+                                                      name: remember_bottle_home
+                                                      children:
+                                                        - SetBlackboard: { name: bottle_home, output_key: bottle_home_pose, value: "{bottle#1_pose}" }
+                                                        - Script: { name: home_is_known, code: "bottle_home_known := true" }
                                             - Fallback:
                                                 name: grab_or_count_the_failure
                                                 children:
-                                                  - SubTree: { name: grab, ID: GrabBottle, bottle_pose: "{bottle_home_pose}", avoid: cup, failure: "{grab_failure}" }
+                                                  - SubTree: { name: grab, ID: GrabBottle, bottle_pose: "{bottle_grab_pose}", avoid: cup, failure: "{grab_failure}" }
                                                   - Sequence:
                                                       name: grab_failed
                                                       children:

@@ -507,7 +507,44 @@ fn read_avoidance(ctx: &Ctx<'_>) -> Result<Option<ObstacleAvoidance>, NodeError>
             Obstacle::vertical(p.x, p.y, p.z, p.z + height, radius)
         })
         .collect();
-    Ok(Some(ObstacleAvoidance::new(obstacles, clearance)))
+    let body = match ctx.try_input::<String>("avoid_body")? {
+        Some(text) => {
+            parse_points(&text).map_err(|e| NodeError::new(format!("port `avoid_body`: {e}")))?
+        }
+        None => Vec::new(),
+    };
+    Ok(Some(
+        ObstacleAvoidance::new(obstacles, clearance).with_body(body),
+    ))
+}
+
+/// Parses `x,y,z;x,y,z` (m) into points; the empty string is none.
+fn parse_points(text: &str) -> Result<Vec<Vector3<f64>>, String> {
+    text.split(';')
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .map(|p| {
+            let v: Vec<f64> = p
+                .split(',')
+                .map(|c| c.trim().parse::<f64>())
+                .collect::<Result<_, _>>()
+                .map_err(|_| {
+                    format!("`{p}` is not a point (expected `x,y,z` in m, points separated by `;`)")
+                })?;
+            match v[..] {
+                [x, y, z] if v.iter().all(|c| c.is_finite() && c.abs() <= 2.0) => {
+                    Ok(Vector3::new(x, y, z))
+                }
+                [_, _, _] => Err(format!(
+                    "`{p}`: each coordinate must be finite and within 2 m of the TCP"
+                )),
+                _ => Err(format!(
+                    "`{p}` has {} coordinates (expected `x,y,z` in m)",
+                    v.len()
+                )),
+            }
+        })
+        .collect()
 }
 
 impl StatefulAction for DmpSkill {
@@ -702,7 +739,12 @@ pub fn dmp_skill_manifest() -> NodeManifest {
             .default("0.02")
             .unit("m")
             .description("distance in m the TCP keeps from every keep-out capsule"),
-    );
+    )
+    .port(PortSpec::input::<String>("avoid_body").unit("m").description(
+        "points on what the hand holds, in the TCP's frame (m), kept out of the capsules like \
+         the TCP, placed with the path's orientation at each step: `x,y,z;x,y,z` (e.g. a held \
+         bottle's bottom; unset: the TCP only)",
+    ));
     common_ports(manifest)
 }
 

@@ -281,12 +281,14 @@ impl CartesianRollout {
                 "time step {h} s; expected a finite value > 0"
             )));
         }
+        let orientation = self.orientation_state.orientation;
         self.position.step(
             &self.basis,
             self.integrator,
             self.time,
             h,
             &mut self.position_state,
+            &orientation,
         );
         self.orientation.step(
             &self.basis,
@@ -312,6 +314,7 @@ impl CartesianRollout {
     /// an empty obstacle list changes nothing.
     pub fn with_avoidance(mut self, mut avoidance: ObstacleAvoidance) -> Self {
         avoidance.goal = Some(self.position.goal);
+        avoidance.goal_orientation = Some(self.orientation.goal);
         self.position.avoidance = avoidance.is_active().then_some(avoidance);
         self
     }

@@ -18,8 +18,14 @@
 //! Obstacles are vertical capsules — a segment from `bottom` to `top` on one vertical axis
 //! with a radius — which cover cups, bottles and, with a large radius and a low top, the
 //! edge of a table; a sphere is a capsule of zero height.
+//!
+//! The term acts on the TCP and, optionally, on points fixed in the TCP's frame
+//! ([`ObstacleAvoidance::body`]: what the hand holds, e.g. the bottom of a bottle 15 cm
+//! below the grasp), each placed with the rollout's orientation at that step; their pushes
+//! add up on the TCP's translation. A tilted bottle's bottom sweeps far from the hand, where
+//! a keep-out around the TCP alone lets it touch a cup.
 
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 
 /// One obstacle: the points within `radius` of the vertical segment from `(x, y, bottom)` to
 /// `(x, y, top)` (m, the robot's base frame).
@@ -101,6 +107,10 @@ pub struct ObstacleAvoidance {
     /// short of it); an obstacle within `clearance` of the goal is not avoided (the goal needs
     /// that place).
     pub goal: Option<Vector3<f64>>,
+    /// The goal's orientation, when known: where [`Self::body`]'s points are at the goal.
+    pub goal_orientation: Option<UnitQuaternion<f64>>,
+    /// Points in the TCP's frame (m) kept clear like the TCP itself (empty: the TCP only).
+    pub body: Vec<Vector3<f64>>,
 }
 
 /// The smallest margin the barrier is evaluated at (m): below it the push is capped, so
@@ -120,7 +130,15 @@ impl ObstacleAvoidance {
             steering_exponent: 2.0,
             max_acceleration: 30.0,
             goal: None,
+            goal_orientation: None,
+            body: Vec::new(),
         }
+    }
+
+    /// Also keeps `points` (m, in the TCP's frame) clear: what the hand holds.
+    pub fn with_body(mut self, points: Vec<Vector3<f64>>) -> Self {
+        self.body = points;
+        self
     }
 
     /// Whether the term can be non-zero anywhere.
@@ -128,18 +146,42 @@ impl ObstacleAvoidance {
         !self.obstacles.is_empty()
     }
 
-    /// The coupling acceleration (m/s²) at position `y` with velocity `v`.
-    pub fn acceleration(&self, y: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    /// The coupling acceleration (m/s²) at TCP position `y` with velocity `v` and
+    /// orientation `orientation` (which places [`Self::body`]'s points). Each obstacle acts
+    /// once, on whichever of the TCP and the body's points is nearest to it (so a body
+    /// hanging straight under the TCP adds nothing to a vertical capsule's push).
+    pub fn acceleration(
+        &self,
+        y: &Vector3<f64>,
+        v: &Vector3<f64>,
+        orientation: &UnitQuaternion<f64>,
+    ) -> Vector3<f64> {
+        let origin = Vector3::zeros();
+        let points: Vec<(Vector3<f64>, &Vector3<f64>)> = std::iter::once((*y, &origin))
+            .chain(self.body.iter().map(|r| (y + orientation * r, r)))
+            .collect();
         let mut a = Vector3::zeros();
         for o in &self.obstacles {
+            let nearest = points
+                .iter()
+                .map(|(p, r)| (o.distance(p), *r))
+                .min_by(|((a, _), _), ((b, _), _)| a.total_cmp(b));
+            let Some(((surface, normal), r)) = nearest else {
+                continue;
+            };
             let influence = match &self.goal {
-                Some(g) => self.influence.min(o.distance(g).0 - self.clearance),
+                Some(g) => {
+                    let at_goal = match &self.goal_orientation {
+                        Some(q) => g + q * r,
+                        None => g + r,
+                    };
+                    self.influence.min(o.distance(&at_goal).0 - self.clearance)
+                }
                 None => self.influence,
             };
             if influence <= MIN_MARGIN_M {
                 continue;
             }
-            let (surface, normal) = o.distance(y);
             let d = surface - self.clearance;
             if d >= influence {
                 continue;
@@ -283,9 +325,13 @@ mod tests {
         let near = Obstacle::vertical(0.3, 0.29, 0.2, 0.32, 0.05);
         let mut avoid = ObstacleAvoidance::new(vec![near], 0.02);
         let at_rest = Vector3::zeros();
-        assert!(avoid.acceleration(&goal, &at_rest).norm() > 0.01);
+        let upright = UnitQuaternion::identity();
+        assert!(avoid.acceleration(&goal, &at_rest, &upright).norm() > 0.01);
         avoid.goal = Some(goal);
-        assert_eq!(avoid.acceleration(&goal, &at_rest), Vector3::zeros());
+        assert_eq!(
+            avoid.acceleration(&goal, &at_rest, &upright),
+            Vector3::zeros()
+        );
         // The rollout (which fits the term to its goal) arrives and keeps the clearance.
         let samples = rollout(&dmp, Some(avoid.clone()));
         let end = samples.last().unwrap().position;
@@ -304,5 +350,39 @@ mod tests {
         assert!((d - 0.2).abs() < 1e-12 && (n - Vector3::x()).norm() < 1e-12);
         let (d, n) = o.distance(&Vector3::new(0.0, 0.0, 1.5));
         assert!((d - 0.4).abs() < 1e-12 && (n - Vector3::z()).norm() < 1e-12);
+    }
+
+    #[test]
+    fn a_held_body_point_is_kept_clear_where_the_tcp_alone_would_touch() {
+        let dmp = reach();
+        // The hand passes 9 cm beside a cup; what it holds reaches 8 cm toward it (a point
+        // fixed in the TCP's frame, here +x with the orientation fixed).
+        let cup = Obstacle::vertical(0.39, 0.0, 0.2, 0.32, 0.03);
+        let held = Vector3::new(0.08, 0.0, 0.0);
+        let tcp_only = ObstacleAvoidance::new(vec![cup], 0.02);
+        let with_body = tcp_only.clone().with_body(vec![held]);
+        let body_clearance = |samples: &[CartesianSample]| {
+            samples
+                .iter()
+                .map(|s| tcp_only.clearance_at(&(s.position + s.orientation * held)))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let plain = rollout(&dmp, Some(tcp_only.clone()));
+        assert!(
+            body_clearance(&plain) < 0.0,
+            "the TCP's keep-out alone lets the held point into the cup: {} m",
+            body_clearance(&plain)
+        );
+        let kept = rollout(&dmp, Some(with_body));
+        assert!(
+            body_clearance(&kept) >= 0.02,
+            "held point clearance {} m",
+            body_clearance(&kept)
+        );
+        let end = kept.last().unwrap().position;
+        assert!(
+            (end - Vector3::new(0.3, 0.2, 0.3)).norm() < 0.005,
+            "ends at {end:?}"
+        );
     }
 }

@@ -1,6 +1,6 @@
 //! The discrete position DMP: three independent transformation systems sharing a phase.
 
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 
 use super::forcing::{Basis, gradient3, unit_gradient};
 use super::obstacle::ObstacleAvoidance;
@@ -75,6 +75,7 @@ impl PositionSystem {
         t: f64,
         y: &Vector3<f64>,
         v: &Vector3<f64>,
+        orientation: &UnitQuaternion<f64>,
     ) -> Vector3<f64> {
         let z = basis.phase().at(t, self.tau);
         let smoothing = match self.scaling {
@@ -85,12 +86,13 @@ impl PositionSystem {
             + basis.forcing(z, &self.weights))
             / (self.tau * self.tau);
         match &self.avoidance {
-            Some(a) => dmp + a.acceleration(y, v),
+            Some(a) => dmp + a.acceleration(y, v, orientation),
             None => dmp,
         }
     }
 
-    /// Advances `state` from time `t` by `h` seconds.
+    /// Advances `state` from time `t` by `h` seconds; `orientation` (the rollout's at `t`)
+    /// places the obstacle term's body points.
     pub(crate) fn step(
         &self,
         basis: &Basis,
@@ -98,6 +100,7 @@ impl PositionSystem {
         t: f64,
         h: f64,
         state: &mut PositionState,
+        orientation: &UnitQuaternion<f64>,
     ) {
         // movement_primitives evaluates the stages at the step's end time instead of its
         // start (`T = [t, t + dt/2, t + dt]` with t the new time).
@@ -108,13 +111,13 @@ impl PositionSystem {
         let y = state.position;
         let v = state.velocity;
         let half = 0.5 * h;
-        let k0 = self.acceleration(basis, t0, &y, &v);
+        let k0 = self.acceleration(basis, t0, &y, &v, orientation);
         let c1 = v + half * k0;
-        let k1 = self.acceleration(basis, t0 + half, &(y + half * v), &c1);
+        let k1 = self.acceleration(basis, t0 + half, &(y + half * v), &c1, orientation);
         let c2 = v + half * k1;
-        let k2 = self.acceleration(basis, t0 + half, &(y + half * c1), &c2);
+        let k2 = self.acceleration(basis, t0 + half, &(y + half * c1), &c2, orientation);
         let c3 = v + h * k2;
-        let k3 = self.acceleration(basis, t0 + h, &(y + h * c2), &c3);
+        let k3 = self.acceleration(basis, t0 + h, &(y + h * c2), &c3, orientation);
         // RK4 of the first-order system (y, v); the position update folds the four
         // velocity stages v, c1, c2, c3 into v + h/6 (k0 + k1 + k2).
         state.position = y + h * (v + h / 6.0 * (k0 + k1 + k2));
@@ -154,7 +157,14 @@ mod tests {
         let h = 0.001;
         let mut worst: f64 = 0.0;
         for k in 0..1000 {
-            system.step(&basis, Integrator::Rk4, k as f64 * h, h, &mut state);
+            system.step(
+                &basis,
+                Integrator::Rk4,
+                k as f64 * h,
+                h,
+                &mut state,
+                &UnitQuaternion::identity(),
+            );
             worst = worst.max((state.position - exact((k + 1) as f64 * h)).norm());
         }
         // Measured 1.2e-10 m over the 0.5 m move; an O(h²) error would be ~(λh)² ≈ 1.6e-4
