@@ -28,13 +28,11 @@
 
   Keeping clear (optional): avoid (in) the tracked objects to keep 2 cm clear of with the
   bottle (a class such as `cup`), except the instance cup (in), the target, while the bottle
-  goes to it and pours. The pour and the tilt back keep, besides the TCP, two points on the
-  bottle's axis clear (`avoid_body`, in the TCP's frame: its bottom, 15 cm below the grasp,
-  and its middle), placed with the path's orientation, against capsules of a cup's own
-  height: tilted 120°, the bottle's bottom swings 15 cm from the hand and touched cups the
-  TCP's keep-out passed. The upright moves keep the TCP-only keep-out (capsules 15 cm tall
-  cover the bottle hanging below the hand; with the points the transfer stuck between two
-  close cups). docs/skills.md has the measurements. ReturnBottle keeps clear of the target too: the drink is poured and
+  goes to it and pours. The keep-out is the TCP's (capsules 15 cm tall cover the bottle
+  hanging below the hand). Tilted 120°, the bottle's bottom swings 15 cm from the hand and
+  can touch a cup the TCP passes; `DmpSkill avoid_body` keeps points on the bottle clear too,
+  but pushing the tilted bottle moves its mouth off the pouring point (docs/skills.md), so
+  these subtrees do not use it yet. ReturnBottle keeps clear of the target too: the drink is poured and
   the bottle's bottom, 15 cm below the grasp, passes below the filled cup's rim on its way
   back. Unset (`hoi-bt skill eval` without distractors), the paths are the skills' own.
 -->
@@ -57,9 +55,9 @@
   </BehaviorTree>
   <BehaviorTree ID="TiltIntoCup">
     <Sequence name="tilt_into_cup">
-      <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0469;0.1027;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30" hold="2" avoid="{avoid}" avoid_body="0.1299,0,0.075;0.065,0,0.0375" avoid_height="0.05" avoid_except="{cup}" outcome="{failure}"/>
+      <DmpSkill name="pour" skill="pour" goal="{cup_pose}" offset="0;0.0469;0.1027;0.353553;-0.612372;-0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.3" rotational_stiffness="30" hold="2" avoid="{avoid}" avoid_except="{cup}" outcome="{failure}"/>
       <Script name="mark_tilted" code="tilted := true"/>
-      <DmpSkill name="tilt_back" skill="tilt_back" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30" avoid="{avoid}" avoid_body="0.1299,0,0.075;0.065,0,0.0375" avoid_height="0.05" avoid_except="{cup}"/>
+      <DmpSkill name="tilt_back" skill="tilt_back" goal="{cup_pose}" offset="0;0.11;0.1305;0.353553;0.612372;0.612372;-0.353553" duration="2" tolerance="0.02" angle_tolerance="0.2" rotational_stiffness="30" avoid="{avoid}" avoid_except="{cup}"/>
     </Sequence>
   </BehaviorTree>
   <BehaviorTree ID="ReturnBottle">

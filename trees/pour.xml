@@ -34,6 +34,12 @@
   - The bottle: a grab that fails (the bottle out of reach, knocked over) is retried; the
     third failure in a row gives up: `bottle#1` goes into `{failed}` with the reason, and the
     tree ends with FAILURE (also with `serve_forever`: there is nothing left to pour with).
+  - Only a cup held where it stands is a pour target: the detected hold must last 0.3 s with
+    the cup within 3 cm of where it was (`still`), so a cup taken and carried off at once is
+    not chased with the bottle. With the bottle in the hand, a cup held for 1.5 s that the
+    pour branch did not take (it is moving: carried off) puts the bottle back
+    (`cup_carried_off`): its carrier stays next to it, so the approach never reads withdrawn.
+    That cup goes into `{handled}` until it is put down (no new grab for it meanwhile).
   - Only a cup that is held and stays held is poured into: once the bottle stands beside it
     (MoveToCup), the tilt starts only if that cup is still held and within 3 cm of where the
     bottle was brought (`still_held`, `cup_not_moved`), looking again every 0.25 s for up to
@@ -117,7 +123,7 @@
             <Fallback name="main_selector">
               <Sequence name="pour_branch">
                 <Holding name="bottle_grabbed" object="bottle"/>
-                <HoiCondition name="hold_detected" object="cup" interaction="hold" horizon="0" threshold="{threshold}" dwell="0.3" exclude="{handled}" pick="earliest" instance="{cup}" pose="{cup_pose}"/>
+                <HoiCondition name="hold_detected" object="cup" interaction="hold" horizon="0" threshold="{threshold}" dwell="0.3" still="0.03" exclude="{handled}" pick="earliest" instance="{cup}" pose="{cup_pose}"/>
                 <Script name="count_attempt" code="attempts := cup == attempt_cup ? attempts + 1 : 1; attempt_cup := cup; poured := false; cup_left := false"/>
                 <Fallback name="pour_or_put_back">
                   <Sequence name="pour_and_return">
@@ -206,7 +212,13 @@
               </Sequence>
               <Sequence name="move_away_branch">
                 <Holding name="still_grabbed" object="bottle"/>
-                <HoiCondition name="approach_withdrawn" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" compare="below" dwell="1.0" exclude="{handled}"/>
+                <Fallback name="no_cup_to_pour_into">
+                  <HoiCondition name="approach_withdrawn" object="cup" interaction="next_to" horizon="{horizon}" threshold="{threshold}" compare="below" dwell="1.0" exclude="{handled}"/>
+                  <Sequence name="carried_off">
+                    <HoiCondition name="cup_carried_off" object="cup" interaction="hold" horizon="0" threshold="{threshold}" dwell="1.5" exclude="{handled}" instance="{carried_cup}"/>
+                    <AppendInstance name="not_while_carried" list="{handled}" instance="{carried_cup}"/>
+                  </Sequence>
+                </Fallback>
                 <DmpSkill name="put_back" skill="place_bottle" goal="{bottle_home_pose}" offset="0;0;0.065;0.353553;0.612372;0.612372;-0.353553" duration="3" tolerance="0.02" angle_tolerance="0.2" avoid="cup"/>
                 <Gripper name="let_go" action="open"/>
                 <ImpedanceMove name="back_off" goal="{bottle_home_pose}" offset="0;0.038971;0.0875;0.353553;0.612372;0.612372;-0.353553" duration="1" tolerance="0.01" angle_tolerance="0.1"/>

@@ -70,7 +70,7 @@ trees:
                                           name: pour_branch
                                           children:
                                             - Holding: { name: bottle_grabbed, object: bottle }
-                                            - HoiCondition: { name: hold_detected, object: cup, interaction: hold, horizon: 0, threshold: "{threshold}", dwell: 0.3, exclude: "{handled}", pick: earliest, instance: "{cup}", pose: "{cup_pose}" }
+                                            - HoiCondition: { name: hold_detected, object: cup, interaction: hold, horizon: 0, threshold: "{threshold}", dwell: 0.3, still: 0.03, exclude: "{handled}", pick: earliest, instance: "{cup}", pose: "{cup_pose}" }
                                             - Script: { name: count_attempt, code: "attempts := cup == attempt_cup ? attempts + 1 : 1; attempt_cup := cup; poured := false; cup_left := false" }
                                             - Fallback:
                                                 name: pour_or_put_back
@@ -184,7 +184,15 @@ trees:
                                           name: move_away_branch
                                           children:
                                             - Holding: { name: still_grabbed, object: bottle }
-                                            - HoiCondition: { name: approach_withdrawn, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", compare: below, dwell: 1.0, exclude: "{handled}" }
+                                            - Fallback:
+                                                name: no_cup_to_pour_into
+                                                children:
+                                                  - HoiCondition: { name: approach_withdrawn, object: cup, interaction: next_to, horizon: "{horizon}", threshold: "{threshold}", compare: below, dwell: 1.0, exclude: "{handled}" }
+                                                  - Sequence:
+                                                      name: carried_off
+                                                      children:
+                                                        - HoiCondition: { name: cup_carried_off, object: cup, interaction: hold, horizon: 0, threshold: "{threshold}", dwell: 1.5, exclude: "{handled}", instance: "{carried_cup}" }
+                                                        - AppendInstance: { name: not_while_carried, list: "{handled}", instance: "{carried_cup}" }
                                             - DmpSkill: { name: put_back, skill: place_bottle, goal: "{bottle_home_pose}", offset: 0;0;0.065;0.353553;0.612372;0.612372;-0.353553, duration: 3, tolerance: 0.02, angle_tolerance: 0.2, avoid: cup }
                                             - Gripper: { name: let_go, action: open }
                                             - ImpedanceMove: { name: back_off, goal: "{bottle_home_pose}", offset: 0;0.038971;0.0875;0.353553;0.612372;0.612372;-0.353553, duration: 1, tolerance: 0.01, angle_tolerance: 0.1 }

@@ -9,7 +9,9 @@
 //!
 //! The comparison has hysteresis: `above` switches on when the evidence exceeds `enter` and
 //! off when it falls below `exit` (`below` mirrors this); both default to `threshold`.
-//! SUCCESS once it has been on for `dwell` seconds. Unknown evidence, or a gap of more than
+//! SUCCESS once it has been on for `dwell` seconds; with `still`, only while the matched
+//! object's tracked pose stays within `still` m of where it was when the dwell began (an
+//! object that moves farther restarts the dwell: a cup carried off is no cup to pour into). Unknown evidence, or a gap of more than
 //! `max_age` since the node's previous tick, resets it. On SUCCESS it writes the matched
 //! instance, its confidence and its pose to the connected output ports.
 //!
@@ -315,12 +317,15 @@ pub struct HoiCondition {
     last_tick: Option<Duration>,
     /// With `pick="earliest"`: the instance the dwell is being measured for.
     dwell_instance: Option<ObjectInstance>,
+    /// With `still`: where the matched object was when the dwell began.
+    dwell_position: Option<nalgebra::Vector3<f64>>,
 }
 
 impl HoiCondition {
     fn reset(&mut self) {
         self.on = false;
         self.on_since = None;
+        self.dwell_position = None;
     }
 
     /// Writes `value` to output `port` if it is connected and the entry differs.
@@ -338,6 +343,15 @@ impl HoiCondition {
 impl Condition for HoiCondition {
     fn tick(&mut self, ctx: &mut Ctx<'_>) -> NodeResult {
         let q = HoiQuery::read(ctx)?;
+        let still = match ctx.try_input::<f64>("still")? {
+            Some(v) if v.is_finite() && v >= 0.0 => Some(v),
+            Some(v) => {
+                return Err(NodeError::new(format!(
+                    "port `still`: {v} m must be finite and ≥ 0"
+                )));
+            }
+            None => None,
+        };
         let now = ctx.now();
         let state = ctx.resource::<PerceptionState>().ok_or_else(|| {
             NodeError::new("the resource `PerceptionState` is missing (no perception source)")
@@ -369,6 +383,7 @@ impl Condition for HoiCondition {
         };
         if !self.on {
             self.on_since = None;
+            self.dwell_position = None;
             return Ok(Status::Failure);
         }
         // With `earliest` the dwell belongs to one pair: another one restarts it.
@@ -376,10 +391,30 @@ impl Condition for HoiCondition {
             let instance = best.as_ref().map(HoiPrediction::instance);
             if instance != self.dwell_instance {
                 self.on_since = None;
+                self.dwell_position = None;
                 self.dwell_instance = instance;
             }
         }
         let since = *self.on_since.get_or_insert(now);
+        // `still`: the dwell counts only while the object stays where it was when it began
+        // (a cup taken and carried off at once is no cup to pour into).
+        if let Some(limit) = still {
+            let here = best
+                .as_ref()
+                .and_then(|p| state.pose_of(&p.instance()))
+                .map(|o| o.pose.position);
+            if let Some(here) = here {
+                match self.dwell_position {
+                    Some(start) if (here - start).norm() > limit => {
+                        self.on_since = Some(now);
+                        self.dwell_position = Some(here);
+                        return Ok(Status::Failure);
+                    }
+                    Some(_) => {}
+                    None => self.dwell_position = Some(here),
+                }
+            }
+        }
         if now.saturating_sub(since).as_secs_f64() + 1e-9 < q.dwell_s {
             return Ok(Status::Failure);
         }
@@ -555,6 +590,11 @@ pub fn manifest() -> NodeManifest {
                 .default("0")
                 .unit("s")
                 .description("how long in s the comparison must hold without interruption before SUCCESS"),
+        )
+        .port(
+            PortSpec::input::<f64>("still")
+                .unit("m")
+                .description("the dwell counts only while the matched object's tracked pose stays within this many m of where it was when the dwell began; moving farther restarts it (unset: no such check)"),
         )
         .port(
             PortSpec::input::<InstanceList>("exclude")

@@ -281,6 +281,38 @@ fn dwell_needs_an_uninterrupted_run() {
     assert_eq!(step(&mut rig, 0.9), Status::Success);
 }
 
+/// `still`: a cup taken and carried off at once never passes the dwell; one held where it
+/// stands does, however much its estimate jitters within the limit.
+#[test]
+fn still_restarts_the_dwell_while_the_object_moves() {
+    let mut rig = Rig::new(r#"object="cup" interaction="hold" dwell="0.3" still="0.03""#);
+    let step = |rig: &mut Rig, x: f64| {
+        let ps = at(rig, vec![pred(1, "cup#1", "hold", 0.0, 0.9)]);
+        rig.feed(ps);
+        let t = rig.now();
+        rig.state().objects = vec![TrackedObject {
+            instance: ObjectInstance::new("cup", 1),
+            pose: ObjectPose::at(x, -0.2, 0.245),
+            time: t,
+        }];
+        rig.tick_after(100)
+    };
+    // Carried away at 0.3 m/s: 3 cm per step, never 0.3 s within 3 cm of the start.
+    for k in 0..8 {
+        assert_eq!(
+            step(&mut rig, 0.5 + 0.031 * k as f64),
+            Status::Failure,
+            "step {k}"
+        );
+    }
+    // Put down and held still (±5 mm of estimate noise): the dwell runs from there.
+    let base = 0.5 + 0.031 * 8.0;
+    assert_eq!(step(&mut rig, base), Status::Failure);
+    assert_eq!(step(&mut rig, base + 0.005), Status::Failure);
+    assert_eq!(step(&mut rig, base - 0.005), Status::Failure);
+    assert_eq!(step(&mut rig, base), Status::Success);
+}
+
 #[test]
 fn ports_can_come_from_the_blackboard() {
     let mut rig = Rig::new(

@@ -61,7 +61,7 @@ fn monitor_shows_every_node_of_a_served_run() {
     let mut stderr = BufReader::new(child.stderr.take().unwrap());
     let child = Killed(child);
     let port = groot_port(&mut stderr);
-    let text = monitor_dump(port, 10, "220x200");
+    let text = monitor_dump(port, 10, "220x320");
     assert!(text.contains("MONITOR ● connected"), "{text}");
     assert!(text.contains("root RUNNING"), "{text}");
     assert!(text.contains("tree `Pour`"), "{text}");
