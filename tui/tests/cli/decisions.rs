@@ -2,25 +2,29 @@
 //! of three families with the oracle must score every episode correct. The full runs are the
 //! commands in docs/scenarios.md, with their results committed there.
 
+use std::path::PathBuf;
+use std::process::Output;
+
 use crate::util::{hoi_bt, root, scratch};
 
-#[test]
-fn the_oracle_serves_the_cup_taken_and_nothing_else_on_seeded_scenes() {
-    let dir = scratch("decisions", "reduced");
-    let json = dir.join("decisions.json");
+/// Runs `hoi-bt eval --decisions` with the oracle over one seeded scene of each of `families`
+/// (100 balls) with the checkout's tree and skills; returns the output and the `--json` file.
+/// The oracle is the subject of these tests: they check that the tree and the skills decide
+/// right when perception is perfect (issue 18's feasibility); the model's score is a committed
+/// run, not a CI gate.
+fn oracle_decisions(case: &str, families: &str, seed: &str, extra: &[&str]) -> (Output, PathBuf) {
+    let json = scratch("decisions", case).join("decisions.json");
     let tree = root().join("trees/pour.xml");
     let skills = root().join("skills");
-    let output = hoi_bt(&[
+    let mut args = vec![
         "eval",
         "--decisions",
         "--families",
-        "take-one,cups,pass-by",
+        families,
         "--episodes",
         "1",
         "--seed",
-        "0",
-        // The oracle is the subject here: the families must be feasible for a perfect
-        // perception (issue 18); the model's score is a committed run, not a CI gate.
+        seed,
         "--perception",
         "sim-oracle",
         "--particles",
@@ -31,9 +35,19 @@ fn the_oracle_serves_the_cup_taken_and_nothing_else_on_seeded_scenes() {
         skills.to_str().unwrap(),
         "--json",
         json.to_str().unwrap(),
-        "--min-correct",
-        "1",
-    ]);
+    ];
+    args.extend_from_slice(extra);
+    (hoi_bt(&args), json)
+}
+
+#[test]
+fn the_oracle_serves_the_cup_taken_and_nothing_else_on_seeded_scenes() {
+    let (output, json) = oracle_decisions(
+        "reduced",
+        "take-one,cups,pass-by",
+        "0",
+        &["--min-correct", "1"],
+    );
     let table = String::from_utf8_lossy(&output.stdout).into_owned();
     let log = String::from_utf8_lossy(&output.stderr).into_owned();
     assert_eq!(output.status.code(), Some(0), "{table}\n{log}");
@@ -72,31 +86,7 @@ fn the_oracle_serves_the_cup_taken_and_nothing_else_on_seeded_scenes() {
 /// is held).
 #[test]
 fn a_put_back_bottle_stays_up_and_a_cup_put_back_is_served_again() {
-    let dir = scratch("decisions", "regressions");
-    let json = dir.join("decisions.json");
-    let tree = root().join("trees/pour.xml");
-    let skills = root().join("skills");
-    let output = hoi_bt(&[
-        "eval",
-        "--decisions",
-        "--families",
-        "approach-leave,stream",
-        "--episodes",
-        "1",
-        "--seed",
-        "2",
-        // The oracle is the subject: these are the tree's and the skills' decisions.
-        "--perception",
-        "sim-oracle",
-        "--particles",
-        "100",
-        "--tree",
-        tree.to_str().unwrap(),
-        "--skills",
-        skills.to_str().unwrap(),
-        "--json",
-        json.to_str().unwrap(),
-    ]);
+    let (output, json) = oracle_decisions("regressions", "approach-leave,stream", "2", &[]);
     let log = String::from_utf8_lossy(&output.stderr).into_owned();
     assert_eq!(output.status.code(), Some(0), "{log}");
     let report: serde_json::Value =
